@@ -1,0 +1,108 @@
+/* eta-calc: friction, mean effective pressures and efficiencies of a map. */
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "csv.h"
+#include "engine.h"
+#include "err.h"
+#include "eta.h"
+#include "opt.h"
+
+static const char synopsis[] =
+    "[-Hht] [-d delim] -e engine [-p digits] [--inverse] [--drop-invalid]\n"
+    "                [--skip-missing] [--normalize cols] [--norm-out file]\n"
+    "                [--speed col] [--power col] [--torque col] [--bsfc col]\n"
+    "                [--eta col] [--suffix text] [file]";
+
+static void
+help(void)
+{
+	printf("usage: eta-calc %s\n\n", synopsis);
+	fputs(
+"Append friction power and FMEP (paper Eq. 11, 13), BMEP and the mechanical,\n"
+"effective and indicated efficiency (Eq. 3-4) to each row of a universal\n"
+"characteristic (n_rpm, pe_kw or torque_nm, bsfc_g_kwh).\n\n"
+"  -e, --engine FILE     engine definition (required)\n"
+"  -d, --delimiter C     field delimiter (default ','); -t for TAB\n"
+"  -H, --no-header       input has no header; name columns by number\n"
+"  -p, --precision N     print N significant digits (default round-trip)\n"
+"      --inverse         eta_i -> bsfc_g_kwh (Eq. 4 solved for BSFC)\n"
+"      --drop-invalid    drop physically impossible rows (count on stderr)\n"
+"      --skip-missing    drop rows with a missing needed value\n"
+"      --normalize COLS  append COL_norm = (x - min)/(max - min) (Eq. 5)\n"
+"      --norm-out FILE   write the normalisation constants (column,min,max)\n"
+"      --speed/--power/--torque/--bsfc/--eta COL  input column names\n"
+"      --suffix TEXT     append TEXT to every output column name\n"
+"  -h, --help; --version\n", stdout);
+}
+
+int
+main(int argc, char **argv)
+{
+	static const struct opt_long longopts[] = {
+		{ "help", OPT_NOARG, 'h' }, { "version", OPT_NOARG, 'V' },
+		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
+		{ "no-header", OPT_NOARG, 'H' }, { "precision", OPT_ARG, 'p' },
+		{ "engine", OPT_ARG, 'e' }, { "inverse", OPT_NOARG, 'I' },
+		{ "drop-invalid", OPT_NOARG, 'D' },
+		{ "skip-missing", OPT_NOARG, 'M' },
+		{ "normalize", OPT_ARG, 'N' }, { "norm-out", OPT_ARG, 'O' },
+		{ "speed", OPT_ARG, 1 }, { "power", OPT_ARG, 2 },
+		{ "torque", OPT_ARG, 3 }, { "bsfc", OPT_ARG, 4 },
+		{ "eta", OPT_ARG, 5 }, { "suffix", OPT_ARG, 6 },
+		{ NULL, 0, 0 }
+	};
+	struct opt_state st = { 1, NULL, NULL, 0, "" };
+	struct eta_opts o = { NULL, 0, 0, 0, "n_rpm", "pe_kw", "torque_nm",
+		"bsfc_g_kwh", "eta_i", "", NULL, NULL, 0 };
+	const char *engine = NULL, *input = NULL;
+	struct csv_reader *r;
+	struct eng *e;
+	char delim = ',';
+	int c, header = 1;
+	long dropped;
+
+	err_init("eta-calc");
+	opt_set_usage(synopsis);
+	while ((c = opt_next(&st, argc, argv, "Hhtd:e:p:", longopts)) != -1) {
+		switch (c) {
+		case 'H': header = 0; break;
+		case 'h': help(); efclose(stdout, "<stdout>"); return 0;
+		case 't': delim = '\t'; break;
+		case 'V': opt_version();
+		case 'd': delim = opt_delim_arg(st.name, st.arg); break;
+		case 'e': engine = st.arg; break;
+		case 'p': o.digits = (int)opt_long_arg(st.name, st.arg, 1, 17);
+			break;
+		case 'I': o.inverse = 1; break;
+		case 'D': o.drop_invalid = 1; break;
+		case 'M': o.skip_missing = 1; break;
+		case 'N': o.normalize = st.arg; break;
+		case 'O': o.norm_out = st.arg; break;
+		case 1: o.speed_col = st.arg; break;
+		case 2: o.power_col = st.arg; break;
+		case 3: o.torque_col = st.arg; break;
+		case 4: o.bsfc_col = st.arg; break;
+		case 5: o.eta_col = st.arg; break;
+		case 6: o.suffix = st.arg; break;
+		}
+	}
+	if (argc - st.ind > 1)
+		opt_fail("too many operands");
+	if (st.ind < argc)
+		input = argv[st.ind];
+	if (engine == NULL)
+		opt_fail("an engine definition is required (-e file)");
+	if (o.norm_out != NULL && o.normalize == NULL)
+		opt_fail("--norm-out needs --normalize");
+	e = eng_load(engine);
+	o.eng = e;
+	r = csv_open(input, delim, header);
+	dropped = eta_run(&o, r, stdout);
+	if (dropped > 0)
+		warnx("dropped %ld row%s", dropped, dropped == 1 ? "" : "s");
+	csv_close(r);
+	eng_free(e);
+	efclose(stdout, "<stdout>");
+	return 0;
+}

@@ -1,0 +1,120 @@
+/* engine: engine definitions, friction (Eq. 11-13) and efficiencies (Eq. 3-4). */
+#ifndef ENGINE_H
+#define ENGINE_H
+
+#include <stddef.h>
+
+/* One enumerator per key of lib/engkeys.def: ENG_K_bore_m, ... */
+enum eng_key {
+#define K(key, type, unit, min, max, group, desc) ENG_K_##key,
+#include "engkeys.def"
+#undef K
+	ENG_NKEYS
+};
+
+enum eng_type { ENG_NUM, ENG_INT, ENG_STR, ENG_CURVE };
+enum eng_group { ENG_CORE, ENG_OPT, ENG_MVEM };
+enum eng_friction { ENG_FRICTION_QUADRATIC, ENG_FRICTION_DRAG };
+
+/* The schema entry of a key, for documentation and --list-keys. */
+struct eng_keyinfo {
+	const char *key;
+	enum eng_type type;
+	const char *unit;
+	double min, max;
+	enum eng_group group;
+	const char *desc;
+};
+
+extern const struct eng_keyinfo eng_keys[ENG_NKEYS];
+
+/* A piecewise-linear table y(x), x strictly increasing, n >= 1. */
+struct eng_curve {
+	double *x, *y;
+	size_t n;
+};
+
+struct eng {
+	char *path;			/* the file, for messages */
+	unsigned char set[ENG_NKEYS];	/* key present in the file */
+	long line[ENG_NKEYS];		/* its line */
+	double num[ENG_NKEYS];		/* NUM and INT values */
+	char *str[ENG_NKEYS];		/* STR values */
+	struct eng_curve curve[ENG_NKEYS];	/* CURVE values */
+
+	/* derived on load */
+	int cylinders, strokes;
+	double vd_m3;			/* total swept volume */
+	double lhv_kj_kg;
+	enum eng_friction friction;
+	struct eng_curve drag;		/* friction torque (positive) vs r/min */
+	struct eng_curve full_load;	/* full-load torque vs r/min; n 0: none */
+};
+
+/*
+ * Read and validate an engine definition: unknown keys, values that are
+ * not numbers or out of their range, missing CORE keys, and an
+ * inconsistent friction model are errors naming file and line (die).
+ * Curve files named in it are read relative to the file's directory.
+ */
+struct eng *eng_load(const char *path);
+
+void eng_free(struct eng *e);
+
+/* Die "FILE: missing key 'k' (needed by ...)" for each absent key of
+ * the given group; `who` names the tool in the message. */
+void eng_require_group(const struct eng *e, enum eng_group g,
+    const char *who);
+
+/* A NUM/INT key's value (die when absent). */
+double eng_get(const struct eng *e, enum eng_key k);
+
+/* A NUM/INT key's value, or def when absent. */
+double eng_get_or(const struct eng *e, enum eng_key k, double def);
+
+/*
+ * Friction mean effective pressure [MPa] at speed n_rpm: Eq. 11,
+ * pf = c0 + c1 n + c2 n^2, or from the motoring torque curve,
+ * pf = T_drag * 2 pi (strokes/2) / Vd.
+ */
+double eng_fmep_mpa(const struct eng *e, double n_rpm);
+
+/* Cycle-mean friction torque [N m]: Tf = pf Vd / (2 pi strokes/2),
+ * the crank-angle mean of Eq. 12 (pf Vd / 4 pi for a four-stroke). */
+double eng_friction_torque_nm(const struct eng *e, double n_rpm);
+
+/* Friction power [kW], Eq. 13: Pf = pi n Tf / 30. */
+double eng_friction_kw(const struct eng *e, double n_rpm);
+
+/* Brake mean effective pressure [bar] of brake power pe_kw at n_rpm. */
+double eng_bmep_bar(const struct eng *e, double pe_kw, double n_rpm);
+
+/* Effective efficiency eta_e = 3.6e6 / (bsfc Hu), bsfc in g/kWh. */
+double eng_eta_e(const struct eng *e, double bsfc_g_kwh);
+
+/* Indicated efficiency, Eq. 4 with BSFC in g/kWh (hence 3.6e6):
+ * eta_i = 3.6e6 (Pe + Pf) / (bsfc Pe Hu). */
+double eng_eta_i(const struct eng *e, double n_rpm, double pe_kw,
+    double bsfc_g_kwh);
+
+/* Eq. 4 solved for BSFC [g/kWh]: 3.6e6 (Pe + Pf) / (eta_i Pe Hu). */
+double eng_bsfc(const struct eng *e, double n_rpm, double pe_kw,
+    double eta_i);
+
+/* Brake power [kW] from torque [N m] and speed, and the reverse. */
+double eng_power_kw(double torque_nm, double n_rpm);
+double eng_torque_nm(double pe_kw, double n_rpm);
+
+/* Full-load brake power [kW] at n_rpm, NaN when the definition has no
+ * full-load curve or n_rpm is outside it. */
+double eng_full_load_kw(const struct eng *e, double n_rpm);
+
+/*
+ * Instantaneous friction torque of one cylinder by the gas-force mode of
+ * Eq. 12 at crank angle theta [rad]: F R (sin t + L sin 2t /
+ * (2 sqrt(1 - L^2 sin^2 t))), with L the crank-to-rod ratio.
+ */
+double eng_eq12_torque(double force_n, double crank_radius_m,
+    double rod_ratio, double theta);
+
+#endif

@@ -1,0 +1,118 @@
+/* stats: small numerical helpers: sums, error metrics, interpolation. */
+#include <math.h>
+#include <stddef.h>
+
+#include "num.h"
+#include "stats.h"
+
+void
+stats_sum_add(struct stats_sum *s, double x)
+{
+	double t = s->sum + x;
+
+	if (fabs(s->sum) >= fabs(x))
+		s->c += (s->sum - t) + x;
+	else
+		s->c += (x - t) + s->sum;
+	s->sum = t;
+}
+
+double
+stats_sum_get(const struct stats_sum *s)
+{
+	return s->sum + s->c;
+}
+
+void
+stats_metrics(const double *h, const double *y, size_t n,
+    struct stats_metrics *m)
+{
+	struct stats_sum sy = { 0, 0 }, sse = { 0, 0 }, sst = { 0, 0 };
+	struct stats_sum sae = { 0, 0 }, srel = { 0, 0 };
+	double mean, d;
+	size_t i, k = 0;
+
+	for (i = 0; i < n; i++)
+		if (!isnan(h[i]) && !isnan(y[i])) {
+			stats_sum_add(&sy, y[i]);
+			k++;
+		}
+	m->n = k;
+	if (k == 0) {
+		m->mse = m->rmse = m->r2 = m->mae = m->rel_mae = NAN;
+		return;
+	}
+	mean = stats_sum_get(&sy) / (double)k;
+	for (i = 0; i < n; i++) {
+		if (isnan(h[i]) || isnan(y[i]))
+			continue;
+		d = h[i] - y[i];
+		stats_sum_add(&sse, d * d);
+		stats_sum_add(&sst, (y[i] - mean) * (y[i] - mean));
+		stats_sum_add(&sae, fabs(d));
+		stats_sum_add(&srel, fabs(1 - h[i] / y[i]));
+	}
+	m->mse = stats_sum_get(&sse) / (double)k;
+	m->rmse = sqrt(m->mse);
+	m->r2 = stats_sum_get(&sst) > 0 ?
+	    1 - stats_sum_get(&sse) / stats_sum_get(&sst) : (double)NAN;
+	m->mae = stats_sum_get(&sae) / (double)k;
+	m->rel_mae = stats_sum_get(&srel) / (double)k;
+}
+
+size_t
+stats_bracket(const double *x, size_t n, double xq)
+{
+	size_t lo = 0, hi = n - 1;
+
+	if (xq <= x[0])
+		return 0;
+	if (xq >= x[n - 1])
+		return n - 2;
+	while (hi - lo > 1) {
+		size_t mid = lo + (hi - lo) / 2;
+
+		if (x[mid] <= xq)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
+double
+stats_interp(const double *x, const double *y, size_t n, double xq)
+{
+	size_t i;
+	double t;
+
+	if (n == 1 || xq <= x[0])
+		return y[0];
+	if (xq >= x[n - 1])
+		return y[n - 1];
+	i = stats_bracket(x, n, xq);
+	t = (xq - x[i]) / (x[i + 1] - x[i]);
+	return y[i] + t * (y[i + 1] - y[i]);
+}
+
+void
+stats_minmax(const double *x, size_t n, double *min, double *max)
+{
+	size_t i;
+
+	*min = *max = NAN;
+	for (i = 0; i < n; i++) {
+		if (isnan(x[i]))
+			continue;
+		if (isnan(*min) || x[i] < *min)
+			*min = x[i];
+		if (isnan(*max) || x[i] > *max)
+			*max = x[i];
+	}
+}
+
+double
+stats_clamp(double x, double lo, double hi)
+{
+	return x < lo ? lo : x > hi ? hi : x;
+}

@@ -1,0 +1,51 @@
+/* stats: small numerical helpers: sums, error metrics, interpolation. */
+#ifndef STATS_H
+#define STATS_H
+
+#include <stddef.h>
+
+/* Error metrics of predictions h against observations y (paper Eq. 6-8). */
+struct stats_metrics {
+	size_t n;
+	double mse;	/* mean of (h - y)^2 */
+	double rmse;	/* Eq. 6 */
+	double r2;	/* Eq. 7: 1 - SSE/SST; NaN when SST is 0 */
+	double mae;	/* mean |h - y| */
+	double rel_mae;	/* Eq. 8: mean |1 - h/y| */
+};
+
+/*
+ * Compute the metrics over the n pairs (h[i], y[i]); pairs where either
+ * is NaN are skipped (m->n counts the rest).  With no pair every metric is
+ * NaN.
+ */
+void stats_metrics(const double *h, const double *y, size_t n,
+    struct stats_metrics *m);
+
+/* Kahan-Babuska (Neumaier) compensated running sum. */
+struct stats_sum {
+	double sum, c;
+};
+
+void stats_sum_add(struct stats_sum *s, double x);
+double stats_sum_get(const struct stats_sum *s);
+
+/*
+ * Linear interpolation in the table (x[i], y[i]), i < n, n >= 1, x
+ * strictly increasing; x outside [x[0], x[n-1]] takes the end value
+ * (clamped).
+ */
+double stats_interp(const double *x, const double *y, size_t n, double xq);
+
+/* Index i of the interval x[i] <= xq < x[i+1] (0 or n-2 at the ends);
+ * n >= 2, x strictly increasing; binary search. */
+size_t stats_bracket(const double *x, size_t n, double xq);
+
+/* Minimum and maximum of the non-NaN values of x[0..n); both NaN when
+ * there is none. */
+void stats_minmax(const double *x, size_t n, double *min, double *max);
+
+/* Clamp x to [lo, hi]. */
+double stats_clamp(double x, double lo, double hi);
+
+#endif
