@@ -83,7 +83,10 @@ $(OUT)/tno-eta.csv: $(TNO)/universal.csv $(TNO)/engine.conf $(TNO)/full-load.csv
 	$(B)/bin/eta-calc -e $(TNO)/engine.conf $(TNO)/universal.csv > $@.tmp && mv $@.tmp $@
 
 bench: $(BIN)
-	@sh tests/bench/run -b $(B)
+	@sh tests/bench/run -b $(B) $(BENCH)
+
+# Fuzz targets (libFuzzer through clang): tests/fuzz/fuzz.mk.
+-include tests/fuzz/fuzz.mk
 
 install: $(BIN)
 	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
@@ -107,7 +110,8 @@ help:
 	@echo "make figures      run the paper's pipeline on data/ into out/ (figures, report)"
 	@echo "make check        run the test suite (T=tool for one tool's cases)"
 	@echo "make sanitize     run the test suite under ASan and UBSan"
-	@echo "make bench        speed and memory benchmarks (see tests/bench/README)"
+	@echo "make bench        speed and memory benchmarks against the references (BENCH=name for one)"
+	@echo "make fuzz         run every fuzz target for a fixed number of runs"
 	@echo "make install      install tools and man pages under PREFIX=$(PREFIX) (DESTDIR too)"
 	@echo "make uninstall    remove what install put there"
 	@echo "make clean        remove build trees and out/"
