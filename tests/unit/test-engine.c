@@ -1,0 +1,114 @@
+/* test-engine: engine definition, friction (Eq. 11-13), Eq. 4 by hand. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "engine.h"
+#include "eta.h"
+#include "num.h"
+#include "unit.h"
+
+static char *
+datafile(const char *rel)
+{
+	const char *top = getenv("TOP");
+	static char buf[4096];
+
+	snprintf(buf, sizeof buf, "%s/data/%s", top ? top : ".", rel);
+	return buf;
+}
+
+/* Crank-angle mean of |Eq. 12| over one revolution, midpoint rule. */
+static double
+eq12_mean(double force, double radius, double ratio)
+{
+	int i, n = 200000;
+	double sum = 0, th;
+
+	for (i = 0; i < n; i++) {
+		th = (i + 0.5) * 2 * NUM_PI / n;
+		sum += fabs(eng_eq12_torque(force, radius, ratio, th));
+	}
+	return sum / n;
+}
+
+static void
+test_paper_engine(void)
+{
+	struct eng *e = eng_load(datafile("paper-engine/engine.conf"));
+	double vd = 8 * NUM_PI / 4 * 0.17 * 0.17 * 0.185, pf, eta, area;
+	struct eta_row row;
+
+	CHECK_NEAR(e->vd_m3, vd, 1e-15, "swept volume 8 x 170 x 185 mm");
+	CHECK_NEAR(e->vd_m3, 0.03359, 1e-4, "about 33.59 L");
+	CHECK_NEAR(eng_fmep_mpa(e, 1500), 0.05 + 1.5e-5 * 1500 +
+	    3.5e-8 * 1500 * 1500, 1e-15, "Eq. 11 at 1500 r/min");
+	pf = 0.15125e6 * vd * 1500 / 120 / 1e3;
+	CHECK_NEAR(eng_friction_kw(e, 1500), pf, 1e-13,
+	    "Eq. 13: Pf = pf Vd n / 120");
+	CHECK_NEAR(eng_friction_torque_nm(e, 1500), 0.15125e6 * vd /
+	    (4 * NUM_PI), 1e-13, "cycle-mean friction torque pf Vd / 4 pi");
+	/* Eq. 12 with the friction force spread over the four strokes
+	 * (F = pf A / 4): its crank-angle mean is pf Vd / (4 pi) per
+	 * cylinder, the torque the tools use. */
+	area = NUM_PI / 4 * 0.17 * 0.17;
+	CHECK_NEAR(8 * eq12_mean(0.15125e6 * area / 4, 0.185 / 2, 0.25),
+	    eng_friction_torque_nm(e, 1500), 1e-8,
+	    "Eq. 12 crank-angle mean equals the cycle-mean torque");
+	eta = 3.6e6 * (647 + pf) / (206.5 * 647 * 42000);
+	CHECK_NEAR(eng_eta_i(e, 1500, 647, 206.5), eta, 1e-14,
+	    "Eq. 4 by hand at rated");
+	CHECK_NEAR(eng_eta_i(e, 800, 25.84, 403.65), 3.6e6 * (25.84 +
+	    (0.05 + 0.012 + 0.0224) * 1e6 * vd * 800 / 120 / 1e3) /
+	    (403.65 * 25.84 * 42000), 1e-14, "Eq. 4 by hand, 800 r/min 10 %");
+	CHECK_NEAR(eng_bsfc(e, 1500, 647, eng_eta_i(e, 1500, 647, 206.5)),
+	    206.5, 1e-14, "Eq. 4 inverted gives the BSFC back");
+	CHECK_NEAR(eng_eta_e(e, 206.5), 3.6e6 / (206.5 * 42000), 1e-15,
+	    "eta_e = 3.6e6 / (bsfc Hu)");
+	CHECK_NEAR(eng_bmep_bar(e, 647, 1500), 647e3 * 120 / (vd * 1500) /
+	    1e5, 1e-13, "BMEP at rated");
+	CHECK_NEAR(eng_bmep_bar(e, 647, 1500), 15.4, 0.01, "about 15.4 bar");
+	CHECK_NEAR(eng_full_load_kw(e, 1500), 647, 0.002,
+	    "full-load curve at rated");
+	CHECK(isnan(eng_full_load_kw(e, 700)), "no full load below the curve");
+	CHECK(eta_compute(e, 0, 1500, 647, 206.5, &row) == NULL &&
+	    fabs(row.eta_m * row.eta_i - row.eta_e) < 1e-15,
+	    "eta_e = eta_m eta_i");
+	CHECK(eta_compute(e, 0, 1500, -1, 206.5, &row) != NULL,
+	    "negative power is impossible");
+	CHECK(eta_compute(e, 0, 1500, 647, 0, &row) != NULL,
+	    "zero BSFC is impossible");
+	CHECK(eta_compute(e, 0, 1500, 647, 50, &row) != NULL,
+	    "eta_i above 1 is impossible");
+	CHECK(eta_compute(e, 1, 1500, 647, 1.2, &row) != NULL,
+	    "inverse: eta_i above 1 is impossible");
+	CHECK(eta_compute(e, 0, NAN, 647, 206.5, &row) == NULL &&
+	    isnan(row.eta_i), "missing input gives NaN results");
+	CHECK(e->set[ENG_K_q_max_curve] && e->curve[ENG_K_q_max_curve].n == 6,
+	    "curve values are read");
+	eng_free(e);
+}
+
+static void
+test_drag_engine(void)
+{
+	struct eng *e = eng_load(datafile("tno-40t/engine.conf"));
+
+	CHECK(e->friction == ENG_FRICTION_DRAG, "friction = drag");
+	CHECK_NEAR(eng_friction_torque_nm(e, 560), 149.208, 1e-12,
+	    "drag torque at a table speed");
+	CHECK_NEAR(eng_friction_torque_nm(e, 580), (149.208 + 148.245) / 2,
+	    1e-12, "drag torque interpolated");
+	CHECK_NEAR(eng_fmep_mpa(e, 560), 149.208 * 4 * NUM_PI / 0.010 * 1e-6,
+	    1e-12, "FMEP from the drag torque");
+	eng_free(e);
+}
+
+int
+main(void)
+{
+	test_paper_engine();
+	test_drag_engine();
+	return unit_done();
+}
