@@ -54,7 +54,7 @@ main(int argc, char **argv)
 	};
 	struct opt_state st = { 1, NULL, NULL, 0, "" };
 	struct eta_opts o = { NULL, 0, 0, 0, "n_rpm", "pe_kw", "torque_nm",
-		"bsfc_g_kwh", "eta_i", "", NULL, NULL, 0 };
+		"bsfc_g_kwh", "eta_i", "", NULL, NULL, 0, 0 };
 	const char *engine = NULL, *input = NULL;
 	struct csv_reader *r;
 	struct eng *e;
@@ -97,6 +97,7 @@ main(int argc, char **argv)
 		opt_fail("--norm-out needs --normalize");
 	e = eng_load(engine);
 	o.eng = e;
+	o.no_header = !header;
 	r = csv_open(input, delim, header);
 	dropped = eta_run(&o, r, stdout);
 	if (dropped > 0)

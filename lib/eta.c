@@ -32,10 +32,9 @@ static void plan(const struct eta_opts *o, struct csv_reader *r,
     struct eta_plan *p);
 static void plan_normalize(const struct eta_opts *o, struct csv_reader *r,
     struct eta_plan *p);
-static void put_header(const struct eta_opts *o, struct csv_writer *w,
-    struct csv_reader *r, const struct eta_plan *p);
-static void row_values(const struct eta_plan *p, const struct eta_row *row,
-    int inverse, double *v);
+static void put_header(struct csv_writer *w, struct csv_reader *r,
+    const struct eta_plan *p);
+static void row_values(const struct eta_row *row, int inverse, double *v);
 static void write_norm(const struct eta_opts *o, struct csv_writer *w,
     FILE *tmp, struct eta_plan *p);
 
@@ -153,12 +152,11 @@ plan(const struct eta_opts *o, struct csv_reader *r, struct eta_plan *p)
 }
 
 static void
-put_header(const struct eta_opts *o, struct csv_writer *w,
-    struct csv_reader *r, const struct eta_plan *p)
+put_header(struct csv_writer *w, struct csv_reader *r,
+    const struct eta_plan *p)
 {
 	int k;
 
-	(void)o;
 	csv_put_header(w, r);
 	for (k = 0; k < NOUT; k++)
 		if (p->outname[k] != NULL)
@@ -166,10 +164,8 @@ put_header(const struct eta_opts *o, struct csv_writer *w,
 }
 
 static void
-row_values(const struct eta_plan *p, const struct eta_row *row, int inverse,
-    double *v)
+row_values(const struct eta_row *row, int inverse, double *v)
 {
-	(void)p;
 	v[OUT_PE] = row->pe_kw;
 	v[OUT_PF] = row->pf_kw;
 	v[OUT_FMEP] = row->fmep_bar;
@@ -215,7 +211,7 @@ write_norm(const struct eta_opts *o, struct csv_writer *w, FILE *tmp,
 			    num_format(a, mn[j], 0), num_format(b, mx[j], 0));
 	}
 	rewind(tmp);
-	for (i = 0; i <= p->nrows; i++) {
+	for (i = o->no_header; i <= p->nrows; i++) {
 		while ((c = getc(tmp)) != EOF && c != '\0')
 			putc(c, w->fp);
 		for (j = 0; j < p->nnorm; j++) {
@@ -259,11 +255,14 @@ eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out)
 	csv_put_comments(&w, r);
 	if (tmp != NULL)
 		csv_writer_init(&w, tmp, csv_delim(r), o->digits);
-	put_header(o, &w, r, &p);
-	if (tmp)
-		putc('\0', tmp);
-	else
-		csv_end_row(&w);
+	if (!o->no_header) {
+		put_header(&w, r, &p);
+		if (tmp) {
+			putc('\0', tmp);
+			w.nfield = 0;
+		} else
+			csv_end_row(&w);
+	}
 	while (csv_read(r)) {
 		n = csv_num(r, p.speed);
 		pe = p.from_torque ? eng_power_kw(csv_num(r, p.torque), n) :
@@ -281,7 +280,7 @@ eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out)
 			die_at(csv_name(r), csv_line(r), "physically impossible "
 			    "row: %s", why);
 		}
-		row_values(&p, &row, o->inverse, v);
+		row_values(&row, o->inverse, v);
 		csv_put_record(&w, r);
 		for (k = 0; k < NOUT; k++)
 			if (p.outname[k] != NULL)
@@ -292,6 +291,7 @@ eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out)
 			continue;
 		}
 		putc('\0', tmp);
+		w.nfield = 0;
 		if (p.nrows == p.cap) {
 			p.cap = p.cap ? 2 * p.cap : 1024;
 			p.normval = ereallocarray(p.normval, p.cap * p.nnorm,

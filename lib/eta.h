@@ -22,6 +22,7 @@ struct eta_opts {
 	const char *normalize;	/* comma list of columns for Eq. 5, or NULL */
 	const char *norm_out;	/* file for the normalisation constants */
 	int digits;		/* output digits, 0 round-trip */
+	int no_header;		/* input and output have no header row */
 };
 
 /* One row's results (all in the units of the column names). */
