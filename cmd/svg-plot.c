@@ -1,0 +1,244 @@
+/* svg-plot: draw a table as a line, scatter, contour or surface chart (SVG). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "csv.h"
+#include "err.h"
+#include "num.h"
+#include "opt.h"
+#include "svgplot.h"
+
+static const char synopsis[] =
+    "line|scatter|contour|surface [-Hht] [-d delim] [-x col] [-y cols]\n"
+    "                [-z col] [-g col] [--group-step s] [--facet col]\n"
+    "                [--facet-step s] [--band lo,hi] [--band-pct p]\n"
+    "                [--ref y=x] [--style name=spec] [--vline x[=label]]\n"
+    "                [--levels list] [--nlevels n] [--overlay file]\n"
+    "                [--label text] [--overlay-label text] [--inside col]\n"
+    "                [--view az,el] [--xrange a:b] [--yrange a:b]\n"
+    "                [--zrange a:b] [--title text] [--caption text]\n"
+    "                [--xlabel text] [--ylabel text] [--zlabel text]\n"
+    "                [--legend where] [--width px] [--height px] [file]";
+
+static void help(void);
+static int parse_kind(const char *s, struct svgp_opts *o);
+static void parse_range(const char *name, const char *arg, double *lo,
+    double *hi);
+static void parse_vline(struct svgp_opts *o, const char *arg);
+static void parse_view(struct svgp_opts *o, const char *arg);
+static void option(struct svgp_opts *o, int c, const struct opt_state *st);
+
+static void
+help(void)
+{
+	printf("usage: svg-plot %s\n\n", synopsis);
+	fputs(
+"Read a table (CSV, or TSV with -t) and write one chart as standalone SVG 1.1\n"
+"on stdout.  Axis titles come from the column names (n_rpm -> n [r/min]).\n\n"
+"  line, scatter       -x COL -y COL[,COL...]: series by column and by -g group\n"
+"  contour             iso-lines of -z over (-x, -y) on a grid or scattered\n"
+"                      points; --overlay FILE adds a second data set, dashed\n"
+"  surface             -z over (-x, -y) as a shaded 3-D mesh with a colour bar\n\n"
+"  -x, -y, -z COL      columns (contour and surface: n_rpm, pe_kw, bsfc_g_kwh)\n"
+"  -g COL              one series per value (colour); --group-step S rounds\n"
+"  --facet COL         one panel per value; --facet-step S rounds\n"
+"  --band LO,HI        shaded band between two columns; --band-pct P: +-P %\n"
+"  --ref y=x           the line y = x, with equal x and y ranges\n"
+"  --style NAME=SPEC   look of a series (NAME: y column, group, or col/group);\n"
+"                      SPEC: line,dashed,dotted,markers,band,color=#rrggbb|N,\n"
+"                      marker=circle|square|triangle|diamond|down|cross,\n"
+"                      width=W,label=TEXT (last)\n"
+"  --vline X[=LABEL]   a dashed vertical marker line (up to 8)\n"
+"  --levels A,B,...    contour levels; --nlevels N: about N automatic ones\n"
+"  --label, --overlay-label TEXT  names of the two contour data sets\n"
+"  --inside COL        rows where COL is 0 are outside (default 'inside')\n"
+"  --view AZ,EL        surface view angles in degrees (default -50,28)\n"
+"  --xrange, --yrange, --zrange A:B  fixed axis ranges\n"
+"  --title, --caption, --xlabel, --ylabel, --zlabel TEXT\n"
+"  --legend WHERE      auto, none, right, ne, nw, se or sw\n"
+"  --width, --height PX  page size\n"
+"  -d, --delimiter C; -t, --tsv; -H, --no-header; -h, --help; --version\n",
+	    stdout);
+}
+
+static int
+parse_kind(const char *s, struct svgp_opts *o)
+{
+	static const char *const kinds[] = { "line", "scatter", "contour",
+		"surface" };
+	size_t i;
+
+	for (i = 0; i < 4; i++)
+		if (strcmp(s, kinds[i]) == 0) {
+			o->kind = (enum svgp_kind)i;
+			return 1;
+		}
+	return 0;
+}
+
+static void
+parse_range(const char *name, const char *arg, double *lo, double *hi)
+{
+	char buf[128];
+	const char *c = strchr(arg, ':');
+
+	if (c == NULL || (size_t)(c - arg) >= sizeof buf)
+		opt_fail("%s: expected A:B", name);
+	memcpy(buf, arg, (size_t)(c - arg));
+	buf[c - arg] = '\0';
+	if (num_parse(buf, lo) != NUM_OK || num_parse(c + 1, hi) != NUM_OK ||
+	    !(*lo < *hi))
+		opt_fail("%s: expected A:B with A < B", name);
+}
+
+static void
+parse_vline(struct svgp_opts *o, const char *arg)
+{
+	char buf[128];
+	const char *eq = strchr(arg, '=');
+	size_t n = eq != NULL ? (size_t)(eq - arg) : strlen(arg);
+
+	if (o->nvline == SVGP_MAXVLINE)
+		opt_fail("--vline: at most %d", SVGP_MAXVLINE);
+	if (n >= sizeof buf)
+		opt_fail("--vline: expected X[=LABEL]");
+	memcpy(buf, arg, n);
+	buf[n] = '\0';
+	if (num_parse(buf, &o->vline[o->nvline]) != NUM_OK)
+		opt_fail("--vline: expected X[=LABEL]");
+	o->vline_label[o->nvline++] = eq != NULL ? eq + 1 : NULL;
+}
+
+static void
+parse_view(struct svgp_opts *o, const char *arg)
+{
+	char buf[64];
+	const char *c = strchr(arg, ',');
+
+	if (c == NULL || (size_t)(c - arg) >= sizeof buf)
+		opt_fail("--view: expected AZ,EL in degrees");
+	memcpy(buf, arg, (size_t)(c - arg));
+	buf[c - arg] = '\0';
+	o->azimuth_deg = opt_num_arg("--view", buf, -360, 360);
+	o->elevation_deg = opt_num_arg("--view", c + 1, 5, 85);
+}
+
+/* One option other than help, version and the delimiter ones. */
+static void
+option(struct svgp_opts *o, int c, const struct opt_state *st)
+{
+	const char *a = st->arg;
+
+	switch (c) {
+	case 'x': o->xcol = a; break;
+	case 'y': o->ycols = a; break;
+	case 'z': o->zcol = a; break;
+	case 'g': o->gcol = a; break;
+	case 1: o->gstep = opt_num_arg(st->name, a, 1e-300, 1e300); break;
+	case 2: o->fcol = a; break;
+	case 3: o->fstep = opt_num_arg(st->name, a, 1e-300, 1e300); break;
+	case 4: o->band = a; break;
+	case 5: o->band_pct = opt_num_arg(st->name, a, 0.001, 100); break;
+	case 6:
+		if (strcmp(a, "y=x") != 0)
+			opt_fail("--ref: only 'y=x' is known");
+		o->ref_yx = 1;
+		break;
+	case 7:
+		if (o->nstyle == SVGP_MAXSTYLE)
+			opt_fail("--style: at most %d", SVGP_MAXSTYLE);
+		o->style[o->nstyle++] = a;
+		break;
+	case 8: parse_vline(o, a); break;
+	case 9: o->levels = a; break;
+	case 10: o->nlevels = (int)opt_long_arg(st->name, a, 2, 50); break;
+	case 12: o->label = a; break;
+	case 13: o->overlay_label = a; break;
+	case 14: o->inside = a; break;
+	case 15: parse_view(o, a); break;
+	case 16: parse_range(st->name, a, &o->xlo, &o->xhi); break;
+	case 17: parse_range(st->name, a, &o->ylo, &o->yhi); break;
+	case 18: parse_range(st->name, a, &o->zlo, &o->zhi); break;
+	case 19: o->title = a; break;
+	case 20: o->caption = a; break;
+	case 21: o->xlabel = a; break;
+	case 22: o->ylabel = a; break;
+	case 23: o->zlabel = a; break;
+	case 24: o->legend = a; break;
+	case 25: o->width_px = opt_num_arg(st->name, a, 200, 4000); break;
+	case 26: o->height_px = opt_num_arg(st->name, a, 150, 4000); break;
+	}
+}
+
+int
+main(int argc, char **argv)
+{
+	static const struct opt_long longopts[] = {
+		{ "help", OPT_NOARG, 'h' }, { "version", OPT_NOARG, 'V' },
+		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
+		{ "no-header", OPT_NOARG, 'H' }, { "group-step", OPT_ARG, 1 },
+		{ "facet", OPT_ARG, 2 }, { "facet-step", OPT_ARG, 3 },
+		{ "band", OPT_ARG, 4 }, { "band-pct", OPT_ARG, 5 },
+		{ "ref", OPT_ARG, 6 }, { "style", OPT_ARG, 7 },
+		{ "vline", OPT_ARG, 8 }, { "levels", OPT_ARG, 9 },
+		{ "nlevels", OPT_ARG, 10 }, { "overlay", OPT_ARG, 11 },
+		{ "label", OPT_ARG, 12 }, { "overlay-label", OPT_ARG, 13 },
+		{ "inside", OPT_ARG, 14 }, { "view", OPT_ARG, 15 },
+		{ "xrange", OPT_ARG, 16 }, { "yrange", OPT_ARG, 17 },
+		{ "zrange", OPT_ARG, 18 }, { "title", OPT_ARG, 19 },
+		{ "caption", OPT_ARG, 20 }, { "xlabel", OPT_ARG, 21 },
+		{ "ylabel", OPT_ARG, 22 }, { "zlabel", OPT_ARG, 23 },
+		{ "legend", OPT_ARG, 24 }, { "width", OPT_ARG, 25 },
+		{ "height", OPT_ARG, 26 },
+		{ NULL, 0, 0 }
+	};
+	struct opt_state st = { 1, NULL, NULL, 0, "" };
+	struct svgp_opts o;
+	struct csv_reader *r, *ov = NULL;
+	const char *input = NULL, *overlay = NULL, *msg;
+	char delim = ',';
+	int c, header = 1, have_kind = 0;
+
+	err_init("svg-plot");
+	opt_set_usage(synopsis);
+	svgp_defaults(&o);
+	if (argc > 1 && parse_kind(argv[1], &o)) {
+		have_kind = 1;
+		st.ind = 2;
+	}
+	while ((c = opt_next(&st, argc, argv, "Hhtd:x:y:z:g:", longopts)) != -1)
+		switch (c) {
+		case 'H': header = 0; break;
+		case 'h': help(); efclose(stdout, "<stdout>"); return 0;
+		case 't': delim = '\t'; break;
+		case 'V': opt_version();
+		case 'd': delim = opt_delim_arg(st.name, st.arg); break;
+		case 11: overlay = st.arg; break;
+		default: option(&o, c, &st); break;
+		}
+	if (!have_kind) {
+		if (st.ind >= argc)
+			opt_fail("a chart type is required (line, scatter, "
+			    "contour or surface)");
+		if (!parse_kind(argv[st.ind], &o))
+			opt_fail("unknown chart type '%s'", argv[st.ind]);
+		st.ind++;
+	}
+	if (argc - st.ind > 1)
+		opt_fail("too many operands");
+	if (st.ind < argc)
+		input = argv[st.ind];
+	if (overlay != NULL && o.kind != SVGP_CONTOUR)
+		opt_fail("--overlay is for contour charts");
+	if ((msg = svgp_check(&o)) != NULL)
+		opt_fail("%s", msg);
+	r = csv_open(input, delim, header);
+	if (overlay != NULL)
+		ov = csv_open(overlay, delim, header);
+	svgp_run(&o, r, ov, stdout);
+	csv_close(r);
+	csv_close(ov);
+	efclose(stdout, "<stdout>");
+	return 0;
+}

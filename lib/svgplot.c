@@ -1,0 +1,181 @@
+/* svgplot: the svg-plot filter: options, dispatch, page title and caption. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "err.h"
+#include "num.h"
+#include "svg.h"
+#include "svgaxis.h"
+#include "svgplot.h"
+#include "svgstyle.h"
+
+#define CAPTION_PX	11.0
+#define TITLE_PX	16.0
+
+static const char *check_levels(const char *levels);
+static int wrap_line(const char *s, double width_px, size_t *len);
+
+void
+svgp_defaults(struct svgp_opts *o)
+{
+	memset(o, 0, sizeof *o);
+	o->kind = SVGP_LINE;
+	o->gstep = o->fstep = 0;
+	o->xlo = o->xhi = o->ylo = o->yhi = o->zlo = o->zhi = num_missing();
+	o->nlevels = 10;
+	o->azimuth_deg = -50;
+	o->elevation_deg = 28;
+	o->inside = "inside";
+	o->legend = "auto";
+}
+
+/* A comma list of numbers, strictly increasing. */
+static const char *
+check_levels(const char *levels)
+{
+	char buf[64];
+	const char *p = levels, *q;
+	double v, prev = -HUGE_VAL;
+
+	for (;;) {
+		q = strchr(p, ',');
+		if (q == NULL)
+			q = p + strlen(p);
+		if ((size_t)(q - p) >= sizeof buf)
+			return "--levels: a level is too long";
+		memcpy(buf, p, (size_t)(q - p));
+		buf[q - p] = '\0';
+		if (num_parse(buf, &v) != NUM_OK)
+			return "--levels: not a comma list of numbers";
+		if (!(v > prev))
+			return "--levels: levels must increase";
+		prev = v;
+		if (*q == '\0')
+			return NULL;
+		p = q + 1;
+	}
+}
+
+const char *
+svgp_check(const struct svgp_opts *o)
+{
+	static char buf[300];
+	struct svg_style s;
+	const char *eq, *msg;
+	size_t i;
+
+	if (o->kind <= SVGP_SCATTER && (o->xcol == NULL || o->ycols == NULL))
+		return "line and scatter charts need -x and -y";
+	if (o->kind >= SVGP_CONTOUR && o->fcol != NULL)
+		return "--facet is for line and scatter charts";
+	if (o->levels != NULL && (msg = check_levels(o->levels)) != NULL)
+		return msg;
+	for (i = 0; i < o->nstyle; i++) {
+		memset(&s, 0, sizeof s);
+		if ((eq = strchr(o->style[i], '=')) == NULL || eq == o->style[i])
+			return "--style: expected NAME=SPEC";
+		if ((msg = svg_style_apply(&s, eq + 1)) != NULL) {
+			snprintf(buf, sizeof buf, "--style '%.200s': %s",
+			    o->style[i], msg);
+			return buf;
+		}
+	}
+	if (strcmp(o->legend, "auto") != 0 && strcmp(o->legend, "none") != 0 &&
+	    strcmp(o->legend, "right") != 0 && strcmp(o->legend, "ne") != 0 &&
+	    strcmp(o->legend, "nw") != 0 && strcmp(o->legend, "se") != 0 &&
+	    strcmp(o->legend, "sw") != 0)
+		return "--legend: expected auto, none, right, ne, nw, se or sw";
+	return NULL;
+}
+
+void
+svgp_run(const struct svgp_opts *o, struct csv_reader *r,
+    struct csv_reader *ov, FILE *out)
+{
+	switch (o->kind) {
+	case SVGP_LINE:
+	case SVGP_SCATTER:
+		svgp_xy(o, r, out);
+		break;
+	case SVGP_CONTOUR:
+		svgp_contour(o, r, ov, out);
+		break;
+	case SVGP_SURFACE:
+		svgp_surface(o, r, out);
+		break;
+	}
+}
+
+/* Bytes of s that fit in width_px at the caption size, broken at a
+ * space when s is longer; *len gets the count to print. */
+static int
+wrap_line(const char *s, double width_px, size_t *len)
+{
+	char buf[1024];
+	size_t n = strlen(s), cut = 0, i;
+
+	if (n >= sizeof buf)
+		n = sizeof buf - 1;
+	for (i = 1; i <= n; i++) {
+		memcpy(buf, s, i);
+		buf[i] = '\0';
+		if (svg_text_width(buf, CAPTION_PX, 0) > width_px)
+			break;
+		if (i == n || s[i] == ' ')
+			cut = i;
+	}
+	if (i > n) {
+		*len = n;
+		return 0;
+	}
+	*len = cut > 0 ? cut : i - 1;
+	return 1;
+}
+
+void
+svgp_page(const struct svgp_opts *o, double w_px, double h_px,
+    FILE *out, double *top, double *bottom)
+{
+	const char *p;
+	char buf[1024];
+	size_t len, nline = 0, i;
+	size_t start[4], count[4];
+
+	svg_begin(out, w_px, h_px);
+	*top = 18;
+	if (o->title != NULL) {
+		svg_text(out, w_px / 2, 28, 'm', TITLE_PX, 0,
+		    "font-weight=\"bold\" fill=\"#111111\"", 0, o->title);
+		*top = 40;
+	}
+	*bottom = h_px - 8;
+	if (o->caption == NULL)
+		return;
+	for (p = o->caption; *p != '\0' && nline < 4; nline++) {
+		wrap_line(p, w_px - 24, &len);
+		start[nline] = (size_t)(p - o->caption);
+		count[nline] = len;
+		p += len;
+		while (*p == ' ')
+			p++;
+	}
+	*bottom = h_px - 8 - (double)nline * 14;
+	for (i = 0; i < nline; i++) {
+		memcpy(buf, o->caption + start[i], count[i]);
+		buf[count[i]] = '\0';
+		svg_text(out, 12, *bottom + 14 * ((double)i + 1), 's',
+		    CAPTION_PX, 0, "font-style=\"italic\" fill=\"#555555\"", 0,
+		    buf);
+	}
+}
+
+const char *
+svgp_axis_title(char *buf, size_t size, const char *opt, const char *col)
+{
+	if (opt != NULL) {
+		snprintf(buf, size, "%s", opt);
+		return buf;
+	}
+	return svg_col_label(buf, size, col);
+}
