@@ -1,0 +1,355 @@
+/* mvem: the mean value engine model: parameters, inputs and derivative. */
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "engine.h"
+#include "err.h"
+#include "mvem.h"
+#include "mvemsrc.h"
+#include "num.h"
+#include "stats.h"
+
+#define RPM(w)	((w) * 30 / NUM_PI)
+#define LAMBDA_CAP 12.0		/* lambda without fuel (E7) */
+#define P_GUARD 0.3e5		/* pressures in formulas [Pa] (spec 3.9) */
+
+/* Parameters read straight from a key: field, key, factor to SI. */
+static const struct {
+	size_t off;
+	enum eng_key key;
+	double scale;
+} fields[] = {
+	{ offsetof(struct mvem_par, p_amb), ENG_K_p_amb_kpa, 1e3 },
+	{ offsetof(struct mvem_par, t_amb), ENG_K_t_amb_k, 1 },
+	{ offsetof(struct mvem_par, t_cool), ENG_K_t_cool_k, 1 },
+	{ offsetof(struct mvem_par, eps_af), ENG_K_eps_af, 1 },
+	{ offsetof(struct mvem_par, eps_ic), ENG_K_eps_ic, 1 },
+	{ offsetof(struct mvem_par, p_es), ENG_K_p_es_kpa, 1e3 },
+	{ offsetof(struct mvem_par, r_a), ENG_K_r_air_j_kgk, 1 },
+	{ offsetof(struct mvem_par, cp_a), ENG_K_cp_air_j_kgk, 1 },
+	{ offsetof(struct mvem_par, g_a), ENG_K_gamma_air, 1 },
+	{ offsetof(struct mvem_par, r_e), ENG_K_r_exh_j_kgk, 1 },
+	{ offsetof(struct mvem_par, cp_e), ENG_K_cp_exh_j_kgk, 1 },
+	{ offsetof(struct mvem_par, g_e), ENG_K_gamma_exh, 1 },
+	{ offsetof(struct mvem_par, afs), ENG_K_afr_stoich, 1 },
+	{ offsetof(struct mvem_par, v_im), ENG_K_v_im_m3, 1 },
+	{ offsetof(struct mvem_par, v_em), ENG_K_v_em_m3, 1 },
+	{ offsetof(struct mvem_par, j_e), ENG_K_j_e_kgm2, 1 },
+	{ offsetof(struct mvem_par, j_tc), ENG_K_j_tc_kgm2, 1 },
+	{ offsetof(struct mvem_par, c_r), ENG_K_comp_r_m, 1 },
+	{ offsetof(struct mvem_par, c_psi), ENG_K_comp_psi_max, 1 },
+	{ offsetof(struct mvem_par, c_a0), ENG_K_comp_a0_kg_s, 1 },
+	{ offsetof(struct mvem_par, c_a1), ENG_K_comp_a1_kg_s, 1 },
+	{ offsetof(struct mvem_par, c_a2), ENG_K_comp_a2_kg_s, 1 },
+	{ offsetof(struct mvem_par, c_wn), ENG_K_comp_w_n_rad_s, 1 },
+	{ offsetof(struct mvem_par, c_tref), ENG_K_comp_t_ref_k, 1 },
+	{ offsetof(struct mvem_par, c_pref), ENG_K_comp_p_ref_kpa, 1e3 },
+	{ offsetof(struct mvem_par, c_etamax), ENG_K_comp_eta_max, 1 },
+	{ offsetof(struct mvem_par, c_muopt), ENG_K_comp_mu_opt, 1 },
+	{ offsetof(struct mvem_par, c_nopt), ENG_K_comp_n_opt, 1 },
+	{ offsetof(struct mvem_par, c_qmu), ENG_K_comp_q_mu, 1 },
+	{ offsetof(struct mvem_par, c_qn), ENG_K_comp_q_n, 1 },
+	{ offsetof(struct mvem_par, cool_eff), ENG_K_cool_eff, 1 },
+	{ offsetof(struct mvem_par, ve0), ENG_K_ve_e0, 1 },
+	{ offsetof(struct mvem_par, ve1), ENG_K_ve_e1, 1 },
+	{ offsetof(struct mvem_par, ve2), ENG_K_ve_e2, 1 },
+	{ offsetof(struct mvem_par, t_area), ENG_K_turb_area_m2, 1 },
+	{ offsetof(struct mvem_par, t_pilin), ENG_K_turb_pi_lin, 1 },
+	{ offsetof(struct mvem_par, t_r), ENG_K_turb_r_m, 1 },
+	{ offsetof(struct mvem_par, t_etamax), ENG_K_turb_eta_max, 1 },
+	{ offsetof(struct mvem_par, t_bsropt), ENG_K_turb_bsr_opt, 1 },
+	{ offsetof(struct mvem_par, t_cm), ENG_K_turb_c_m, 1 },
+	{ offsetof(struct mvem_par, xi_w), ENG_K_wall_loss_frac, 1 },
+};
+
+static void compressor(const struct mvem_par *p, double p_im, double w_tc,
+    struct mvem_out *o);
+static void cylinder_air(const struct mvem_par *p, double p_im,
+    double p_em, struct mvem_out *o);
+static double fuel(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, struct mvem_out *o, double *dxi);
+static void set_fuel(const struct mvem_par *p, const struct mvem_in *in,
+    double q, struct mvem_out *o);
+static void exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
+    struct mvem_out *o);
+static void turbine(const struct mvem_par *p, double p_im, double p_em,
+    double w_tc, struct mvem_out *o);
+static double load_torque(const struct mvem_par *p, const struct mvem_in *in,
+    double w);
+
+void
+mvem_par_init(struct mvem_par *p, const struct eng *e)
+{
+	const double *v = e->num;
+	size_t i;
+
+	eng_require_group(e, ENG_MVEM, "mvem-sim");
+	if (!e->set[ENG_K_rated_speed_rpm] || !e->set[ENG_K_rated_power_kw])
+		die_at(e->path, 0, "missing key '%s' (needed by mvem-sim)",
+		    e->set[ENG_K_rated_speed_rpm] ? "rated_power_kw" :
+		    "rated_speed_rpm");
+	memset(p, 0, sizeof(*p));
+	p->eng = e;
+	p->z = e->cylinders;
+	p->vd_m3 = e->vd_m3;
+	p->hu_j_kg = e->lhv_kj_kg * 1e3;
+	p->n_r_rpm = v[ENG_K_rated_speed_rpm];
+	p->p_r_w = v[ENG_K_rated_power_kw] * 1e3;
+	p->q_r_kg = v[ENG_K_q_rated_mg] * 1e-6;
+	for (i = 0; i < sizeof(fields) / sizeof(fields[0]); i++)
+		*(double *)((char *)p + fields[i].off) =
+		    v[fields[i].key] * fields[i].scale;
+	p->rc = eng_get_or(e, ENG_K_compression_ratio, 14.5);
+	p->wg_area = eng_get_or(e, ENG_K_wg_area_m2, 0);
+	p->wg_p_open = eng_get_or(e, ENG_K_wg_p_open_kpa, 1000) * 1e3;
+	p->wg_p_full = eng_get_or(e, ENG_K_wg_p_full_kpa,
+	    p->wg_p_open / 1e3 + 20) * 1e3;
+	if (p->wg_area > 0 && !(p->wg_p_full > p->wg_p_open))
+		die_at(e->path, e->line[ENG_K_wg_p_full_kpa], "wg_p_full_kpa "
+		    "must be above wg_p_open_kpa");
+	p->qmax = &e->curve[ENG_K_q_max_curve];
+	p->lambda_min = v[ENG_K_lambda_min];
+	p->kp = v[ENG_K_gov_kp];
+	p->ti_s = v[ENG_K_gov_ti_s];
+	p->droop = eng_get_or(e, ENG_K_gov_droop, 0);
+	p->fc_tau_s = eng_get_or(e, ENG_K_fuelctl_tau_s, 0.3);
+	p->n_gov_rpm = v[ENG_K_overspeed_gov] * p->n_r_rpm;
+	p->n_trip_rpm = v[ENG_K_overspeed_trip] * p->n_r_rpm;
+	p->t_em_lim = e->set[ENG_K_t_em_limit_c] ?
+	    v[ENG_K_t_em_limit_c] + 273.15 : 0;
+	p->prop_k = v[ENG_K_prop_k_nm_rpm2];
+	p->gen_eff = v[ENG_K_gen_eff];
+	p->ka = (p->g_a - 1) / p->g_a;
+	p->ke = (p->g_e - 1) / p->g_e;
+	p->kc_pimax = p->c_psi / (2 * p->cp_a * p->c_tref);
+	p->sqrt_tref_taf = sqrt(p->c_tref / p->t_amb);
+}
+
+void
+mvem_cold_state(const struct mvem_par *p, double n_rpm, double q0_pu,
+    double *x)
+{
+	x[MVEM_WE] = n_rpm * NUM_PI / 30;
+	x[MVEM_PIM] = p->p_amb * (1 - p->eps_af) * (1 - p->eps_ic);
+	x[MVEM_PEM] = p->p_es;
+	x[MVEM_WTC] = 2000;
+	x[MVEM_XI] = q0_pu;
+}
+
+/* (E1)-(E3): filter, compressor (ellipse speed lines), cooler. */
+static void
+compressor(const struct mvem_par *p, double p_im, double w_tc,
+    struct mvem_out *o)
+{
+	double p_af = p->p_amb * (1 - p->eps_af);
+	double wc = fmax(w_tc, 0) * p->sqrt_tref_taf, u = p->c_r * wc;
+	double pimax, mmax, ms, r, dev, tc;
+
+	o->pi_c = fmax(p_im / (1 - p->eps_ic) / p_af, 1);
+	o->n_corr = wc / p->c_wn;
+	pimax = pow(1 + p->kc_pimax * u * u, 1 / p->ka);
+	mmax = fmax(p->c_a0 + o->n_corr * (p->c_a1 + o->n_corr * p->c_a2),
+	    1e-6);
+	r = o->pi_c / pimax;
+	ms = r < 1 ? mmax * sqrt(1 - r * r) : 0;
+	o->mu = ms / mmax;
+	o->w_c = ms * (p_af / p->c_pref) / p->sqrt_tref_taf;
+	dev = o->n_corr - p->c_nopt;
+	o->eta_c = stats_clamp(p->c_etamax - p->c_qmu * (o->mu - p->c_muopt) *
+	    (o->mu - p->c_muopt) - p->c_qn * dev * dev, 0.40, 0.90);
+	tc = p->t_amb * (1 + (pow(o->pi_c, p->ka) - 1) / o->eta_c);
+	o->t_c = tc;
+	o->p_c_w = o->w_c * p->cp_a * (tc - p->t_amb);
+	o->t_im = tc - p->cool_eff * (tc - p->t_cool);
+}
+
+/* (E4): speed-density cylinder air flow with residual-gas factor. */
+static void
+cylinder_air(const struct mvem_par *p, double p_im, double p_em,
+    struct mvem_out *o)
+{
+	double nu = o->n_rpm / p->n_r_rpm;
+	double res = (p->rc - pow(p_em / p_im, 1 / p->g_a)) / (p->rc - 1);
+
+	o->eta_v = (p->ve0 + nu * (p->ve1 + nu * p->ve2)) * fmax(res, 0);
+	o->w_e = o->eta_v * p_im * p->vd_m3 * o->n_rpm /
+	    (120 * p->r_a * o->t_im);
+}
+
+/*
+ * (E6)-(E8): governor or fuel controller, limiters, fuel flow, lambda and
+ * eta_i; returns q [p.u.] and sets the integrator derivative.
+ */
+static double
+fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
+    struct mvem_out *o, double *dxi)
+{
+	double qmax = stats_interp(p->qmax->x, p->qmax->y, p->qmax->n,
+	    o->n_rpm);
+	double qsmoke = o->w_e * 120 / (p->z * fmax(o->n_rpm, 1)) /
+	    (p->lambda_min * p->afs) / p->q_r_kg;
+	double qlim = fmin(qmax, qsmoke), e, u = 0, q;
+
+	*dxi = 0;
+	if (in->mode == MVEM_FREE) {
+		e = (in->n_set_rpm - p->droop * p->n_r_rpm * x[MVEM_XI] -
+		    o->n_rpm) / p->n_r_rpm;
+		u = p->kp * e + x[MVEM_XI];
+		if (!((u > qlim && e > 0) || (u < 0 && e < 0)))
+			*dxi = p->kp / p->ti_s * e;
+	} else if (in->mode == MVEM_SPEED)
+		u = x[MVEM_XI];
+	else {
+		/* fixed fuel: the limiters do not apply (map building) */
+		o->limiter = 0;
+		return in->fuel_cut ? 0 : fmax(in->q_fix_pu, 0);
+	}
+	q = stats_clamp(u, 0, fmax(qlim, 0));
+	o->limiter = 0;
+	if (u > qlim)
+		o->limiter = qmax <= qsmoke ? MVEM_LIM_QMAX : MVEM_LIM_SMOKE;
+	if (in->mode == MVEM_FREE && o->n_rpm > p->n_gov_rpm) {
+		q = 0;
+		o->limiter |= MVEM_LIM_OVERSPEED;
+	}
+	if (in->fuel_cut)
+		q = 0;
+	return q;
+}
+
+/* (E7), (E8): fuel flow, excess-air ratio and indicated efficiency. */
+static void
+set_fuel(const struct mvem_par *p, const struct mvem_in *in, double q,
+    struct mvem_out *o)
+{
+	o->q_pu = q;
+	o->mf_kg_s = q * p->q_r_kg * p->z * o->n_rpm / 120;
+	o->lambda = o->mf_kg_s > 0 ?
+	    fmin(o->w_e / (p->afs * o->mf_kg_s), LAMBDA_CAP) : LAMBDA_CAP;
+	o->eta_i = mvem_src_uses_power(in->src) ? in->eta_hold :
+	    mvem_src_eta(in->src, o->lambda, o->n_rpm, NAN);
+}
+
+/* (E10) and the optional exhaust-temperature limiter. */
+static void
+exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
+    struct mvem_out *o)
+{
+	double a = (1 - o->eta_i - p->xi_w) * p->hu_j_kg / p->cp_e, r, mf;
+
+	o->t_em = o->t_im + a * o->mf_kg_s / (o->w_e + o->mf_kg_s + 1e-9);
+	if (p->t_em_lim > 0 && o->t_em > p->t_em_lim && a > 0) {
+		/* the fuel that gives T_em = limit at this air flow */
+		r = (p->t_em_lim - o->t_im) / a;
+		mf = r > 0 && r < 1 ? r * o->w_e / (1 - r) : 0;
+		if (mf < o->mf_kg_s) {
+			set_fuel(p, in, o->q_pu * mf / o->mf_kg_s, o);
+			o->limiter |= MVEM_LIM_TEM;
+		}
+		o->t_em = o->t_im + a * o->mf_kg_s /
+		    (o->w_e + o->mf_kg_s + 1e-9);
+	}
+}
+
+/* (E11): turbine (ellipse flow law, linear near Pi = 1) and wastegate. */
+static void
+turbine(const struct mvem_par *p, double p_im, double p_em, double w_tc,
+    struct mvem_out *o)
+{
+	double pi = p->p_es / p_em, f, fl, dh, a, uwg;
+
+	fl = sqrt(1 - p->t_pilin * p->t_pilin);
+	if (pi <= p->t_pilin)
+		f = sqrt(1 - pi * pi);
+	else
+		f = pi < 1 ? fl * (1 - pi) / (1 - p->t_pilin) : 0;
+	o->pi_t = pi;
+	a = p_em * f / sqrt(p->r_e * o->t_em);
+	o->w_t = p->t_area * a;
+	uwg = stats_clamp((p_im - p->wg_p_open) /
+	    (p->wg_p_full - p->wg_p_open), 0, 1);
+	o->w_wg = p->wg_area > 0 ? uwg * p->wg_area * a : 0;
+	dh = pi < 1 ? p->cp_e * o->t_em * (1 - pow(pi, p->ke)) : 0;
+	o->bsr = p->t_r * fmax(w_tc, 0) / sqrt(2 * dh + 1e-6);
+	o->eta_t = stats_clamp(p->t_etamax - p->t_cm * (o->bsr - p->t_bsropt) *
+	    (o->bsr - p->t_bsropt), 0.30, 0.90);
+	o->p_t_w = o->w_t * o->eta_t * dh;
+}
+
+/* (E14): load torque on the crank [N m]. */
+static double
+load_torque(const struct mvem_par *p, const struct mvem_in *in, double w)
+{
+	double n = RPM(w);
+
+	switch (in->load) {
+	case MVEM_LOAD_POWER:
+		return in->load_val * 1e3 / fmax(w, 1);
+	case MVEM_LOAD_PROPELLER:
+		return in->load_val * p->prop_k * n * n;
+	case MVEM_LOAD_GENERATOR:
+		return in->load_val * 1e3 / (p->gen_eff * fmax(w, 1));
+	default:
+		return in->load_val;
+	}
+}
+
+void
+mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o)
+{
+	struct mvem_out tmp;
+	double w, p_im = fmax(x[MVEM_PIM], P_GUARD);
+	double p_em = fmax(x[MVEM_PEM], P_GUARD), q, dxi, pref;
+
+	if (o == NULL)
+		o = &tmp;
+	w = in->mode == MVEM_FREE ? fmax(x[MVEM_WE], 0) :
+	    in->n_set_rpm * NUM_PI / 30;
+	o->n_rpm = RPM(w);
+	compressor(p, p_im, x[MVEM_WTC], o);
+	cylinder_air(p, p_im, p_em, o);
+	q = fuel(p, in, x, o, &dxi);
+	set_fuel(p, in, q, o);
+	exhaust_temp(p, in, o);
+	turbine(p, p_im, p_em, x[MVEM_WTC], o);
+	/* (E9), paper Eq. 9 and Eq. 11-13 */
+	o->t_i_nm = o->eta_i * p->hu_j_kg * o->mf_kg_s / fmax(w, 1);
+	o->t_f_nm = eng_friction_torque_nm(p->eng, o->n_rpm);
+	o->t_e_nm = o->t_i_nm - o->t_f_nm;
+	o->pe_w = o->t_e_nm * w;
+	o->bsfc_g_kwh = o->pe_w > 0 ? 3.6e9 * o->mf_kg_s / o->pe_w :
+	    (double)NAN;
+	o->t_load_nm = in->mode == MVEM_FREE ? load_torque(p, in, w) :
+	    o->t_e_nm;
+	if (in->mode == MVEM_SPEED) {
+		pref = p->p_r_w * fmax(o->n_rpm, 1) / p->n_r_rpm;
+		dxi = (in->p_dem_kw * 1e3 - o->pe_w) / pref / p->fc_tau_s;
+		if ((x[MVEM_XI] > o->q_pu && dxi > 0) ||
+		    (x[MVEM_XI] < 0 && dxi < 0))
+			dxi = 0;
+	}
+	dx[MVEM_WE] = in->mode == MVEM_FREE ?
+	    (o->t_e_nm - o->t_load_nm) / p->j_e : 0;
+	dx[MVEM_PIM] = p->r_a * o->t_im * (o->w_c - o->w_e) / p->v_im; /* E5 */
+	dx[MVEM_PEM] = p->r_e * o->t_em *
+	    (o->w_e + o->mf_kg_s - o->w_t - o->w_wg) / p->v_em;	/* E12 */
+	dx[MVEM_WTC] = (o->p_t_w - o->p_c_w) /
+	    (p->j_tc * fmax(x[MVEM_WTC], 10));	/* E13 */
+	dx[MVEM_XI] = dxi;
+}
+
+const char *
+mvem_limiter_name(int limiter)
+{
+	static const char *const names[16] = {
+		"none", "qmax", "smoke", "qmax+smoke", "tem", "qmax+tem",
+		"smoke+tem", "qmax+smoke+tem", "overspeed", "qmax+overspeed",
+		"smoke+overspeed", "qmax+smoke+overspeed", "tem+overspeed",
+		"qmax+tem+overspeed", "smoke+tem+overspeed",
+		"qmax+smoke+tem+overspeed"
+	};
+
+	return names[limiter & 15];
+}

@@ -1,0 +1,163 @@
+/* mvemint: fixed-step RK4 for the engine model, domain checks, steady state. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "err.h"
+#include "mvemint.h"
+#include "mvemsrc.h"
+#include "num.h"
+
+/* Normalising scales of the states (mvem-spec 3.10). */
+static const double scale[MVEM_NX] = { 157, 3e5, 3e5, 6500, 1 };
+
+static void hold_eta(struct mvem_sim *s);
+static const char *domain(const struct mvem_sim *s);
+
+/* Evaluate the forest once for the coming step (mvem-spec 3.8). */
+static void
+hold_eta(struct mvem_sim *s)
+{
+	double n_rpm, pe_kw;
+
+	if (!mvem_src_uses_power(s->in.src))
+		return;
+	if (s->in.mode == MVEM_FREE) {
+		n_rpm = s->x[MVEM_WE] * 30 / NUM_PI;
+		pe_kw = s->pe_prev_kw;
+	} else {
+		n_rpm = s->in.n_set_rpm;
+		pe_kw = s->in.mode == MVEM_SPEED ? s->in.p_dem_kw :
+		    s->pe_prev_kw;
+	}
+	s->in.eta_hold = mvem_src_eta(s->in.src, NAN, n_rpm, pe_kw);
+}
+
+void
+mvem_sim_init(struct mvem_sim *s, const struct mvem_par *p,
+    const struct mvem_in *in, const double *x0, double h_s,
+    double pe_hint_kw)
+{
+	double dx[MVEM_NX];
+
+	memset(s, 0, sizeof(*s));
+	s->p = p;
+	s->in = *in;
+	memcpy(s->x, x0, sizeof(s->x));
+	s->h_s = h_s;
+	s->pe_prev_kw = pe_hint_kw;
+	hold_eta(s);
+	mvem_deriv(p, &s->in, s->x, dx, &s->out);
+	s->pe_prev_kw = s->out.pe_w / 1e3;
+}
+
+/* NULL when the state is physical, else what is wrong. */
+static const char *
+domain(const struct mvem_sim *s)
+{
+	const double *x = s->x;
+	int i;
+
+	for (i = 0; i < MVEM_NX; i++)
+		if (!isfinite(x[i]))
+			return "the state is no longer finite";
+	if (x[MVEM_PIM] < 0.2e5 || x[MVEM_PEM] < 0.2e5)
+		return "a manifold pressure fell below 0.2 bar";
+	if (x[MVEM_PIM] > 20e5 || x[MVEM_PEM] > 20e5)
+		return "a manifold pressure rose above 20 bar";
+	if (x[MVEM_WTC] < 0 || x[MVEM_WTC] > 4 * s->p->c_wn)
+		return "the turbocharger speed left [0, 4 w_N]";
+	if (!isfinite(s->out.t_em) || s->out.t_em > 2500)
+		return "the exhaust temperature rose above 2500 K";
+	return NULL;
+}
+
+const char *
+mvem_step(struct mvem_sim *s)
+{
+	double k[4][MVEM_NX], xs[MVEM_NX], h = s->h_s;
+	int i, j;
+	static const double c[3] = { 0.5, 0.5, 1 };
+
+	hold_eta(s);
+	mvem_deriv(s->p, &s->in, s->x, k[0], NULL);
+	for (j = 0; j < 3; j++) {
+		for (i = 0; i < MVEM_NX; i++)
+			xs[i] = s->x[i] + c[j] * h * k[j][i];
+		mvem_deriv(s->p, &s->in, xs, k[j + 1], NULL);
+	}
+	for (i = 0; i < MVEM_NX; i++)
+		s->x[i] += h / 6 * (k[0][i] + 2 * k[1][i] + 2 * k[2][i] +
+		    k[3][i]);
+	if (s->x[MVEM_WE] < 0)
+		s->x[MVEM_WE] = 0;
+	s->t_s += h;
+	mvem_deriv(s->p, &s->in, s->x, k[0], &s->out);
+	s->pe_prev_kw = s->out.pe_w / 1e3;
+	return domain(s);
+}
+
+void
+mvem_state_text(const struct mvem_sim *s, const char *msg, char *buf,
+    size_t n)
+{
+	char b[6][NUM_BUFSZ];
+
+	snprintf(buf, n, "t = %s s: %s (n = %s r/min, p_im = %s bar, "
+	    "p_em = %s bar, n_tc = %s r/min, x_I = %s)",
+	    num_format(b[0], s->t_s, 6), msg,
+	    num_format(b[1], s->x[MVEM_WE] * 30 / NUM_PI, 6),
+	    num_format(b[2], s->x[MVEM_PIM] / 1e5, 6),
+	    num_format(b[3], s->x[MVEM_PEM] / 1e5, 6),
+	    num_format(b[4], s->x[MVEM_WTC] * 30 / NUM_PI, 6),
+	    num_format(b[5], s->x[MVEM_XI], 6));
+}
+
+void
+mvem_steady_default(struct mvem_steady *c)
+{
+	c->window_s = 3;
+	c->tol_dx = 2e-5;
+	c->tol_rate = 1e-5;
+	c->t_max_s = 200;
+}
+
+/* The criterion at the current state against x_old (one window ago). */
+static int
+is_steady(const struct mvem_sim *s, const double *x_old,
+    const struct mvem_steady *c)
+{
+	double dx[MVEM_NX];
+	int i;
+
+	mvem_deriv(s->p, &s->in, s->x, dx, NULL);
+	for (i = 0; i < MVEM_NX; i++)
+		if (fabs(s->x[i] - x_old[i]) / scale[i] > c->tol_dx ||
+		    fabs(dx[i]) / scale[i] > c->tol_rate)
+			return 0;
+	return 1;
+}
+
+int
+mvem_run_steady(struct mvem_sim *s, const struct mvem_steady *c)
+{
+	double x_old[MVEM_NX], t0 = s->t_s, t_next;
+	const char *bad;
+	char msg[400];
+
+	memcpy(x_old, s->x, sizeof(x_old));
+	t_next = t0 + c->window_s;
+	while (s->t_s - t0 < c->t_max_s) {
+		if ((bad = mvem_step(s)) != NULL) {
+			mvem_state_text(s, bad, msg, sizeof(msg));
+			die("%s", msg);
+		}
+		if (s->t_s >= t_next - 1e-9) {
+			if (is_steady(s, x_old, c))
+				return 1;
+			memcpy(x_old, s->x, sizeof(x_old));
+			t_next += c->window_s;
+		}
+	}
+	return 0;
+}

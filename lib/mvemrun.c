@@ -1,0 +1,230 @@
+/* mvemrun: load characteristics with the speed imposed (paper Fig. 10). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <threads.h>
+
+#include "err.h"
+#include "mvemrun.h"
+#include "mvemsrc.h"
+#include "num.h"
+
+/* One measured point and its simulated steady state. */
+struct lc_point {
+	double n_rpm, pe_kw, bsfc_g_kwh;
+	char *set;
+	size_t line;		/* index into the speed list */
+	size_t order;		/* input order, for a stable sort */
+	struct mvem_out out;
+	double x[MVEM_NX], settle_s;
+	int converged;
+};
+
+struct lc_job {
+	const struct mvem_run_opts *o;
+	struct lc_point *pt;
+	size_t npt;
+	size_t first_line;	/* this worker does lines first, first + nthr, ... */
+	size_t nthr;
+};
+
+static const char *const lc_cols[] = {
+	"n_rpm", "pe_kw", "bsfc_meas_g_kwh", "bsfc_sim_g_kwh", "err_pct",
+	"lambda", "p_im_bar", "t_em_c", "n_tc_rpm", "comp_kg_s", "air_kg_s",
+	"turb_kg_s", "fuel_kg_h", "limiter", "converged", "set",
+	"n_line_rpm", "pe_sim_kw", "eta_i", "p_em_bar", "t_im_c", "pi_c",
+	"mu", "eta_c", "eta_t", "wg_kg_s", "comp_kw", "turb_kw", "q_mg",
+	"settle_s", NULL
+};
+
+static size_t read_points(const struct mvem_run_opts *o,
+    struct csv_reader *r, struct lc_point **pts);
+static int cmp_point(const void *a, const void *b);
+static void run_line(const struct mvem_run_opts *o, struct lc_point *pt,
+    size_t npt);
+static int worker(void *arg);
+static void run_all(const struct mvem_run_opts *o, struct lc_point *pt,
+    size_t npt);
+static void write_point(struct csv_writer *w, const struct mvem_run_opts *o,
+    const struct lc_point *pt);
+
+/* The speed line a measured speed belongs to, or nspeeds. */
+static size_t
+find_line(const struct mvem_run_opts *o, double n_rpm)
+{
+	size_t i;
+
+	for (i = 0; i < o->nspeeds; i++)
+		if (fabs(n_rpm - o->speeds[i]) <= o->speed_tol_rpm)
+			return i;
+	return o->nspeeds;
+}
+
+static size_t
+read_points(const struct mvem_run_opts *o, struct csv_reader *r,
+    struct lc_point **pts)
+{
+	size_t cn = csv_col(r, "n_rpm"), cp = csv_col(r, "pe_kw");
+	size_t cb = csv_col(r, "bsfc_g_kwh"), n = 0, cap = 0, line;
+	long cs = csv_find(r, "set");
+	struct lc_point *p = NULL;
+	double n_rpm, pe_kw;
+
+	while (csv_read(r)) {
+		n_rpm = csv_num(r, cn);
+		pe_kw = csv_num(r, cp);
+		if (!(n_rpm > 0) || !(pe_kw > 0))
+			die_at(csv_name(r), csv_line(r), "n_rpm and pe_kw "
+			    "must be positive numbers");
+		if ((line = find_line(o, n_rpm)) == o->nspeeds)
+			continue;
+		if (n == cap) {
+			cap = cap ? 2 * cap : 64;
+			p = ereallocarray(p, cap, sizeof(*p));
+		}
+		memset(&p[n], 0, sizeof(p[n]));
+		p[n].n_rpm = n_rpm;
+		p[n].pe_kw = pe_kw;
+		p[n].bsfc_g_kwh = csv_num(r, cb);
+		p[n].set = estrdup(cs >= 0 ? csv_field(r, (size_t)cs) : "");
+		p[n].line = line;
+		p[n].order = n;
+		n++;
+	}
+	*pts = p;
+	return n;
+}
+
+/* By line, then power, then input order. */
+static int
+cmp_point(const void *a, const void *b)
+{
+	const struct lc_point *p = a, *q = b;
+
+	if (p->line != q->line)
+		return p->line < q->line ? -1 : 1;
+	if (p->pe_kw != q->pe_kw)
+		return p->pe_kw < q->pe_kw ? -1 : 1;
+	return p->order < q->order ? -1 : p->order > q->order;
+}
+
+/* The points of one line, in ascending power, each from the last. */
+static void
+run_line(const struct mvem_run_opts *o, struct lc_point *pt, size_t npt)
+{
+	struct mvem_in in;
+	struct mvem_sim s;
+	double x[MVEM_NX];
+	size_t i;
+
+	memset(&in, 0, sizeof(in));
+	in.mode = MVEM_SPEED;
+	in.src = o->src;
+	mvem_cold_state(o->par, pt[0].n_rpm, 0.1, x);
+	for (i = 0; i < npt; i++) {
+		in.n_set_rpm = pt[i].n_rpm;
+		in.p_dem_kw = pt[i].pe_kw;
+		x[MVEM_WE] = pt[i].n_rpm * NUM_PI / 30;
+		mvem_sim_init(&s, o->par, &in, x, o->h_s, pt[i].pe_kw);
+		pt[i].converged = mvem_run_steady(&s, &o->steady);
+		pt[i].out = s.out;
+		pt[i].settle_s = s.t_s;
+		memcpy(x, s.x, sizeof(x));
+		memcpy(pt[i].x, s.x, sizeof(x));
+	}
+}
+
+static int
+worker(void *arg)
+{
+	struct lc_job *j = arg;
+	const struct mvem_run_opts *o = j->o;
+	size_t line, a, b;
+
+	for (line = j->first_line; line < o->nspeeds; line += j->nthr) {
+		for (a = 0; a < j->npt && j->pt[a].line != line; a++)
+			;
+		for (b = a; b < j->npt && j->pt[b].line == line; b++)
+			;
+		if (b > a)
+			run_line(o, j->pt + a, b - a);
+	}
+	return 0;
+}
+
+static void
+write_point(struct csv_writer *w, const struct mvem_run_opts *o,
+    const struct lc_point *pt)
+{
+	const struct mvem_out *s = &pt->out;
+	double v[] = {
+		pt->n_rpm, pt->pe_kw, pt->bsfc_g_kwh, s->bsfc_g_kwh,
+		100 * (s->bsfc_g_kwh - pt->bsfc_g_kwh) / pt->bsfc_g_kwh,
+		s->lambda, pt->x[MVEM_PIM] / 1e5, s->t_em - 273.15,
+		pt->x[MVEM_WTC] * 30 / NUM_PI, s->w_c, s->w_e, s->w_t,
+		s->mf_kg_s * 3600
+	}, v2[] = {
+		o->speeds[pt->line], s->pe_w / 1e3, s->eta_i,
+		pt->x[MVEM_PEM] / 1e5, s->t_im - 273.15, s->pi_c, s->mu,
+		s->eta_c, s->eta_t, s->w_wg, s->p_c_w / 1e3, s->p_t_w / 1e3,
+		s->q_pu * o->par->q_r_kg * 1e6, pt->settle_s
+	};
+	size_t i;
+
+	for (i = 0; i < sizeof(v) / sizeof(v[0]); i++)
+		csv_put_num(w, v[i]);
+	csv_put_str(w, mvem_limiter_name(s->limiter));
+	csv_put_num(w, pt->converged);
+	csv_put_str(w, pt->set);
+	for (i = 0; i < sizeof(v2) / sizeof(v2[0]); i++)
+		csv_put_num(w, v2[i]);
+	csv_end_row(w);
+}
+
+/* Run the lines on nthr threads (worker k takes lines k, k + nthr, ...). */
+static void
+run_all(const struct mvem_run_opts *o, struct lc_point *pt, size_t npt)
+{
+	struct lc_job job[64];
+	thrd_t tid[64];
+	size_t k, nthr = o->threads < 1 ? 1 : (size_t)o->threads;
+
+	if (nthr > 64)
+		nthr = 64;
+	if (nthr > o->nspeeds)
+		nthr = o->nspeeds > 0 ? o->nspeeds : 1;
+	for (k = 0; k < nthr; k++) {
+		job[k].o = o;
+		job[k].pt = pt;
+		job[k].npt = npt;
+		job[k].first_line = k;
+		job[k].nthr = nthr;
+	}
+	for (k = 1; k < nthr; k++)
+		if (thrd_create(&tid[k], worker, &job[k]) != thrd_success)
+			die("cannot create a thread");
+	worker(&job[0]);
+	for (k = 1; k < nthr; k++)
+		thrd_join(tid[k], NULL);
+}
+
+void
+mvem_load_char(const struct mvem_run_opts *o, struct csv_reader *r,
+    FILE *out)
+{
+	struct lc_point *pt;
+	struct csv_writer w;
+	size_t i, npt = read_points(o, r, &pt);
+
+	qsort(pt, npt, sizeof(*pt), cmp_point);
+	run_all(o, pt, npt);
+	csv_writer_init(&w, out, csv_delim(r), o->digits);
+	for (i = 0; lc_cols[i] != NULL; i++)
+		csv_put_str(&w, lc_cols[i]);
+	csv_end_row(&w);
+	for (i = 0; i < npt; i++) {
+		write_point(&w, o, &pt[i]);
+		free(pt[i].set);
+	}
+	free(pt);
+}

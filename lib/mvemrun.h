@@ -1,0 +1,72 @@
+/* mvemrun: what mvem-sim runs: load characteristics, scenarios, the map. */
+#ifndef MVEMRUN_H
+#define MVEMRUN_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "csv.h"
+#include "mvem.h"
+#include "mvemint.h"
+
+/* Options shared by the runs. */
+struct mvem_run_opts {
+	const struct mvem_par *par;
+	const struct mvem_src *src;	/* efficiency source */
+	double h_s;			/* RK4 step */
+	struct mvem_steady steady;	/* steady-state criterion */
+	int digits;			/* output digits, 0 round-trip */
+	int threads;			/* -j */
+	/* load characteristics */
+	const double *speeds;		/* speed lines kept [r/min] */
+	size_t nspeeds;
+	double speed_tol_rpm;		/* a point belongs to a line within */
+	/* scenarios */
+	enum mvem_load load;		/* dyno (torque/power), propeller, generator */
+	int load_dyno;			/* load mode dyno: column decides */
+	double interval_s;		/* output interval */
+};
+
+/*
+ * Load characteristics (paper Fig. 10) with the speed imposed: read
+ * measured points (columns n_rpm, pe_kw, bsfc_g_kwh and an optional
+ * set) from r, keep those within speed_tol_rpm of a speed line, run each
+ * to steady state with the fuel controller holding its power (ascending
+ * power along a line, each point starting from the previous one), and
+ * write one row per point, by line then power.  Lines run on up to
+ * `threads` threads with the same output for any count.  Dies on a bad
+ * row naming file and line.
+ */
+void mvem_load_char(const struct mvem_run_opts *o, struct csv_reader *r,
+    FILE *out);
+
+/*
+ * Transient scenario from r (columns t_s, n_set_rpm, and load_kw or
+ * load_nm unless the load is the propeller law), piecewise linear
+ * between rows, rows with equal times making steps.  Settles at the
+ * first row's inputs, then writes the time series every interval_s.  A
+ * stall (n < n_set / 2) or an overspeed trip writes the rows so far and
+ * dies with the time and the state.
+ */
+void mvem_scenario(const struct mvem_run_opts *o, struct csv_reader *r,
+    FILE *out);
+
+/*
+ * Build the Method 1 map (mvem-spec 3.7) from the training rows in r
+ * (n_rpm, pe_kw, bsfc_g_kwh; with a set column only its 'train' rows):
+ * eta_i from Eq. 4, lambda from the air path run at the point's speed
+ * and fuel, then eta_i over phi = 1/lambda (0.15 to 0.75 by 0.05) by
+ * monotone cubic interpolation along each speed line, held at the ends.
+ * Speed lines are clusters of rows within 20 r/min.  Writes the table.
+ */
+void mvem_build_map(const struct mvem_run_opts *o, struct csv_reader *r,
+    FILE *out);
+
+/*
+ * Error table of load-characteristic rows (n_line_rpm, err_pct, set):
+ * per line and set, and over all lines, the number of points, mean and
+ * maximum |err_pct| and the signed error of largest magnitude.
+ */
+void mvem_summary(struct csv_reader *r, FILE *out, int digits);
+
+#endif

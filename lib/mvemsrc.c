@@ -1,0 +1,90 @@
+/* mvemsrc: efficiency sources of the engine model: map, forest, constant. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "err.h"
+#include "mvemsrc.h"
+#include "num.h"
+#include "opt.h"
+#include "table.h"
+
+static void open_map(struct mvem_src *s, const char *path);
+static void open_rf(struct mvem_src *s, const char *path);
+
+/* The map's row axis is phi = 1/lambda (mvem-spec 3.7) or lambda. */
+static void
+open_map(struct mvem_src *s, const char *path)
+{
+	s->map = table_load(path, 0.01, 0.99);
+	if (strcmp(s->map->xname, "phi") == 0)
+		s->map_phi = 1;
+	else if (strcmp(s->map->xname, "lambda") != 0)
+		die_at(path, 1, "row axis must be 'phi' or 'lambda', found "
+		    "'%s'", s->map->xname);
+}
+
+static void
+open_rf(struct mvem_src *s, const char *path)
+{
+	(void)s;
+	die("%s: forest sources need lib/rf, not in this build", path);
+}
+
+struct mvem_src *
+mvem_src_open(const char *spec)
+{
+	struct mvem_src *s = ecalloc(1, sizeof(*s));
+	double c;
+
+	if (strncmp(spec, "const:", 6) == 0) {
+		s->kind = MVEM_SRC_CONST;
+		if (num_parse(spec + 6, &c) != NUM_OK || !(c > 0 && c < 1))
+			opt_fail("--eta const:X needs 0 < X < 1, not '%s'",
+			    spec + 6);
+		s->c = c;
+	} else if (strncmp(spec, "map:", 4) == 0 && spec[4] != '\0') {
+		s->kind = MVEM_SRC_MAP;
+		open_map(s, spec + 4);
+	} else if (strncmp(spec, "rf:", 3) == 0 && spec[3] != '\0') {
+		s->kind = MVEM_SRC_RF;
+		open_rf(s, spec + 3);
+	} else
+		opt_fail("--eta: expected rf:FILE, map:FILE or const:X, not "
+		    "'%s'", spec);
+	return s;
+}
+
+void
+mvem_src_free(struct mvem_src *s)
+{
+	if (s == NULL)
+		return;
+	table_free(s->map);
+	free(s);
+}
+
+int
+mvem_src_uses_power(const struct mvem_src *s)
+{
+	return s->kind == MVEM_SRC_RF;
+}
+
+double
+mvem_src_eta(const struct mvem_src *s, double lambda, double n_rpm,
+    double pe_kw)
+{
+	(void)pe_kw;
+	switch (s->kind) {
+	case MVEM_SRC_MAP:
+		/* Eq. E8, Method 1; lambda >= 1e-3 keeps 1/lambda finite */
+		if (s->map_phi)
+			return table_lookup(s->map, 1 / fmax(lambda, 1e-3),
+			    n_rpm);
+		return table_lookup(s->map, lambda, n_rpm);
+	case MVEM_SRC_RF:
+		return NAN;
+	default:
+		return s->c;
+	}
+}

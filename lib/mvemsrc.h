@@ -1,0 +1,44 @@
+/* mvemsrc: efficiency sources of the engine model: map, forest, constant. */
+#ifndef MVEMSRC_H
+#define MVEMSRC_H
+
+struct table;
+struct rf_model;
+
+enum mvem_src_kind {
+	MVEM_SRC_CONST,	/* const:X */
+	MVEM_SRC_MAP,	/* map:FILE, eta_i(lambda or phi = 1/lambda, n) */
+	MVEM_SRC_RF	/* rf:FILE, eta_i(n_rpm, pe_kw) */
+};
+
+struct mvem_src {
+	enum mvem_src_kind kind;
+	double c;		/* MVEM_SRC_CONST */
+	struct table *map;	/* MVEM_SRC_MAP */
+	int map_phi;		/* map rows are phi = 1/lambda, not lambda */
+	struct rf_model *rf;	/* MVEM_SRC_RF */
+};
+
+/*
+ * Open a source from its command-line spelling "rf:FILE", "map:FILE" or
+ * "const:X" (0 < X < 1).  A bad spelling is a usage error (opt_fail); a
+ * damaged file dies naming it.
+ */
+struct mvem_src *mvem_src_open(const char *spec);
+
+void mvem_src_free(struct mvem_src *s);
+
+/* 1 when the source reads brake power (the forest), so that the caller
+ * must hold its value over a step (mvem-spec 3.8); 0 otherwise. */
+int mvem_src_uses_power(const struct mvem_src *s);
+
+/*
+ * Indicated efficiency (E8) at excess-air ratio lambda, speed n_rpm and
+ * brake power pe_kw: the map reads (lambda, n_rpm) with clamping, the
+ * forest (n_rpm, pe_kw), a constant neither.  Allocates nothing; safe
+ * to call from several threads at once.
+ */
+double mvem_src_eta(const struct mvem_src *s, double lambda, double n_rpm,
+    double pe_kw);
+
+#endif

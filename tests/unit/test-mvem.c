@@ -1,0 +1,182 @@
+/* test-mvem: physics of the engine model: balances, BSFC, step, transients. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "engine.h"
+#include "mvem.h"
+#include "mvemint.h"
+#include "mvemsrc.h"
+#include "num.h"
+#include "unit.h"
+
+static struct eng *eng;
+static struct mvem_par par;
+static struct mvem_src cs = { MVEM_SRC_CONST, 0.45, NULL, 0, NULL };
+
+static char *
+datafile(const char *rel)
+{
+	const char *top = getenv("TOP");
+	static char buf[4096];
+
+	snprintf(buf, sizeof buf, "%s/data/%s", top ? top : ".", rel);
+	return buf;
+}
+
+/* Steady state with the speed imposed at (n, pe) from a cold start. */
+static int
+steady_point(double n_rpm, double pe_kw, double h, struct mvem_sim *s)
+{
+	struct mvem_in in;
+	struct mvem_steady c;
+	double x[MVEM_NX];
+
+	memset(&in, 0, sizeof(in));
+	in.mode = MVEM_SPEED;
+	in.n_set_rpm = n_rpm;
+	in.p_dem_kw = pe_kw;
+	in.src = &cs;
+	mvem_cold_state(&par, n_rpm, 0.1, x);
+	mvem_steady_default(&c);
+	mvem_sim_init(s, &par, &in, x, h, pe_kw);
+	return mvem_run_steady(s, &c);
+}
+
+/* Mass, power and BSFC balances at steady points over the map. */
+static void
+test_balances(void)
+{
+	static const double pts[][2] = {
+		{ 800, 26 }, { 800, 259 }, { 1000, 200 }, { 1200, 517 },
+		{ 1500, 65 }, { 1500, 647 }, { 1500, 800 }
+	};
+	struct mvem_sim s;
+	const struct mvem_out *o = &s.out;
+	double worst_m = 0, worst_t = 0, worst_p = 0, worst_b = 0, worst_pe = 0;
+	size_t i;
+	int conv = 1;
+
+	for (i = 0; i < sizeof(pts) / sizeof(pts[0]); i++) {
+		conv &= steady_point(pts[i][0], pts[i][1], MVEM_H_DEFAULT, &s);
+		worst_m = fmax(worst_m, fabs(o->w_c - o->w_e) / o->w_e);
+		worst_t = fmax(worst_t, fabs(o->w_e + o->mf_kg_s - o->w_t -
+		    o->w_wg) / (o->w_t + o->w_wg));
+		worst_p = fmax(worst_p, fabs(o->p_t_w - o->p_c_w) / o->p_c_w);
+		worst_b = fmax(worst_b, fabs(3.6e6 * o->mf_kg_s /
+		    (o->pe_w / 1e3) - o->bsfc_g_kwh) / o->bsfc_g_kwh);
+		worst_pe = fmax(worst_pe, fabs(o->pe_w / 1e3 - pts[i][1]) /
+		    pts[i][1]);
+	}
+	CHECK(conv, "steady: every point converged");
+	CHECK(worst_m < 1e-5, "steady: compressor flow = cylinder air flow");
+	CHECK(worst_t < 1e-5, "steady: turbine flow = air + fuel");
+	CHECK(worst_p < 1e-4, "steady: compressor power = turbine power");
+	CHECK(worst_b < 1e-12, "steady: BSFC = fuel flow / brake power");
+	CHECK(worst_pe < 1e-5, "steady: brake power = demanded power");
+	/* const eta: BSFC is Eq. 4 solved for it */
+	CHECK_NEAR(o->bsfc_g_kwh, eng_bsfc(eng, 1500, 800, 0.45), 1e-6,
+	    "steady: BSFC = eng_bsfc(eta_i) with a constant eta_i");
+}
+
+/* Halving the step changes steady values by < 1e-5. */
+static void
+test_step_halving(void)
+{
+	struct mvem_sim a, b;
+	double d = 0;
+	int i;
+
+	steady_point(1200, 300, MVEM_H_DEFAULT, &a);
+	steady_point(1200, 300, MVEM_H_DEFAULT / 2, &b);
+	for (i = 1; i < MVEM_NX; i++)
+		d = fmax(d, fabs(a.x[i] - b.x[i]) / fabs(b.x[i]));
+	d = fmax(d, fabs(a.out.bsfc_g_kwh - b.out.bsfc_g_kwh) /
+	    b.out.bsfc_g_kwh);
+	d = fmax(d, fabs(a.out.t_em - b.out.t_em) / b.out.t_em);
+	CHECK(d < 1e-5, "step halving: steady values change < 1e-5");
+}
+
+/* Free crank from a steady 1500 r/min, 50 % torque point. */
+static void
+free_start(struct mvem_sim *s, enum mvem_load load, double val)
+{
+	struct mvem_in in;
+	struct mvem_steady c;
+	double x[MVEM_NX];
+
+	memset(&in, 0, sizeof(in));
+	in.mode = MVEM_FREE;
+	in.n_set_rpm = 1500;
+	in.load = load;
+	in.load_val = val;
+	in.src = &cs;
+	mvem_cold_state(&par, 1500, 0.5, x);
+	mvem_steady_default(&c);
+	mvem_sim_init(s, &par, &in, x, MVEM_H_DEFAULT, 0);
+	mvem_run_steady(s, &c);
+}
+
+/* Zero fuel: crank and turbocharger decelerate monotonically. */
+static void
+test_zero_fuel(void)
+{
+	struct mvem_sim s;
+	double we, wtc;
+	int i, mono_e = 1, mono_tc = 1;
+
+	free_start(&s, MVEM_LOAD_TORQUE, 2000);
+	CHECK(fabs(s.x[MVEM_WE] * 30 / NUM_PI - 1500) < 0.5,
+	    "governor: steady at the set point");
+	s.in.fuel_cut = 1;
+	s.in.load_val = 0;	/* friction alone brakes the crank */
+	for (i = 0; i < 600; i++) {	/* 3 s */
+		we = s.x[MVEM_WE];
+		wtc = s.x[MVEM_WTC];
+		if (mvem_step(&s) != NULL)
+			break;
+		mono_e &= s.x[MVEM_WE] < we;
+		mono_tc &= s.x[MVEM_WTC] < wtc;
+	}
+	CHECK(i == 600, "zero fuel: stays in the domain for 3 s");
+	CHECK(mono_e, "zero fuel: crank speed falls monotonically");
+	CHECK(mono_tc, "zero fuel: turbocharger speed falls monotonically");
+}
+
+/* A 10 % generator load step is held within the speed band. */
+static void
+test_generator_step(void)
+{
+	struct mvem_sim s;
+	double n, nmin = 1e9, nmax = 0, p_el = 0.5 * 647 * 0.95;
+	int i;
+
+	free_start(&s, MVEM_LOAD_GENERATOR, p_el);
+	s.in.load_val = p_el + 0.1 * 647 * 0.95;
+	for (i = 0; i < 2000; i++) {	/* 10 s */
+		mvem_step(&s);
+		n = s.x[MVEM_WE] * 30 / NUM_PI;
+		nmin = fmin(nmin, n);
+		nmax = fmax(nmax, n);
+	}
+	/* ISO 8528-5 G2 / IACS M3: transient within 10 %, settled 1 % */
+	CHECK(nmin > 0.9 * 1500 && nmax < 1.1 * 1500,
+	    "generator 10 % step: speed within +-10 %");
+	CHECK(fabs(n - 1500) < 0.01 * 1500,
+	    "generator 10 % step: back within 1 % after 10 s");
+	CHECK(nmin < 1500 - 1, "generator 10 % step: the speed dips");
+}
+
+int
+main(void)
+{
+	eng = eng_load(datafile("paper-engine/engine.conf"));
+	mvem_par_init(&par, eng);
+	test_balances();
+	test_step_halving();
+	test_zero_fuel();
+	test_generator_step();
+	eng_free(eng);
+	return unit_done();
+}
