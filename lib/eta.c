@@ -37,6 +37,12 @@ static void put_header(struct csv_writer *w, struct csv_reader *r,
 static void row_values(const struct eta_row *row, int inverse, double *v);
 static void write_norm(const struct eta_opts *o, struct csv_writer *w,
     FILE *tmp, struct eta_plan *p);
+static void end_row(struct csv_writer *w, FILE *tmp);
+static void keep_norm_values(struct eta_plan *p, struct csv_reader *r,
+    const double *v);
+static int compute_record(const struct eta_opts *o, const struct eta_plan *p,
+    struct csv_reader *r, double *v);
+static void free_plan(struct eta_plan *p);
 
 const char *
 eta_compute(const struct eng *e, int inverse, double n_rpm, double pe_kw,
@@ -235,17 +241,85 @@ write_norm(const struct eta_opts *o, struct csv_writer *w, FILE *tmp,
 	free(col);
 }
 
+/* End a row: a LF on the output, a NUL in the --normalize buffer. */
+static void
+end_row(struct csv_writer *w, FILE *tmp)
+{
+	if (tmp == NULL) {
+		csv_end_row(w);
+		return;
+	}
+	putc('\0', tmp);
+	w->nfield = 0;
+}
+
+/* Keep the values of the columns to normalise for the second pass. */
+static void
+keep_norm_values(struct eta_plan *p, struct csv_reader *r, const double *v)
+{
+	size_t j;
+
+	if (p->nrows == p->cap) {
+		p->cap = p->cap ? 2 * p->cap : 1024;
+		p->normval = ereallocarray(p->normval, p->cap * p->nnorm,
+		    sizeof(double));
+	}
+	for (j = 0; j < p->nnorm; j++)
+		p->normval[p->nrows * p->nnorm + j] = p->normsrc[j] >= 0 ?
+		    csv_num(r, (size_t)p->normsrc[j]) : v[-(p->normsrc[j] + 1)];
+	p->nrows++;
+}
+
+/*
+ * Compute the current record into v; return 0 when the row is dropped
+ * (missing or impossible, as asked), else 1.  Dies on an impossible row.
+ */
+static int
+compute_record(const struct eta_opts *o, const struct eta_plan *p,
+    struct csv_reader *r, double *v)
+{
+	struct eta_row row;
+	double n = csv_num(r, p->speed), pe, x;
+	const char *why;
+
+	pe = p->from_torque ? eng_power_kw(csv_num(r, p->torque), n) :
+	    csv_num(r, p->power);
+	x = csv_num(r, p->input);
+	if (o->skip_missing && (isnan(n) || isnan(pe) || isnan(x)))
+		return 0;
+	if ((why = eta_compute(o->eng, o->inverse, n, pe, x, &row)) != NULL) {
+		if (o->drop_invalid)
+			return 0;
+		die_at(csv_name(r), csv_line(r), "physically impossible row: %s",
+		    why);
+	}
+	row_values(&row, o->inverse, v);
+	return 1;
+}
+
+static void
+free_plan(struct eta_plan *p)
+{
+	size_t j;
+	int k;
+
+	for (k = 0; k < NOUT; k++)
+		free(p->outname[k]);
+	for (j = 0; j < p->nnorm; j++)
+		free(p->normcol[j]);
+	free(p->normcol);
+	free(p->normsrc);
+	free(p->normval);
+}
+
 long
 eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out)
 {
 	struct eta_plan p;
-	struct eta_row row;
 	struct csv_writer w;
-	double v[NOUT], n, pe, x;
-	const char *why;
+	double v[NOUT];
 	long dropped = 0, rows = 0;
 	FILE *tmp = NULL;
-	size_t j;
 	int k;
 
 	plan(o, r, &p);
@@ -257,51 +331,21 @@ eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out)
 		csv_writer_init(&w, tmp, csv_delim(r), o->digits);
 	if (!o->no_header) {
 		put_header(&w, r, &p);
-		if (tmp) {
-			putc('\0', tmp);
-			w.nfield = 0;
-		} else
-			csv_end_row(&w);
+		end_row(&w, tmp);
 	}
 	while (csv_read(r)) {
-		n = csv_num(r, p.speed);
-		pe = p.from_torque ? eng_power_kw(csv_num(r, p.torque), n) :
-		    csv_num(r, p.power);
-		x = csv_num(r, p.input);
-		if (o->skip_missing && (isnan(n) || isnan(pe) || isnan(x))) {
+		if (!compute_record(o, &p, r, v)) {
 			dropped++;
 			continue;
 		}
-		if ((why = eta_compute(o->eng, o->inverse, n, pe, x, &row))) {
-			if (o->drop_invalid) {
-				dropped++;
-				continue;
-			}
-			die_at(csv_name(r), csv_line(r), "physically impossible "
-			    "row: %s", why);
-		}
-		row_values(&row, o->inverse, v);
 		csv_put_record(&w, r);
 		for (k = 0; k < NOUT; k++)
 			if (p.outname[k] != NULL)
 				csv_put_num(&w, v[k]);
+		end_row(&w, tmp);
+		if (tmp != NULL)
+			keep_norm_values(&p, r, v);
 		rows++;
-		if (tmp == NULL) {
-			csv_end_row(&w);
-			continue;
-		}
-		putc('\0', tmp);
-		w.nfield = 0;
-		if (p.nrows == p.cap) {
-			p.cap = p.cap ? 2 * p.cap : 1024;
-			p.normval = ereallocarray(p.normval, p.cap * p.nnorm,
-			    sizeof(double));
-		}
-		for (j = 0; j < p.nnorm; j++)
-			p.normval[p.nrows * p.nnorm + j] = p.normsrc[j] >= 0 ?
-			    csv_num(r, (size_t)p.normsrc[j]) :
-			    v[-(p.normsrc[j] + 1)];
-		p.nrows++;
 	}
 	if (rows == 0)
 		die_at(csv_name(r), 0, "no data rows%s",
@@ -311,12 +355,6 @@ eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out)
 		write_norm(o, &w, tmp, &p);
 		fclose(tmp);
 	}
-	for (k = 0; k < NOUT; k++)
-		free(p.outname[k]);
-	for (j = 0; j < p.nnorm; j++)
-		free(p.normcol[j]);
-	free(p.normcol);
-	free(p.normsrc);
-	free(p.normval);
+	free_plan(&p);
 	return dropped;
 }
