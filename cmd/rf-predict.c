@@ -1,0 +1,101 @@
+/* rf-predict: append a forest's predictions to a table, or evaluate it. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "err.h"
+#include "opt.h"
+#include "rf.h"
+#include "rfcli.h"
+
+static const char synopsis[] =
+    "[-Hht] [-d delim] -m model [-j threads] [-p digits] [-y col]\n"
+    "                  [--eval] [--spread] [--quantiles q[,q...]]\n"
+    "                  [--no-outside] [--no-compile] [file]";
+
+static void
+help(void)
+{
+	printf("usage: rf-predict %s\n\n", synopsis);
+	fputs(
+"Append TARGET_pred (the mean of the trees), optional spread and quantiles,\n"
+"and TARGET_outside (1 outside the training envelope) to every row.\n\n"
+"  -m, --model FILE        forest model written by rf-train -o\n"
+"      --eval              print metrics (key,value) against the target column\n"
+"  -y, --target COL        observed column for --eval (the model's target)\n"
+"      --spread            append TARGET_sd, the standard deviation of the trees\n"
+"      --quantiles Q,...   append TARGET_qQ, quantile regression forest\n"
+"      --no-outside        do not append TARGET_outside\n"
+"      --no-compile        walk the trees even when a lookup table fits\n"
+"  -j, --threads N         threads (1); the output does not depend on N\n"
+"  -d, --delimiter C; -t, --tsv; -H, --no-header; -p, --precision N\n"
+"  -h, --help; --version\n", stdout);
+}
+
+int
+main(int argc, char **argv)
+{
+	static const struct opt_long longopts[] = {
+		{ "help", OPT_NOARG, 'h' }, { "version", OPT_NOARG, 'V' },
+		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
+		{ "no-header", OPT_NOARG, 'H' }, { "precision", OPT_ARG, 'p' },
+		{ "model", OPT_ARG, 'm' }, { "threads", OPT_ARG, 'j' },
+		{ "target", OPT_ARG, 'y' }, { "eval", OPT_NOARG, 1 },
+		{ "spread", OPT_NOARG, 2 }, { "quantiles", OPT_ARG, 3 },
+		{ "no-outside", OPT_NOARG, 4 }, { "no-compile", OPT_NOARG, 5 },
+		{ NULL, 0, 0 }
+	};
+	struct opt_state st = { 1, NULL, NULL, 0, "" };
+	struct rf_pred_opts o;
+	struct rf_model *m;
+	const char *model = NULL;
+	double *q = NULL;
+	size_t outside;
+	int c, compile = 1;
+
+	err_init("rf-predict");
+	opt_set_usage(synopsis);
+	memset(&o, 0, sizeof(o));
+	o.delim = ',';
+	o.header = 1;
+	o.outside_col = 1;
+	while ((c = opt_next(&st, argc, argv, "Hhtd:p:m:j:y:", longopts))
+	    != -1) {
+		switch (c) {
+		case 'H': o.header = 0; break;
+		case 'h': help(); efclose(stdout, "<stdout>"); return 0;
+		case 't': o.delim = '\t'; break;
+		case 'V': opt_version();
+		case 'd': o.delim = opt_delim_arg(st.name, st.arg); break;
+		case 'p': o.digits = (int)opt_long_arg(st.name, st.arg, 1, 17);
+			break;
+		case 'm': model = st.arg; break;
+		case 'j': o.nthreads = (int)opt_long_arg(st.name, st.arg, 1,
+			    64); break;
+		case 'y': o.ycol = st.arg; break;
+		case 1: o.eval = 1; break;
+		case 2: o.spread = 1; break;
+		case 3: free(q); q = rf_parse_levels(st.name, st.arg, &o.nq);
+			o.q = q; break;
+		case 4: o.outside_col = 0; break;
+		case 5: compile = 0; break;
+		}
+	}
+	if (argc - st.ind > 1)
+		opt_fail("too many operands");
+	if (st.ind < argc)
+		o.input = argv[st.ind];
+	if (model == NULL)
+		opt_fail("a model is required (-m file)");
+	m = rf_load(model);
+	if (!compile)
+		rf_compile(m, 0);
+	outside = rf_predict_run(m, &o, stdout);
+	if (outside > 0)
+		warnx("%zu row%s outside the training data's envelope",
+		    outside, outside == 1 ? "" : "s");
+	rf_free(m);
+	free(q);
+	efclose(stdout, "<stdout>");
+	return 0;
+}

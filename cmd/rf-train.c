@@ -1,0 +1,149 @@
+/* rf-train: grow a random forest on a table; write the model and a report. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "err.h"
+#include "opt.h"
+#include "rf.h"
+#include "rfcli.h"
+
+static const char synopsis[] =
+    "[-Hht] [-d delim] -x cols -y col [-j threads] [-l minleaf]\n"
+    "                [-n trees] [-o model] [-p digits] [-s seed] [--mtry n]\n"
+    "                [--holdout frac] [--cv k] [--oob-curve]\n"
+    "                [--sweep param=a:b[:step]] [--split-out file]\n"
+    "                [--max-depth n] [--mse-stop x] [--sample-fraction f]\n"
+    "                [--no-replace] [--leaf-rule draws|rows] [--no-normalize]\n"
+    "                [--no-importance] [--skip-missing] [--progress] [file]";
+
+static void
+help(void)
+{
+	printf("usage: rf-train %s\n\n", synopsis);
+	fputs(
+"Grow a random forest of CART regression trees (paper Eq. 2) on bootstrap\n"
+"samples and report OOB, training and test errors (Eq. 6-8) as key,value CSV.\n\n"
+"  -x, --inputs COLS       input columns (comma list, names or numbers)\n"
+"  -y, --target COL        target column\n"
+"  -n, --trees N           number of trees (100)\n"
+"  -l, --min-leaf N        minimum leaf size (1), see --leaf-rule\n"
+"      --mtry N            features tried per split (max(1, floor(p/3)))\n"
+"  -s, --seed N            random seed (20240101)\n"
+"  -j, --threads N         threads (1); the model does not depend on N\n"
+"  -o, --output FILE       write the model to FILE (atomically)\n"
+"      --holdout F         keep a seeded fraction F of rows out for testing\n"
+"      --cv K              K-fold cross-validation on the training rows\n"
+"      --oob-curve         print trees,oob_mse,oob_mse_norm instead\n"
+"      --sweep P=A:B[:S]   OOB error for P = trees, minleaf or mtry\n"
+"      --split-out FILE    every row + set (train/test) + TARGET_pred\n"
+"      --max-depth N       stop at depth N (0: unlimited)\n"
+"      --mse-stop X        a node with MSE below X is a leaf (0: off)\n"
+"      --sample-fraction F draws per tree as a fraction of the rows (1)\n"
+"      --no-replace        sample without replacement\n"
+"      --leaf-rule R       minleaf counts bootstrap 'draws' (default) or 'rows'\n"
+"      --no-normalize      split on the raw target, not Eq. 5's\n"
+"      --no-importance     skip the OOB permutation importance\n"
+"      --skip-missing      drop rows with a missing value\n"
+"      --progress          show progress on stderr\n"
+"  -d, --delimiter C; -t, --tsv; -H, --no-header; -p, --precision N\n"
+"  -h, --help; --version\n", stdout);
+}
+
+int
+main(int argc, char **argv)
+{
+	static const struct opt_long longopts[] = {
+		{ "help", OPT_NOARG, 'h' }, { "version", OPT_NOARG, 'V' },
+		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
+		{ "no-header", OPT_NOARG, 'H' }, { "precision", OPT_ARG, 'p' },
+		{ "inputs", OPT_ARG, 'x' }, { "target", OPT_ARG, 'y' },
+		{ "trees", OPT_ARG, 'n' }, { "min-leaf", OPT_ARG, 'l' },
+		{ "seed", OPT_ARG, 's' }, { "threads", OPT_ARG, 'j' },
+		{ "output", OPT_ARG, 'o' }, { "mtry", OPT_ARG, 1 },
+		{ "holdout", OPT_ARG, 2 }, { "cv", OPT_ARG, 3 },
+		{ "oob-curve", OPT_NOARG, 4 }, { "sweep", OPT_ARG, 5 },
+		{ "split-out", OPT_ARG, 6 }, { "max-depth", OPT_ARG, 7 },
+		{ "mse-stop", OPT_ARG, 8 }, { "sample-fraction", OPT_ARG, 9 },
+		{ "no-replace", OPT_NOARG, 10 }, { "leaf-rule", OPT_ARG, 11 },
+		{ "no-normalize", OPT_NOARG, 12 },
+		{ "no-importance", OPT_NOARG, 13 },
+		{ "skip-missing", OPT_NOARG, 14 }, { "progress", OPT_NOARG, 15 },
+		{ NULL, 0, 0 }
+	};
+	struct opt_state st = { 1, NULL, NULL, 0, "" };
+	struct rf_train_opts o;
+	int c;
+
+	err_init("rf-train");
+	opt_set_usage(synopsis);
+	memset(&o, 0, sizeof(o));
+	o.delim = ',';
+	o.header = 1;
+	rf_params_default(&o.prm);
+	while ((c = opt_next(&st, argc, argv, "Hhtd:p:x:y:n:l:s:j:o:",
+	    longopts)) != -1) {
+		switch (c) {
+		case 'H': o.header = 0; break;
+		case 'h': help(); efclose(stdout, "<stdout>"); return 0;
+		case 't': o.delim = '\t'; break;
+		case 'V': opt_version();
+		case 'd': o.delim = opt_delim_arg(st.name, st.arg); break;
+		case 'p': o.digits = (int)opt_long_arg(st.name, st.arg, 1, 17);
+			break;
+		case 'x': o.xcols = st.arg; break;
+		case 'y': o.ycol = st.arg; break;
+		case 'n': o.prm.ntrees = (size_t)opt_long_arg(st.name, st.arg,
+			    1, 1000000); break;
+		case 'l': o.prm.minleaf = (size_t)opt_long_arg(st.name, st.arg,
+			    1, 0x7fffffff); break;
+		case 's': o.prm.seed = (uint64_t)opt_long_arg(st.name, st.arg,
+			    0, 0x7fffffffffffffffL); break;
+		case 'j': o.prm.nthreads = (int)opt_long_arg(st.name, st.arg,
+			    1, 256); break;
+		case 'o': o.model_out = st.arg; break;
+		case 1: o.prm.mtry = (size_t)opt_long_arg(st.name, st.arg, 1,
+			    65535); break;
+		case 2: o.holdout = opt_num_arg(st.name, st.arg, 0, 0.99);
+			break;
+		case 3: o.cv = (size_t)opt_long_arg(st.name, st.arg, 2, 1000);
+			break;
+		case 4: o.oob_curve = 1; break;
+		case 5: o.sweep = st.arg; break;
+		case 6: o.split_out = st.arg; break;
+		case 7: o.prm.max_depth = (size_t)opt_long_arg(st.name, st.arg,
+			    0, 100000); break;
+		case 8: o.prm.mse_stop = opt_num_arg(st.name, st.arg, 0, 1e300);
+			break;
+		case 9: o.prm.sample_fraction = opt_num_arg(st.name, st.arg,
+			    1e-9, 1); break;
+		case 10: o.prm.replace = 0; break;
+		case 11:
+			if (strcmp(st.arg, "draws") != 0 &&
+			    strcmp(st.arg, "rows") != 0)
+				opt_fail("%s: expected 'draws' or 'rows', not "
+				    "'%s'", st.name, st.arg);
+			o.prm.leaf_rows = st.arg[0] == 'r';
+			break;
+		case 12: o.prm.normalize = 0; break;
+		case 13: o.prm.importance = 0; break;
+		case 14: o.skip_missing = 1; break;
+		case 15: o.prm.progress = 1; break;
+		}
+	}
+	if (argc - st.ind > 1)
+		opt_fail("too many operands");
+	if (st.ind < argc)
+		o.input = argv[st.ind];
+	if (o.xcols == NULL || o.ycol == NULL)
+		opt_fail("inputs and target are required (-x cols -y col)");
+	if (o.sweep != NULL && (o.oob_curve || o.model_out != NULL ||
+	    o.split_out != NULL || o.cv > 0))
+		opt_fail("--sweep goes alone (no --oob-curve, -o, --split-out, "
+		    "--cv)");
+	if (o.oob_curve && o.cv > 0)
+		opt_fail("--oob-curve and --cv do not go together");
+	rf_train_run(&o, stdout);
+	efclose(stdout, "<stdout>");
+	return 0;
+}

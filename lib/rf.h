@@ -1,0 +1,189 @@
+/* rf: random forest regression: train, predict, save and load models. */
+#ifndef RF_H
+#define RF_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+/*
+ * A trained forest with its metadata: input and target names, the
+ * training data's ranges and envelope, the training parameters, the OOB
+ * error, the trees and, for every leaf, the training rows it holds (so
+ * that quantiles can be computed).  Read-only once built: every query
+ * function below may be called from several threads at once.
+ */
+struct rf_model;
+
+/*
+ * Load and validate a model file (man/rf-model.5): magic, version,
+ * counts, names, finite numbers, feature and child indices, leaf rows,
+ * the byte count and the checksum.  Any damage, truncation or foreign
+ * file ends the program with "PATH: message" (exit 1).  A compiled
+ * lookup table is built when the forest has at most RF_COMPILE_MAXDIM
+ * inputs and the table fits RF_COMPILE_BYTES (see rf_compile).
+ */
+struct rf_model *rf_load(const char *path);
+
+/* Free a model (NULL is a no-op). */
+void rf_free(struct rf_model *m);
+
+/* Number of inputs, the name of input i (i < rf_ninputs), the target. */
+size_t rf_ninputs(const struct rf_model *m);
+const char *rf_input_name(const struct rf_model *m, size_t i);
+const char *rf_target_name(const struct rf_model *m);
+
+/*
+ * The forest's prediction at x[0..rf_ninputs) (the inputs in their own
+ * units, in the model's input order), in the target's own units: the
+ * mean of the trees' leaf values, taken as a running mean in tree order
+ * (so a forest whose trees all say c says exactly c).  NaN when any
+ * input is NaN.  Uses the compiled table when there is one (the result
+ * is bit-identical).  Thread-safe; allocates nothing.
+ */
+double rf_predict(const struct rf_model *m, const double *x);
+
+/*
+ * 1 when x lies outside the training inputs' envelope: outside the box
+ * of per-input minima and maxima, or, for every pair of inputs, outside
+ * the convex hull of the training rows projected on that pair; also 1
+ * when an input is NaN.  0 otherwise.  Thread-safe; allocates nothing.
+ */
+int rf_outside(const struct rf_model *m, const double *x);
+
+/*
+ * Predict n rows (row-major, n * rf_ninputs values) into out[0..n),
+ * bit-identical to rf_predict row by row, but tree-major over blocks of
+ * rows for speed.  Allocates nothing.
+ */
+void rf_predict_rows(const struct rf_model *m, const double *x, size_t n,
+    double *out);
+
+/*
+ * The trees' predictions at x: the standard deviation across the trees
+ * (population form, divisor T) in *sd, and the mean in the return value
+ * (equal to rf_predict).  NaN when an input is NaN.
+ */
+double rf_spread(const struct rf_model *m, const double *x, double *sd);
+
+/*
+ * Quantile regression forest (Meinshausen 2006): the weighted empirical
+ * distribution of the training targets, where training row i gets, from
+ * every tree, its bootstrap count in x's leaf divided by the leaf's total
+ * count, averaged over the trees.  Its mean is rf_predict.  For each of
+ * the nq levels q[k] in [0, 1], out[k] = the smallest training target y
+ * whose cumulative weight reaches q[k].  scratch must hold
+ * rf_quantile_scratch(m) bytes (one per thread); allocates nothing.
+ */
+size_t rf_quantile_scratch(const struct rf_model *m);
+void rf_quantiles(const struct rf_model *m, const double *x,
+    const double *q, size_t nq, double *out, void *scratch);
+
+/* Compiled lookup: forests on at most this many inputs qualify. */
+#define RF_COMPILE_MAXDIM 3
+/* Default memory bound of the compiled table, in bytes. */
+#define RF_COMPILE_BYTES ((size_t)64 << 20)
+
+/*
+ * Replace m's compiled table by one within max_bytes, or drop it when
+ * max_bytes is 0 or the table would not fit.  The forest is constant on
+ * the cells of the grid of its split thresholds, so the table gives
+ * bit-identical predictions with one binary search per input.  Return 1
+ * when m now has a table.  Not thread-safe against concurrent queries.
+ */
+int rf_compile(struct rf_model *m, size_t max_bytes);
+
+/* Whether m has a compiled table, and its size in bytes. */
+size_t rf_compiled_bytes(const struct rf_model *m);
+
+/* Training parameters (see rf_params_default for the defaults). */
+struct rf_params {
+	size_t ntrees;		/* number of trees, >= 1 (100) */
+	size_t mtry;		/* features tried per split; 0: max(1, p/3) */
+	size_t minleaf;		/* minimum leaf size, >= 1 (1) */
+	int leaf_rows;		/* minleaf counts: 0 bootstrap draws, 1 rows */
+	size_t max_depth;	/* 0: unlimited; else the root has depth 0 */
+	double mse_stop;	/* a node whose MSE < mse_stop is a leaf (0) */
+	double sample_fraction;	/* draws per tree / rows, in (0, 1] (1) */
+	int replace;		/* 1: bootstrap; 0: without replacement */
+	int normalize;		/* 1: split on the normalised target (Eq. 5) */
+	uint64_t seed;		/* RNG_DEFAULT_SEED */
+	int nthreads;		/* >= 1 */
+	int importance;		/* compute OOB permutation importance */
+	int keep_inbag;		/* keep the bootstrap counts (tests) */
+	int progress;		/* progress on stderr */
+};
+
+/* The defaults above. */
+void rf_params_default(struct rf_params *p);
+
+/* The mtry actually used for p inputs: mtry, or max(1, floor(p / 3)). */
+size_t rf_mtry(const struct rf_params *prm, size_t p);
+
+/* Training data: n rows of p inputs, row-major, and the target. */
+struct rf_data {
+	size_t n, p;
+	const double *x;	/* n * p, finite */
+	const double *y;	/* n, finite */
+	char *const *names;	/* p input names */
+	const char *target;	/* target name */
+};
+
+/*
+ * What training measured besides the model; every array is allocated by
+ * rf_train and freed by rf_fit_free.  OOB values cover the rows that were
+ * out of bag of at least one tree (others NaN); MSEs are in the target's
+ * units squared.
+ */
+struct rf_fit {
+	double *oob_pred;	/* n: OOB prediction, running mean in tree order */
+	double oob_mse;		/* over rows with an OOB prediction (PE*) */
+	size_t oob_n;		/* rows with an OOB prediction */
+	double *oob_curve;	/* ntrees: OOB MSE using trees 0..t */
+	double *importance;	/* p: mean increase in a tree's OOB MSE when
+				   the input is permuted, or NULL */
+	uint32_t *inbag;	/* ntrees * n bootstrap counts, or NULL */
+	size_t nodes;		/* total nodes */
+};
+
+/*
+ * Grow a forest on d with parameters prm (see the man page rf-train(1)
+ * for the algorithm).  The result depends only on d, prm and the seed,
+ * not on the number of threads.  fit may be NULL.  Dies on impossible
+ * parameters (n < 1, p < 1, mtry > p, more than 2^31 rows).
+ */
+struct rf_model *rf_train(const struct rf_data *d,
+    const struct rf_params *prm, struct rf_fit *fit);
+void rf_fit_free(struct rf_fit *fit);
+
+/* Metadata of a model (as trained or loaded). */
+const struct rf_params *rf_model_params(const struct rf_model *m);
+size_t rf_ntrees(const struct rf_model *m);
+size_t rf_nnodes(const struct rf_model *m);
+double rf_oob_mse(const struct rf_model *m);
+/* The training range of input i (its min and max), and the target's. */
+void rf_input_range(const struct rf_model *m, size_t i, double *min,
+    double *max);
+void rf_target_range(const struct rf_model *m, double *min, double *max);
+
+/* Tree t's prediction at x (t < rf_ntrees), for tests and diagnostics. */
+double rf_tree_predict(const struct rf_model *m, size_t t, const double *x);
+
+/* The root split of tree t: its feature and threshold; -1 for a leaf. */
+long rf_tree_root(const struct rf_model *m, size_t t, double *threshold);
+
+/* Write m in the model format to fp (named name in messages); atomic
+ * saving is the caller's business (rf_save). */
+void rf_write(const struct rf_model *m, FILE *fp);
+
+/* Write m to path atomically (lib/ofile.h). */
+void rf_save(const struct rf_model *m, const char *path);
+
+/* Parse a model from memory (buf[0..len), named name in messages); the
+ * buffer is modified.  Validates as rf_load does, without compiling. */
+struct rf_model *rf_parse(unsigned char *buf, size_t len, const char *name);
+
+/* The 64-bit FNV-1a hash the format's end line carries. */
+uint64_t rf_checksum(const unsigned char *buf, size_t len);
+
+#endif

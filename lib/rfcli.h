@@ -1,0 +1,74 @@
+/* rfcli: the work behind rf-train and rf-predict (tables in, reports out). */
+#ifndef RFCLI_H
+#define RFCLI_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "csv.h"
+#include "rf.h"
+
+/* Rows kept as text, to pass every field through later. */
+struct rf_recs {
+	size_t ncols, n, cap, len, bufcap;
+	size_t *off;		/* n * ncols field offsets into buf */
+	char *buf;
+};
+
+/* Keep r's current record. */
+void rf_recs_add(struct rf_recs *s, const struct csv_reader *r);
+/* Field j of kept row i. */
+const char *rf_recs_field(const struct rf_recs *s, size_t i, size_t j);
+void rf_recs_clear(struct rf_recs *s);
+void rf_recs_free(struct rf_recs *s);
+
+/* What rf-train was asked to do. */
+struct rf_train_opts {
+	const char *input;	/* NULL or "-": stdin */
+	char delim;
+	int header, digits;
+	const char *xcols;	/* comma list of input columns */
+	const char *ycol;	/* target column */
+	struct rf_params prm;
+	double holdout;		/* fraction of rows kept out for testing */
+	size_t cv;		/* k-fold cross-validation, 0: none */
+	int oob_curve;		/* print trees,oob_mse instead of the report */
+	const char *sweep;	/* "P=A:B[:S]", or NULL */
+	const char *model_out;	/* -o FILE, or NULL */
+	const char *split_out;	/* --split-out FILE, or NULL */
+	int skip_missing;	/* drop rows with a missing value */
+};
+
+/* Stream numbers of lib/rng.h for the hold-out and fold draws; trees use
+ * streams 0 .. trees-1. */
+#define RF_STREAM_HOLDOUT 0x486f6c644f757431u
+#define RF_STREAM_CV 0x43726f7373566131u
+
+/* Run rf-train: read the table, train, write the report (or the OOB
+ * curve, or the sweep) to out, the model and the split rows to files.
+ * Dies on data errors. */
+void rf_train_run(const struct rf_train_opts *o, FILE *out);
+
+/* What rf-predict was asked to do. */
+struct rf_pred_opts {
+	const char *input;
+	char delim;
+	int header, digits;
+	int eval;		/* print metrics instead of rows */
+	const char *ycol;	/* observed column for eval (model target) */
+	int spread;		/* append <target>_sd */
+	const double *q;	/* quantile levels, nq of them */
+	size_t nq;
+	int outside_col;	/* append <target>_outside */
+	int nthreads;
+};
+
+/* Run rf-predict on m; return the number of rows outside the training
+ * envelope (the caller reports it). */
+size_t rf_predict_run(const struct rf_model *m, const struct rf_pred_opts *o,
+    FILE *out);
+
+/* Parse a comma list of quantile levels in [0, 1]; opt_fail on error. */
+double *rf_parse_levels(const char *name, const char *arg, size_t *n);
+
+#endif

@@ -1,0 +1,210 @@
+/* rfcomp: the compiled form: a lookup table over the grid of split thresholds. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "err.h"
+#include "rf.h"
+#include "rfint.h"
+
+/* A node with the box of grid cells that reach it (inclusive ranges). */
+struct box {
+	size_t node;
+	size_t lo[RF_COMPILE_MAXDIM], hi[RF_COMPILE_MAXDIM];
+};
+
+static int dbl_cmp(const void *a, const void *b);
+static int thresholds(const struct rf_model *m, struct rf_table *t,
+    size_t max_bytes);
+static size_t lower_bound(const double *t, size_t n, double x);
+static void fill_leaf(struct rf_table *tb, const struct box *b, double v,
+    double inv);
+static void fill_tree(struct rf_table *tb, const struct rf_tree *tree,
+    double inv, struct box *stack);
+
+static int
+dbl_cmp(const void *a, const void *b)
+{
+	double u = *(const double *)a, v = *(const double *)b;
+
+	return (u > v) - (u < v);
+}
+
+/* Collect the sorted distinct thresholds per input; 0 when the table
+ * would exceed max_bytes. */
+static int
+thresholds(const struct rf_model *m, struct rf_table *tb, size_t max_bytes)
+{
+	size_t f, k, i, n[RF_COMPILE_MAXDIM] = { 0 }, cells = 1, tbytes = 0;
+
+	for (k = 0; k < m->ntrees; k++)
+		for (i = 0; i < m->tree[k].nnodes; i++)
+			if (m->tree[k].node[i].feat >= 0)
+				n[m->tree[k].node[i].feat]++;
+	for (f = 0; f < m->p; f++)
+		tb->t[f] = ereallocarray(NULL, n[f] + 1, sizeof(double));
+	memset(n, 0, sizeof(n));
+	for (k = 0; k < m->ntrees; k++)
+		for (i = 0; i < m->tree[k].nnodes; i++) {
+			const struct rf_node *nd = m->tree[k].node + i;
+
+			if (nd->feat >= 0)
+				tb->t[nd->feat][n[nd->feat]++] = nd->v;
+		}
+	for (f = 0; f < m->p; f++) {
+		size_t u = 0;
+
+		qsort(tb->t[f], n[f], sizeof(double), dbl_cmp);
+		for (i = 0; i < n[f]; i++)
+			if (u == 0 || tb->t[f][i] != tb->t[f][u - 1])
+				tb->t[f][u++] = tb->t[f][i];
+		tb->nt[f] = u;
+		tbytes += u * sizeof(double);
+	}
+	for (f = m->p; f-- > 0;) {
+		tb->stride[f] = cells;
+		if (cells > max_bytes / sizeof(double) / (tb->nt[f] + 1))
+			return 0;
+		cells *= tb->nt[f] + 1;
+	}
+	tb->cells = cells;
+	tb->bytes = cells * sizeof(double) + tbytes;
+	return tb->bytes <= max_bytes;
+}
+
+/* The number of thresholds below x: x lies in the cell
+ * (t[k-1], t[k]], the side x <= t of every threshold from k on. */
+static size_t
+lower_bound(const double *t, size_t n, double x)
+{
+	size_t lo = 0, hi = n;
+
+	while (lo < hi) {
+		size_t mid = lo + (hi - lo) / 2;
+
+		if (t[mid] < x)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
+/* Add a leaf's value to the running mean of every cell in its box, in
+ * the same arithmetic as rf_predict. */
+static void
+fill_leaf(struct rf_table *tb, const struct box *b, double v, double inv)
+{
+	size_t i0, i1, i2, d = tb->dim;
+	size_t lo1 = d > 1 ? b->lo[1] : 0, hi1 = d > 1 ? b->hi[1] : 0;
+	size_t lo2 = d > 2 ? b->lo[2] : 0, hi2 = d > 2 ? b->hi[2] : 0;
+
+	for (i0 = b->lo[0]; i0 <= b->hi[0]; i0++)
+		for (i1 = lo1; i1 <= hi1; i1++) {
+			double *row = tb->val + i0 * tb->stride[0] +
+			    (d > 1 ? i1 * tb->stride[1] : 0);
+
+			for (i2 = lo2; i2 <= hi2; i2++) {
+				double *c = row + (d > 2 ? i2 : 0);
+
+				*c += (v - *c) * inv;
+			}
+		}
+}
+
+static void
+fill_tree(struct rf_table *tb, const struct rf_tree *tree, double inv,
+    struct box *stack)
+{
+	size_t sp = 0, f;
+
+	stack[0].node = 0;
+	for (f = 0; f < tb->dim; f++) {
+		stack[0].lo[f] = 0;
+		stack[0].hi[f] = tb->nt[f];
+	}
+	sp = 1;
+	while (sp > 0) {
+		struct box b = stack[--sp];
+		const struct rf_node *nd = tree->node + b.node;
+		size_t k;
+
+		if (nd->feat < 0) {
+			fill_leaf(tb, &b, nd->v, inv);
+			continue;
+		}
+		f = (size_t)nd->feat;
+		k = lower_bound(tb->t[f], tb->nt[f], nd->v);
+		if (b.hi[f] > k) {
+			stack[sp] = b;
+			stack[sp].node = (size_t)nd->right;
+			if (stack[sp].lo[f] < k + 1)
+				stack[sp].lo[f] = k + 1;
+			sp++;
+		}
+		if (b.lo[f] <= k) {
+			stack[sp] = b;
+			stack[sp].node = b.node + 1;
+			if (stack[sp].hi[f] > k)
+				stack[sp].hi[f] = k;
+			sp++;
+		}
+	}
+}
+
+int
+rf_compile(struct rf_model *m, size_t max_bytes)
+{
+	struct rf_table *tb;
+	struct box *stack;
+	size_t t, big = 0;
+
+	rf_table_free(m->table);
+	m->table = NULL;
+	if (max_bytes == 0 || m->p > RF_COMPILE_MAXDIM || m->ntrees == 0)
+		return 0;
+	tb = ecalloc(1, sizeof(*tb));
+	tb->dim = m->p;
+	if (!thresholds(m, tb, max_bytes)) {
+		rf_table_free(tb);
+		return 0;
+	}
+	tb->val = ecalloc(tb->cells, sizeof(double));
+	for (t = 0; t < m->ntrees; t++)
+		if (m->tree[t].nnodes > big)
+			big = m->tree[t].nnodes;
+	stack = ereallocarray(NULL, big + 1, sizeof(*stack));
+	for (t = 0; t < m->ntrees; t++)
+		fill_tree(tb, m->tree + t, m->inv[t], stack);
+	free(stack);
+	m->table = tb;
+	return 1;
+}
+
+double
+rf_table_lookup(const struct rf_table *tb, const double *x)
+{
+	size_t f, c = 0;
+
+	for (f = 0; f < tb->dim; f++)
+		c += lower_bound(tb->t[f], tb->nt[f], x[f]) * tb->stride[f];
+	return tb->val[c];
+}
+
+size_t
+rf_compiled_bytes(const struct rf_model *m)
+{
+	return m->table != NULL ? m->table->bytes : 0;
+}
+
+void
+rf_table_free(struct rf_table *tb)
+{
+	size_t f;
+
+	if (tb == NULL)
+		return;
+	for (f = 0; f < RF_COMPILE_MAXDIM; f++)
+		free(tb->t[f]);
+	free(tb->val);
+	free(tb);
+}

@@ -1,0 +1,101 @@
+/* rfint: the forest's in-memory layout, shared by the rf*.c modules only. */
+#ifndef RFINT_H
+#define RFINT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "rf.h"
+
+/*
+ * One node, 16 bytes.  Trees are stored depth-first in pre-order, so a
+ * split's left child is the next node and only the right one needs an
+ * index.  Split: feat >= 0, x[feat] <= v goes left, right = index of the
+ * right child within the tree.  Leaf: feat = -k (k >= 1 training rows),
+ * v = the leaf value in target units, right = index of the leaf's first
+ * entry in the tree's part of the leaf pool.
+ */
+struct rf_node {
+	double v;
+	int32_t right;
+	int32_t feat;
+};
+
+/* A training row in a leaf, with its bootstrap count. */
+struct rf_leafrow {
+	uint32_t row;
+	uint32_t count;
+};
+
+/* One tree: its nodes (pre-order) and its leaves' training rows. */
+struct rf_tree {
+	struct rf_node *node;
+	size_t nnodes;
+	struct rf_leafrow *leaf;
+	size_t nleaf;
+};
+
+/* The convex hull of the training rows on the inputs (i, j), in
+ * normalised coordinates, counter-clockwise. */
+struct rf_hull {
+	uint32_t i, j;
+	size_t n;
+	double *pt;	/* 2 * n */
+};
+
+/* Compiled lookup table (rfcomp.c). */
+struct rf_table {
+	size_t dim;
+	size_t nt[RF_COMPILE_MAXDIM];	/* thresholds per input */
+	double *t[RF_COMPILE_MAXDIM];	/* sorted distinct thresholds */
+	size_t stride[RF_COMPILE_MAXDIM];
+	size_t cells;			/* prod (nt + 1) */
+	double *val;			/* cells values */
+	size_t bytes;
+};
+
+struct rf_model {
+	size_t p;
+	char **names;
+	char *target;
+	double *xmin, *xmax;	/* per input */
+	double ymin, ymax;
+	struct rf_params prm;
+	double oob_mse;		/* target units^2; NaN when unknown */
+	size_t nrows;		/* training rows */
+	double *y;		/* their targets, nrows */
+	size_t ntrees;
+	struct rf_tree *tree;	/* ntrees */
+	size_t maxleaf_sum;	/* sum over trees of the largest leaf */
+	double *inv;		/* inv[t] = 1 / (t + 1), running means */
+	size_t nhull;
+	struct rf_hull *hull;
+	struct rf_table *table;
+};
+
+/* Format identification (man/rf-model.5). */
+#define RF_MAGIC "mvem-rf-model"
+#define RF_VERSION 1
+
+/* Leaf value: the count-weighted mean of y over the k rows, or y itself
+ * when all are equal (so that pure leaves are exact). */
+double rf_leaf_value(const struct rf_leafrow *e, size_t k, const double *y);
+
+/* Walk one tree (its first node) to its leaf. */
+const struct rf_node *rf_walk(const struct rf_node *tree, const double *x);
+
+/* Allocate the model's derived arrays (inv) once trees are in place;
+ * and compute maxleaf_sum. */
+void rf_finish(struct rf_model *m);
+
+/* Build the envelope hulls of m from the training inputs (rfenv.c). */
+void rf_env_build(struct rf_model *m, const double *x, size_t n);
+
+/* Drop m's compiled table (rfcomp.c). */
+void rf_table_free(struct rf_table *t);
+double rf_table_lookup(const struct rf_table *t, const double *x);
+
+/* Parameter names shared by writer and reader. */
+const char *rf_leafrule_name(int leaf_rows);
+
+#endif

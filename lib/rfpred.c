@@ -1,0 +1,270 @@
+/* rfpred: rf-predict's work: stream rows through a model, or evaluate it. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <threads.h>
+
+#include "csv.h"
+#include "err.h"
+#include "num.h"
+#include "opt.h"
+#include "rf.h"
+#include "rfcli.h"
+#include "stats.h"
+
+/* Rows read, predicted and written at a time. */
+#define BLOCK 4096
+
+/* One block of rows in flight. */
+struct blk {
+	const struct rf_model *m;
+	const struct rf_pred_opts *o;
+	size_t n;
+	double *x, *y, *pred, *sd, *q;	/* q: n * nq */
+	unsigned char *out;
+	void **scratch;			/* per thread */
+};
+
+/* A thread's share of a block. */
+struct part {
+	struct blk *b;
+	size_t lo, hi, id;
+};
+
+static void header(const struct rf_model *m, const struct rf_pred_opts *o,
+    struct csv_writer *w, struct csv_reader *r);
+static void compute(struct blk *b, size_t lo, size_t hi, size_t id);
+static int compute_thread(void *arg);
+static void run_block(struct blk *b, int nthreads);
+static void eval_report(const struct rf_model *m,
+    const struct rf_pred_opts *o, const double *h, const double *y,
+    size_t n, size_t outside, FILE *out);
+
+double *
+rf_parse_levels(const char *name, const char *arg, size_t *n)
+{
+	char *s = estrdup(arg), *p = s, *c;
+	double *q = NULL;
+
+	*n = 0;
+	do {
+		c = strchr(p, ',');
+		if (c != NULL)
+			*c = '\0';
+		q = ereallocarray(q, *n + 1, sizeof(*q));
+		q[(*n)++] = opt_num_arg(name, p, 0, 1);
+		p = c + 1;
+	} while (c != NULL);
+	free(s);
+	return q;
+}
+
+static void
+header(const struct rf_model *m, const struct rf_pred_opts *o,
+    struct csv_writer *w, struct csv_reader *r)
+{
+	const char *t = rf_target_name(m);
+	char *name = emalloc(strlen(t) + NUM_BUFSZ + 16), num[NUM_BUFSZ];
+	size_t k;
+
+	csv_put_comments(w, r);
+	if (!o->header) {
+		free(name);
+		return;
+	}
+	csv_put_header(w, r);
+	sprintf(name, "%s_pred", t);
+	csv_put_str(w, name);
+	if (o->spread) {
+		sprintf(name, "%s_sd", t);
+		csv_put_str(w, name);
+	}
+	for (k = 0; k < o->nq; k++) {
+		sprintf(name, "%s_q%s", t, num_format(num, o->q[k], 0));
+		csv_put_str(w, name);
+	}
+	if (o->outside_col) {
+		sprintf(name, "%s_outside", t);
+		csv_put_str(w, name);
+	}
+	csv_end_row(w);
+	free(name);
+}
+
+/* Predictions and extras for rows [lo, hi) of the block. */
+static void
+compute(struct blk *b, size_t lo, size_t hi, size_t id)
+{
+	size_t i, p = rf_ninputs(b->m);
+
+	rf_predict_rows(b->m, b->x + lo * p, hi - lo, b->pred + lo);
+	for (i = lo; i < hi; i++) {
+		const double *x = b->x + i * p;
+
+		b->out[i] = (unsigned char)rf_outside(b->m, x);
+		if (b->o->spread)
+			rf_spread(b->m, x, b->sd + i);
+		if (b->o->nq > 0)
+			rf_quantiles(b->m, x, b->o->q, b->o->nq,
+			    b->q + i * b->o->nq, b->scratch[id]);
+	}
+}
+
+static int
+compute_thread(void *arg)
+{
+	struct part *pt = arg;
+
+	compute(pt->b, pt->lo, pt->hi, pt->id);
+	return 0;
+}
+
+/* Split the block in contiguous parts, one per thread: every row's
+ * result is computed alone, so the split changes nothing. */
+static void
+run_block(struct blk *b, int nthreads)
+{
+	struct part pt[64];
+	thrd_t th[64];
+	size_t k, nt = (size_t)nthreads;
+
+	if (nt > 64)
+		nt = 64;
+	if (nt <= 1 || b->n < 64) {
+		compute(b, 0, b->n, 0);
+		return;
+	}
+	for (k = 0; k < nt; k++) {
+		pt[k].b = b;
+		pt[k].lo = b->n * k / nt;
+		pt[k].hi = b->n * (k + 1) / nt;
+		pt[k].id = k;
+	}
+	for (k = 1; k < nt; k++)
+		if (thrd_create(th + k, compute_thread, pt + k) != thrd_success)
+			die("cannot create a thread");
+	compute_thread(pt);
+	for (k = 1; k < nt; k++)
+		thrd_join(th[k], NULL);
+}
+
+static void
+eval_report(const struct rf_model *m, const struct rf_pred_opts *o,
+    const double *h, const double *y, size_t n, size_t outside, FILE *out)
+{
+	struct csv_writer w;
+	struct stats_metrics s;
+	double ymin, ymax, r;
+
+	rf_target_range(m, &ymin, &ymax);
+	r = ymax - ymin > 0 ? ymax - ymin : 1;
+	stats_metrics(h, y, n, &s);
+	csv_writer_init(&w, out, o->delim, o->digits);
+#define KV(name, val) do { csv_put_str(&w, name); csv_put_num(&w, val); \
+	csv_end_row(&w); } while (0)
+	csv_put_str(&w, "key");
+	csv_put_str(&w, "value");
+	csv_end_row(&w);
+	KV("rows", (double)n);
+	KV("n", (double)s.n);
+	KV("outside", (double)outside);
+	KV("mse", s.mse);
+	KV("rmse", s.rmse);
+	KV("mae", s.mae);
+	KV("r2", s.r2);
+	KV("rel_mae", s.rel_mae);
+	KV("mse_norm", s.mse / (r * r));
+	KV("rmse_norm", s.rmse / r);
+	KV("mae_norm", s.mae / r);
+#undef KV
+}
+
+size_t
+rf_predict_run(const struct rf_model *m, const struct rf_pred_opts *o,
+    FILE *out)
+{
+	struct csv_reader *r = csv_open(o->input, o->delim, o->header);
+	struct csv_writer w;
+	struct rf_recs recs;
+	struct blk b;
+	size_t i, j, k, p = rf_ninputs(m), *col, ycol = 0, outside = 0;
+	size_t nall = 0, cap = 0;
+	double *h = NULL, *yall = NULL;
+	int more = 1, nth = o->nthreads > 1 ? o->nthreads : 1;
+
+	memset(&recs, 0, sizeof(recs));
+	memset(&b, 0, sizeof(b));
+	col = ereallocarray(NULL, p, sizeof(*col));
+	for (j = 0; j < p; j++)
+		col[j] = csv_col(r, rf_input_name(m, j));
+	if (o->eval)
+		ycol = csv_col(r, o->ycol != NULL ? o->ycol : rf_target_name(m));
+	b.m = m;
+	b.o = o;
+	b.x = ereallocarray(NULL, BLOCK, p * sizeof(*b.x));
+	b.pred = ereallocarray(NULL, BLOCK, sizeof(*b.pred));
+	b.sd = ereallocarray(NULL, BLOCK, sizeof(*b.sd));
+	b.y = ereallocarray(NULL, BLOCK, sizeof(*b.y));
+	b.q = ereallocarray(NULL, BLOCK, (o->nq + 1) * sizeof(*b.q));
+	b.out = emalloc(BLOCK);
+	b.scratch = ecalloc((size_t)nth, sizeof(*b.scratch));
+	for (k = 0; o->nq > 0 && k < (size_t)nth; k++)
+		b.scratch[k] = emalloc(rf_quantile_scratch(m));
+	csv_writer_init(&w, out, o->delim, o->digits);
+	if (!o->eval)
+		header(m, o, &w, r);
+	while (more) {
+		for (b.n = 0; b.n < BLOCK && (more = csv_read(r)); b.n++) {
+			for (j = 0; j < p; j++)
+				b.x[b.n * p + j] = csv_num(r, col[j]);
+			if (o->eval)
+				b.y[b.n] = csv_num(r, ycol);
+			else
+				rf_recs_add(&recs, r);
+		}
+		run_block(&b, nth);
+		for (i = 0; i < b.n; i++)
+			outside += b.out[i];
+		if (o->eval) {
+			if (nall + b.n > cap) {
+				cap = (nall + b.n) * 2;
+				h = ereallocarray(h, cap, sizeof(*h));
+				yall = ereallocarray(yall, cap, sizeof(*yall));
+			}
+			memcpy(h + nall, b.pred, b.n * sizeof(*h));
+			memcpy(yall + nall, b.y, b.n * sizeof(*h));
+			nall += b.n;
+			continue;
+		}
+		for (i = 0; i < b.n; i++) {
+			for (j = 0; j < recs.ncols; j++)
+				csv_put_str(&w, rf_recs_field(&recs, i, j));
+			csv_put_num(&w, b.pred[i]);
+			if (o->spread)
+				csv_put_num(&w, b.sd[i]);
+			for (k = 0; k < o->nq; k++)
+				csv_put_num(&w, b.q[i * o->nq + k]);
+			if (o->outside_col)
+				csv_put_num(&w, b.out[i]);
+			csv_end_row(&w);
+		}
+		rf_recs_clear(&recs);
+	}
+	if (o->eval)
+		eval_report(m, o, h, yall, nall, outside, out);
+	for (k = 0; k < (size_t)nth; k++)
+		free(b.scratch[k]);
+	free(b.scratch);
+	free(b.x);
+	free(b.pred);
+	free(b.sd);
+	free(b.y);
+	free(b.q);
+	free(b.out);
+	free(h);
+	free(yall);
+	free(col);
+	rf_recs_free(&recs);
+	csv_close(r);
+	return outside;
+}
