@@ -1,0 +1,533 @@
+/* test-rf: the forest's invariants; with arguments, a model-damaging helper. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "err.h"
+#include "rf.h"
+#include "rfint.h"
+#include "rng.h"
+#include "unit.h"
+
+/* A small data set with distinct inputs. */
+struct ds {
+	size_t n, p;
+	double *x, *y;
+	char *names[3];
+	struct rf_data d;
+};
+
+static void make_ds(struct ds *s, size_t n, size_t p, uint64_t seed,
+    int constant);
+static void free_ds(struct ds *s);
+static void test_reproduce(void);
+static void test_root_split(void);
+static void test_constant(void);
+static void test_oob(void);
+static void test_threads(void);
+static void test_roundtrip(void);
+static void test_compiled(void);
+static void test_quantiles(void);
+static void test_envelope(void);
+static void test_leaf_rules(void);
+static unsigned char *slurp(const char *path, size_t *len);
+static int damage(int argc, char **argv);
+
+static void
+make_ds(struct ds *s, size_t n, size_t p, uint64_t seed, int constant)
+{
+	static char na[] = "a", nb[] = "b", nc[] = "c";
+	struct rng r;
+	size_t i, j;
+
+	rng_seed(&r, seed, 0);
+	s->n = n;
+	s->p = p;
+	s->x = malloc(n * p * sizeof(double));
+	s->y = malloc(n * sizeof(double));
+	for (i = 0; i < n; i++) {
+		double v = 0;
+
+		for (j = 0; j < p; j++) {
+			s->x[i * p + j] = rng_uniform(&r) * 10 + (double)j;
+			v += sin(s->x[i * p + j] * (double)(j + 1));
+		}
+		s->y[i] = constant ? 0.1 : v + 0.1 * rng_normal(&r);
+	}
+	s->names[0] = na;
+	s->names[1] = nb;
+	s->names[2] = nc;
+	s->d.n = n;
+	s->d.p = p;
+	s->d.x = s->x;
+	s->d.y = s->y;
+	s->d.names = s->names;
+	s->d.target = "y";
+}
+
+static void
+free_ds(struct ds *s)
+{
+	free(s->x);
+	free(s->y);
+}
+
+/* One tree, every row once, all features, minleaf 1: the training
+ * targets come back exactly. */
+static void
+test_reproduce(void)
+{
+	struct ds s;
+	struct rf_params prm;
+	struct rf_model *m;
+	size_t i, bad = 0;
+	int norm;
+
+	for (norm = 0; norm <= 1; norm++) {
+		make_ds(&s, 300, 3, 7, 0);
+		rf_params_default(&prm);
+		prm.ntrees = 1;
+		prm.replace = 0;
+		prm.mtry = 3;
+		prm.normalize = norm;
+		m = rf_train(&s.d, &prm, NULL);
+		rf_compile(m, 0);
+		for (i = 0, bad = 0; i < s.n; i++)
+			bad += rf_predict(m, s.x + i * 3) != s.y[i];
+		CHECK(bad == 0, norm ? "one tree reproduces the targets "
+		    "(normalised)" : "one tree reproduces the targets");
+		CHECK(rf_nnodes(m) == 2 * s.n - 1, "a full tree has 2n-1 nodes");
+		rf_free(m);
+		free_ds(&s);
+	}
+}
+
+/* The root split is the minimum of Eq. 2 over every feature and every
+ * position between distinct values (brute force, exact sums). */
+static void
+test_root_split(void)
+{
+	struct ds s;
+	struct rf_params prm;
+	struct rf_model *m;
+	size_t f, i, j, n = 200, bestf = 0;
+	double best = INFINITY, bthr = 0, thr;
+	long feat;
+
+	make_ds(&s, n, 3, 11, 0);
+	for (f = 0; f < 3; f++)
+		for (i = 0; i < n; i++) {
+			double t = s.x[i * 3 + f], sl = 0, sr = 0, ml, mr;
+			double el = 0, er = 0;
+			size_t nl = 0, nr = 0;
+
+			for (j = 0; j < n; j++) {
+				if (s.x[j * 3 + f] <= t)
+					sl += s.y[j], nl++;
+				else
+					sr += s.y[j], nr++;
+			}
+			if (nl == 0 || nr == 0)
+				continue;
+			ml = sl / (double)nl;
+			mr = sr / (double)nr;
+			for (j = 0; j < n; j++) {
+				double d = s.x[j * 3 + f] <= t ? s.y[j] - ml :
+				    s.y[j] - mr;
+
+				if (s.x[j * 3 + f] <= t)
+					el += d * d;
+				else
+					er += d * d;
+			}
+			if (el + er < best) {
+				best = el + er;
+				bestf = f;
+				bthr = t;
+			}
+		}
+	rf_params_default(&prm);
+	prm.ntrees = 1;
+	prm.replace = 0;
+	prm.mtry = 3;
+	m = rf_train(&s.d, &prm, NULL);
+	feat = rf_tree_root(m, 0, &thr);
+	CHECK(feat == (long)bestf, "root split feature = brute force Eq. 2");
+	/* The brute force splits at a data value t (x <= t), the forest at
+	 * the midpoint to the next value: no row lies between them. */
+	for (i = 0, j = 0; i < n; i++)
+		j += (s.x[i * 3 + bestf] <= bthr) != (s.x[i * 3 + bestf] <= thr);
+	CHECK(j == 0 && thr >= bthr, "root split threshold = brute force");
+	rf_free(m);
+	free_ds(&s);
+}
+
+static void
+test_constant(void)
+{
+	struct ds s;
+	struct rf_params prm;
+	struct rf_model *m;
+	double x[2] = { 3, 4 }, sd;
+	size_t i, bad = 0;
+
+	make_ds(&s, 150, 2, 3, 1);
+	rf_params_default(&prm);
+	prm.ntrees = 37;
+	m = rf_train(&s.d, &prm, NULL);
+	for (i = 0; i < s.n; i++)
+		bad += rf_predict(m, s.x + i * 2) != 0.1;
+	CHECK(bad == 0 && rf_predict(m, x) == 0.1,
+	    "constant target predicts the constant");
+	CHECK(rf_spread(m, x, &sd) == 0.1 && sd == 0, "constant spread 0");
+	CHECK(rf_nnodes(m) == 37, "constant target grows no splits");
+	rf_free(m);
+	free_ds(&s);
+}
+
+/* OOB predictions use exactly the trees whose sample missed the row,
+ * and each tree's leaves hold exactly its in-bag rows. */
+static void
+test_oob(void)
+{
+	struct ds s;
+	struct rf_params prm;
+	struct rf_fit fit;
+	struct rf_model *m;
+	size_t i, t, k, badpred = 0, badbag = 0, n = 250;
+
+	make_ds(&s, n, 2, 5, 0);
+	rf_params_default(&prm);
+	prm.ntrees = 20;
+	prm.keep_inbag = 1;
+	m = rf_train(&s.d, &prm, &fit);
+	for (i = 0; i < n; i++) {
+		double mean = 0;
+		uint32_t c = 0;
+
+		for (t = 0; t < prm.ntrees; t++)
+			if (fit.inbag[t * n + i] == 0) {
+				c++;
+				mean += (rf_tree_predict(m, t, s.x + i * 2) -
+				    mean) / (double)c;
+			}
+		badpred += c == 0 ? !isnan(fit.oob_pred[i]) :
+		    mean != fit.oob_pred[i];
+	}
+	CHECK(badpred == 0, "OOB prediction = mean of the out-of-bag trees");
+	for (t = 0; t < prm.ntrees; t++) {
+		uint32_t *seen = calloc(n, sizeof(*seen));
+		const struct rf_tree *tr = m->tree + t;
+
+		for (k = 0; k < tr->nleaf; k++)
+			seen[tr->leaf[k].row] = tr->leaf[k].count;
+		for (i = 0; i < n; i++)
+			badbag += seen[i] != fit.inbag[t * n + i];
+		free(seen);
+	}
+	CHECK(badbag == 0, "OOB rows were out of each tree's sample");
+	CHECK(fit.oob_curve[prm.ntrees - 1] == fit.oob_mse,
+	    "OOB curve ends on the OOB error");
+	CHECK(fit.importance != NULL && fit.importance[0] > 0 &&
+	    fit.importance[1] > 0, "permutation importance is positive");
+	rf_fit_free(&fit);
+	rf_free(m);
+	free_ds(&s);
+}
+
+static void
+test_threads(void)
+{
+	struct ds s;
+	struct rf_params prm;
+	struct rf_fit f1, f2;
+	struct rf_model *a, *b;
+	char p1[] = "/tmp/test-rf-j1.rf", p2[] = "/tmp/test-rf-j2.rf";
+	unsigned char *b1, *b2;
+	size_t l1, l2;
+
+	make_ds(&s, 400, 3, 9, 0);
+	rf_params_default(&prm);
+	prm.ntrees = 16;
+	a = rf_train(&s.d, &prm, &f1);
+	prm.nthreads = 3;
+	b = rf_train(&s.d, &prm, &f2);
+	rf_save(a, p1);
+	rf_save(b, p2);
+	b1 = slurp(p1, &l1);
+	b2 = slurp(p2, &l2);
+	CHECK(l1 == l2 && memcmp(b1, b2, l1) == 0,
+	    "model file identical with 1 and 3 threads");
+	CHECK(memcmp(f1.oob_curve, f2.oob_curve, 16 * sizeof(double)) == 0 &&
+	    memcmp(f1.importance, f2.importance, 3 * sizeof(double)) == 0,
+	    "OOB curve and importance identical with 1 and 3 threads");
+	free(b1);
+	free(b2);
+	remove(p1);
+	remove(p2);
+	rf_fit_free(&f1);
+	rf_fit_free(&f2);
+	rf_free(a);
+	rf_free(b);
+	free_ds(&s);
+}
+
+static unsigned char *
+slurp(const char *path, size_t *len)
+{
+	FILE *fp = fopen(path, "rb");
+	unsigned char *b = malloc(1 << 24);
+
+	*len = fread(b, 1, 1 << 24, fp);
+	fclose(fp);
+	return b;
+}
+
+static void
+test_roundtrip(void)
+{
+	struct ds s;
+	struct rf_params prm;
+	struct rf_model *m, *l;
+	char path[] = "/tmp/test-rf-rt.rf";
+	size_t i, bad = 0, badq = 0;
+	double q[3] = { 0.1, 0.5, 0.9 }, o1[3], o2[3];
+	void *s1, *s2;
+
+	make_ds(&s, 300, 2, 13, 0);
+	rf_params_default(&prm);
+	prm.ntrees = 25;
+	prm.minleaf = 3;
+	m = rf_train(&s.d, &prm, NULL);
+	rf_save(m, path);
+	l = rf_load(path);
+	rf_compile(l, 0);
+	s1 = malloc(rf_quantile_scratch(m));
+	s2 = malloc(rf_quantile_scratch(l));
+	for (i = 0; i < s.n; i++) {
+		double x[2] = { s.x[2 * i] + 0.01, s.x[2 * i + 1] - 0.02 };
+
+		bad += rf_predict(m, x) != rf_predict(l, x);
+		rf_quantiles(m, x, q, 3, o1, s1);
+		rf_quantiles(l, x, q, 3, o2, s2);
+		badq += memcmp(o1, o2, sizeof(o1)) != 0;
+	}
+	CHECK(bad == 0, "save, load, predict = predict in memory");
+	CHECK(badq == 0, "save, load, quantiles = quantiles in memory");
+	CHECK(rf_ntrees(l) == 25 && rf_nnodes(l) == rf_nnodes(m) &&
+	    rf_oob_mse(l) == rf_oob_mse(m) && strcmp(rf_input_name(l, 1), "b")
+	    == 0 && strcmp(rf_target_name(l), "y") == 0 &&
+	    rf_model_params(l)->minleaf == 3, "metadata survives the file");
+	free(s1);
+	free(s2);
+	remove(path);
+	rf_free(m);
+	rf_free(l);
+	free_ds(&s);
+}
+
+/* The compiled table gives bit-identical predictions everywhere,
+ * including exactly on thresholds and outside the data. */
+static void
+test_compiled(void)
+{
+	struct ds s;
+	struct rf_params prm;
+	struct rf_model *m;
+	struct rng r;
+	size_t i, t, k, bad = 0, p;
+
+	for (p = 1; p <= 3; p++) {
+		make_ds(&s, p < 3 ? 120 : 40, p, 17 + p, 0);
+		rf_params_default(&prm);
+		prm.ntrees = 10;
+		m = rf_train(&s.d, &prm, NULL);
+		rng_seed(&r, 1, p);
+		rf_compile(m, RF_COMPILE_BYTES);
+		for (i = 0; i < 3000; i++) {
+			double x[3], a, b;
+
+			/* Training rows, random points, and points exactly on
+			 * the thresholds of tree 0. */
+			for (k = 0; k < p; k++) {
+				x[k] = i % 2 ? s.x[(i % s.n) * p + k] :
+				    rng_uniform(&r) * 14 - 2 + (double)k;
+				t = (size_t)rng_below(&r, m->tree[0].nnodes);
+				if (i % 3 == 0 &&
+				    m->tree[0].node[t].feat == (int32_t)k)
+					x[k] = m->tree[0].node[t].v;
+			}
+			b = rf_predict(m, x);
+			a = 0;
+			for (t = 0; t < rf_ntrees(m); t++)
+				a += (rf_tree_predict(m, t, x) - a) *
+				    m->inv[t];
+			bad += a != b;
+		}
+		CHECK(bad == 0 && rf_compiled_bytes(m) > 0, p == 1 ?
+		    "compiled table = trees (1 input)" : p == 2 ?
+		    "compiled table = trees (2 inputs)" :
+		    "compiled table = trees (3 inputs)");
+		rf_free(m);
+		free_ds(&s);
+	}
+}
+
+static void
+test_quantiles(void)
+{
+	struct ds s;
+	struct rf_params prm;
+	struct rf_model *m;
+	double q[4] = { 0, 0.25, 0.75, 1 }, o[4], x[2] = { 4, 5 };
+	void *scr;
+
+	make_ds(&s, 300, 2, 23, 0);
+	rf_params_default(&prm);
+	prm.ntrees = 30;
+	prm.minleaf = 5;
+	m = rf_train(&s.d, &prm, NULL);
+	scr = malloc(rf_quantile_scratch(m));
+	rf_quantiles(m, x, q, 4, o, scr);
+	CHECK(o[0] <= o[1] && o[1] <= o[2] && o[2] <= o[3] && o[0] < o[3],
+	    "quantiles are ordered");
+	CHECK(o[0] <= rf_predict(m, x) && rf_predict(m, x) <= o[3],
+	    "prediction lies between the extreme quantiles");
+	free(scr);
+	rf_free(m);
+	free_ds(&s);
+}
+
+static void
+test_envelope(void)
+{
+	struct ds s;
+	struct rf_params prm;
+	struct rf_model *m;
+	size_t i, bad = 0;
+	double out1[2] = { -5, 3 }, out2[2] = { 0.2, 10.8 }, nan2[2] = { 1, NAN };
+
+	make_ds(&s, 200, 2, 29, 0);
+	rf_params_default(&prm);
+	prm.ntrees = 3;
+	m = rf_train(&s.d, &prm, NULL);
+	for (i = 0; i < s.n; i++)
+		bad += rf_outside(m, s.x + 2 * i);
+	CHECK(bad == 0, "every training row lies inside the envelope");
+	CHECK(rf_outside(m, out1) && rf_outside(m, out2) &&
+	    rf_outside(m, nan2), "points off the data are outside");
+	CHECK(isnan(rf_predict(m, nan2)), "a missing input predicts NaN");
+	rf_free(m);
+	free_ds(&s);
+}
+
+/* minleaf counts bootstrap draws or distinct rows; every leaf obeys. */
+static void
+test_leaf_rules(void)
+{
+	struct ds s;
+	struct rf_params prm;
+	struct rf_model *m;
+	size_t t, i, k, bad = 0;
+	int rows;
+
+	make_ds(&s, 300, 2, 31, 0);
+	for (rows = 0; rows <= 1; rows++) {
+		rf_params_default(&prm);
+		prm.ntrees = 10;
+		prm.minleaf = 4;
+		prm.leaf_rows = rows;
+		m = rf_train(&s.d, &prm, NULL);
+		for (t = 0; t < prm.ntrees; t++) {
+			const struct rf_tree *tr = m->tree + t;
+
+			for (i = 0; i < tr->nnodes; i++) {
+				const struct rf_node *nd = tr->node + i;
+				size_t len, w = 0;
+
+				if (nd->feat >= 0)
+					continue;
+				len = (size_t)-nd->feat;
+				for (k = 0; k < len; k++)
+					w += tr->leaf[nd->right + k].count;
+				bad += (rows ? len : w) < 4;
+			}
+		}
+		CHECK(bad == 0, rows ? "every leaf holds minleaf rows" :
+		    "every leaf holds minleaf draws");
+		rf_free(m);
+	}
+	free_ds(&s);
+}
+
+/*
+ * test-rf damage KIND IN OUT: write IN with one kind of structural
+ * damage and a valid checksum, for the loader tests: root-leaf (the
+ * root becomes a leaf, so the tree ends early), feature (a split names
+ * an input that does not exist), row (a leaf names a row past the end),
+ * resum (no damage, checksum recomputed).
+ */
+static int
+damage(int argc, char **argv)
+{
+	size_t len, pos, rows, hl;
+	unsigned char *b;
+	const char *d;
+	FILE *fp;
+	char end[32];
+
+	if (argc != 5)
+		return 2;
+	b = slurp(argv[3], &len);
+	d = strstr((char *)b, "\ndata ");
+	rows = (size_t)atol(strstr((char *)b, "\nrows ") + 6);
+	hl = (size_t)(strchr(d + 1, '\n') - (char *)b) + 1;
+	pos = hl + 8 * rows;	/* first tree: nnodes, nleaf, root tag */
+	while (b[pos] & 0x80)
+		pos++;
+	pos++;
+	while (b[pos] & 0x80)
+		pos++;
+	pos++;
+	if (strcmp(argv[2], "root-leaf") == 0)
+		b[pos] = 0;
+	else if (strcmp(argv[2], "feature") == 0)
+		b[pos] = 9;
+	else if (strcmp(argv[2], "row") == 0) {
+		while (b[pos] != 0) {	/* skip splits: tag + 8 bytes */
+			pos += 9;
+		}
+		b[pos + 2] = 0x7f;	/* k = 1 assumed, row's first byte */
+		b[pos + 1] = 1;
+	} else if (strcmp(argv[2], "resum") != 0)
+		return 2;
+	snprintf(end, sizeof(end), "end %016llx\n", (unsigned long long)
+	    rf_checksum(b, len - 21));
+	memcpy(b + len - 21, end, 21);
+	fp = fopen(argv[4], "wb");
+	fwrite(b, 1, len, fp);
+	fclose(fp);
+	free(b);
+	return 0;
+}
+
+int
+main(int argc, char **argv)
+{
+	err_init("test-rf");
+	if (argc > 1 && strcmp(argv[1], "damage") == 0)
+		return damage(argc, argv);
+	test_reproduce();
+	test_root_split();
+	test_constant();
+	test_oob();
+	test_threads();
+	test_roundtrip();
+	test_compiled();
+	test_quantiles();
+	test_envelope();
+	test_leaf_rules();
+	return unit_done();
+}
