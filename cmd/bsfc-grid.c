@@ -1,0 +1,196 @@
+/* bsfc-grid: BSFC over a speed x power grid from an efficiency forest. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bsfc.h"
+#include "engine.h"
+#include "err.h"
+#include "num.h"
+#include "opt.h"
+#include "rf.h"
+
+static const char synopsis[] =
+    "[-ht] [-d delim] -e engine -m model | --measured file [-p digits]\n"
+    "                 [--line-gap rpm] [--speed from:to:step]\n"
+    "                 [--power from:to:step] [--full-load file] [--no-envelope]\n"
+    "                 [--mark] [--matrix | --optimum | --propeller]\n"
+    "                 [--propeller-k k] [--speed-input col] [--power-input col]";
+
+static void
+help(void)
+{
+	printf("usage: bsfc-grid %s\n\n", synopsis);
+	fputs(
+"Compute BSFC over a speed x power grid from a forest of eta_i(n, P) (Eq. 4\n"
+"solved for BSFC with the engine's friction model) or of BSFC itself, inside\n"
+"the full-load envelope.\n\n"
+"  -e, --engine FILE       engine definition (friction, Hu, full-load curve)\n"
+"  -m, --model FILE        forest from rf-train (inputs n_rpm, pe_kw)\n"
+"      --measured FILE     grid measured points (n_rpm, pe_kw, bsfc_g_kwh)\n"
+"                          instead: linear along and between speed lines\n"
+"      --line-gap R        speeds further apart than R r/min are separate\n"
+"                          lines (default 20)\n"
+"      --speed A:B:S       speeds from A to B by S r/min (default: the\n"
+"                          full-load curve's range, step 10)\n"
+"      --power A:B:S       powers in kW (default: step 1/50 of the maximum\n"
+"                          full-load power, up to it)\n"
+"      --full-load FILE    full-load curve (n_rpm, pe_max_kw or torque_max_nm);\n"
+"                          default: full_load_curve of the engine definition\n"
+"      --no-envelope       no full-load limit (every grid point)\n"
+"      --mark              keep points above full load, with inside = 0\n"
+"      --matrix            one row per speed, one column per power\n"
+"      --optimum           minimum BSFC over speed at each power\n"
+"      --propeller         BSFC along P = k n^3 (k through the rated point)\n"
+"      --propeller-k K     the propeller constant k in kW/(r/min)^3\n"
+"  -t, -d C, -p N          TSV, delimiter, significant digits\n"
+"  -h, --help; --version\n", stdout);
+}
+
+/* Parse "from:to:step". */
+static struct bsfc_range
+range_arg(const char *name, const char *arg)
+{
+	struct bsfc_range r;
+	char *s = estrdup(arg), *a = s, *b, *c;
+
+	if ((b = strchr(a, ':')) == NULL || (c = strchr(b + 1, ':')) == NULL)
+		opt_fail("option '%s': '%s' is not from:to:step", name, arg);
+	*b++ = '\0';
+	*c++ = '\0';
+	if (num_parse(a, &r.from) != NUM_OK || num_parse(b, &r.to) != NUM_OK ||
+	    num_parse(c, &r.step) != NUM_OK || !(r.step > 0) ||
+	    r.to < r.from || r.from < 0)
+		opt_fail("option '%s': '%s' is not from:to:step with "
+		    "0 <= from <= to and step > 0", name, arg);
+	free(s);
+	return r;
+}
+
+/* Default ranges from the full-load curve. */
+static void
+default_ranges(struct bsfc_opts *o, int have_speed, int have_power)
+{
+	double pmax = 0;
+	size_t i;
+
+	if (o->nfl == 0 && (!have_speed || !have_power))
+		die("--no-envelope needs --speed and --power");
+	for (i = 0; i < o->nfl; i++)
+		if (o->fl_pe[i] > pmax)
+			pmax = o->fl_pe[i];
+	if (!have_speed) {
+		o->speed.from = o->fl_n[0];
+		o->speed.to = o->fl_n[o->nfl - 1];
+		o->speed.step = 10;
+	}
+	if (!have_power) {
+		o->power.step = pmax / 50;
+		o->power.from = o->power.step;
+		o->power.to = pmax;
+	}
+}
+
+int
+main(int argc, char **argv)
+{
+	static const struct opt_long longopts[] = {
+		{ "help", OPT_NOARG, 'h' }, { "version", OPT_NOARG, 'V' },
+		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
+		{ "precision", OPT_ARG, 'p' }, { "engine", OPT_ARG, 'e' },
+		{ "model", OPT_ARG, 'm' }, { "speed", OPT_ARG, 1 },
+		{ "power", OPT_ARG, 2 }, { "full-load", OPT_ARG, 3 },
+		{ "no-envelope", OPT_NOARG, 4 }, { "mark", OPT_NOARG, 5 },
+		{ "matrix", OPT_NOARG, 6 }, { "optimum", OPT_NOARG, 7 },
+		{ "propeller", OPT_NOARG, 8 }, { "propeller-k", OPT_ARG, 9 },
+		{ "speed-input", OPT_ARG, 10 }, { "power-input", OPT_ARG, 11 },
+		{ "measured", OPT_ARG, 12 }, { "line-gap", OPT_ARG, 13 },
+		{ NULL, 0, 0 }
+	};
+	struct opt_state st = { 1, NULL, NULL, 0, "" };
+	struct bsfc_opts o;
+	const char *engine = NULL, *model = NULL, *full_load = NULL;
+	const char *measured = NULL;
+	double gap = 20;
+	struct bsfc_lines *lines = NULL;
+	const char *speed_col = "n_rpm", *power_col = "pe_kw";
+	int c, have_speed = 0, have_power = 0, no_envelope = 0, modes = 0;
+	long outside;
+	struct eng *e;
+	struct rf_model *m = NULL;
+
+	err_init("bsfc-grid");
+	opt_set_usage(synopsis);
+	memset(&o, 0, sizeof o);
+	o.delim = ',';
+	o.prop_k = NAN;
+	while ((c = opt_next(&st, argc, argv, "htd:p:e:m:", longopts)) != -1) {
+		switch (c) {
+		case 'h': help(); efclose(stdout, "<stdout>"); return 0;
+		case 'V': opt_version();
+		case 't': o.delim = '\t'; break;
+		case 'd': o.delim = opt_delim_arg(st.name, st.arg); break;
+		case 'p': o.digits = (int)opt_long_arg(st.name, st.arg, 1, 17);
+			break;
+		case 'e': engine = st.arg; break;
+		case 'm': model = st.arg; break;
+		case 1: o.speed = range_arg(st.name, st.arg); have_speed = 1;
+			break;
+		case 2: o.power = range_arg(st.name, st.arg); have_power = 1;
+			break;
+		case 3: full_load = st.arg; break;
+		case 4: no_envelope = 1; break;
+		case 5: o.mark = 1; break;
+		case 6: o.mode = BSFC_MATRIX; modes++; break;
+		case 7: o.mode = BSFC_OPTIMUM; modes++; break;
+		case 8: o.mode = BSFC_PROPELLER; modes++; break;
+		case 9: o.prop_k = opt_num_arg(st.name, st.arg, 1e-30, 1e6);
+			break;
+		case 10: speed_col = st.arg; break;
+		case 11: power_col = st.arg; break;
+		case 12: measured = st.arg; break;
+		case 13: gap = opt_num_arg(st.name, st.arg, 0, 1e5); break;
+		}
+	}
+	if (st.ind < argc)
+		opt_fail("no operands expected");
+	if (engine == NULL || (model == NULL) == (measured == NULL))
+		opt_fail("an engine definition (-e) and either a model (-m) or "
+		    "--measured are required");
+	if (modes > 1)
+		opt_fail("--matrix, --optimum and --propeller exclude each other");
+	if (!isnan(o.prop_k) && o.mode != BSFC_PROPELLER)
+		opt_fail("--propeller-k needs --propeller");
+	if (no_envelope && (full_load != NULL || o.mark))
+		opt_fail("--no-envelope excludes --full-load and --mark");
+	e = eng_load(engine);
+	o.eng = e;
+	if (model != NULL) {
+		o.model = m = rf_load(model);
+		bsfc_bind_model(&o, speed_col, power_col);
+	} else
+		o.lines = lines = bsfc_read_lines(measured, gap);
+	if (o.model != NULL && o.target == BSFC_TARGET_BSFC)
+		warnx("model target is bsfc_g_kwh: BSFC taken from the forest "
+		    "directly, eta_i from Eq. 4");
+	if (!no_envelope)
+		bsfc_load_full_load(&o, full_load, "n_rpm");
+	default_ranges(&o, have_speed, have_power);
+	if (o.mode == BSFC_PROPELLER && isnan(o.prop_k))
+		o.prop_k = eng_get(e, ENG_K_rated_power_kw) /
+		    pow(eng_get(e, ENG_K_rated_speed_rpm), 3);
+	outside = bsfc_run(&o, stdout);
+	if (outside > 0)
+		warnx("%ld point%s outside the forest's training data: the "
+		    "forest holds its edge values there", outside,
+		    outside == 1 ? " lies" : "s lie");
+	free(o.fl_n);
+	free(o.fl_pe);
+	if (m != NULL)
+		rf_free(m);
+	bsfc_free_lines(lines);
+	eng_free(e);
+	efclose(stdout, "<stdout>");
+	return 0;
+}
