@@ -67,20 +67,105 @@ sanitize:
 
 # The paper's pipeline on the shipped data (make -j2 figures works).
 # Every stage writes $@.tmp and renames it, so a failed stage leaves nothing
-# that looks complete.
-OUT = out
-PE  = data/paper-engine
-TNO = data/tno-40t
+# that looks complete; each rule names the tools and data it reads.
+OUT      = out
+PE       = data/paper-engine
+TNO      = data/tno-40t
+ETACALC  = $(B)/bin/eta-calc
+RFTRAIN  = $(B)/bin/rf-train
+RFPRED   = $(B)/bin/rf-predict
+BSFCGRID = $(B)/bin/bsfc-grid
+SVGPLOT  = $(B)/bin/svg-plot
+SYN      = Paper engine: SYNTHETIC stand-in data, not measured (the paper published none)
+RFOPT    = -x n_rpm,pe_kw -y eta_i --holdout 0.2
+GRID     = --speed 800:1500:20 --power 20:660:20
+FIGURES  = $(OUT)/fig3.svg $(OUT)/fig4.svg $(OUT)/fig5.svg $(OUT)/fig7.svg \
+           $(OUT)/fig8.svg $(OUT)/fig9.svg
 
-figures: $(OUT)/paper-eta.csv $(OUT)/tno-eta.csv
+figures: $(FIGURES) $(OUT)/report.md
 
-$(OUT)/paper-eta.csv: $(PE)/universal.csv $(PE)/engine.conf $(B)/bin/eta-calc
+# Efficiency stage (Eq. 3-4, 11-13).
+$(OUT)/paper-eta.csv: $(PE)/universal.csv $(PE)/engine.conf $(ETACALC)
 	@mkdir -p $(@D)
-	$(B)/bin/eta-calc -e $(PE)/engine.conf $(PE)/universal.csv > $@.tmp && mv $@.tmp $@
+	$(ETACALC) -e $(PE)/engine.conf $(PE)/universal.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
-$(OUT)/tno-eta.csv: $(TNO)/universal.csv $(TNO)/engine.conf $(TNO)/full-load.csv $(B)/bin/eta-calc
+$(OUT)/tno-eta.csv: $(TNO)/universal.csv $(TNO)/engine.conf $(TNO)/full-load.csv $(ETACALC)
 	@mkdir -p $(@D)
-	$(B)/bin/eta-calc -e $(TNO)/engine.conf $(TNO)/universal.csv > $@.tmp && mv $@.tmp $@
+	$(ETACALC) -e $(TNO)/engine.conf $(TNO)/universal.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+# The forest with the paper's settings (100 trees, minleaf 1) on a seeded 8:2
+# split: model, split rows (set, eta_i_pred) and the key,value report.
+$(OUT)/eta.rf $(OUT)/paper-split.csv $(OUT)/paper-train.csv &: $(OUT)/paper-eta.csv $(RFTRAIN)
+	$(RFTRAIN) $(RFOPT) -o $(OUT)/eta.rf --split-out $(OUT)/paper-split.csv \
+	    $(OUT)/paper-eta.csv > $(OUT)/paper-train.csv.tmp && \
+	    mv $(OUT)/paper-train.csv.tmp $(OUT)/paper-train.csv
+
+$(OUT)/tno.rf $(OUT)/tno-train.csv &: $(OUT)/tno-eta.csv $(RFTRAIN)
+	$(RFTRAIN) $(RFOPT) -o $(OUT)/tno.rf $(OUT)/tno-eta.csv > $(OUT)/tno-train.csv.tmp && \
+	    mv $(OUT)/tno-train.csv.tmp $(OUT)/tno-train.csv
+
+# Fig. 3: OOB error against the number of trees; Fig. 4: against minleaf.
+$(OUT)/fig3.csv: $(OUT)/paper-eta.csv $(RFTRAIN)
+	$(RFTRAIN) $(RFOPT) -n 300 --oob-curve $(OUT)/paper-eta.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/fig4.csv: $(OUT)/paper-eta.csv $(RFTRAIN)
+	$(RFTRAIN) $(RFOPT) --sweep minleaf=1:20 $(OUT)/paper-eta.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/fig3.svg: $(OUT)/fig3.csv $(SVGPLOT)
+	$(SVGPLOT) line -x trees -y oob_mse --vline 100=paper --legend none \
+	    --title 'Fig. 3: OOB error against the number of trees' \
+	    --caption '$(SYN). 8:2 split, minleaf 1.' $(OUT)/fig3.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/fig4.svg: $(OUT)/fig4.csv $(SVGPLOT)
+	$(SVGPLOT) line -x minleaf -y oob_mse --style oob_mse=line,markers --vline 1=paper \
+	    --legend none --title 'Fig. 4: OOB error against the minimum leaf size' \
+	    --caption '$(SYN). 100 trees, 8:2 split.' $(OUT)/fig4.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+# Fig. 5: predicted against measured eta_i (OOB for training rows).
+$(OUT)/fig5.svg: $(OUT)/paper-split.csv $(SVGPLOT)
+	$(SVGPLOT) scatter -x eta_i -y eta_i_pred -g set --ref y=x \
+	    --title 'Fig. 5: predicted against measured indicated efficiency' \
+	    --caption '$(SYN). Training rows: OOB predictions; test rows: held out.' \
+	    $(OUT)/paper-split.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+# Fig. 7: BSFC measured and predicted (Eq. 4 inverted) along the test speeds.
+$(OUT)/paper-bsfc-pred.csv: $(OUT)/paper-eta.csv $(OUT)/eta.rf $(RFPRED) $(ETACALC)
+	$(RFPRED) -m $(OUT)/eta.rf $(OUT)/paper-eta.csv | \
+	    $(ETACALC) -e $(PE)/engine.conf --inverse --eta eta_i_pred --suffix _pred > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/fig7.svg: $(OUT)/paper-bsfc-pred.csv $(SVGPLOT)
+	awk -F, '/^#/ || NR == 1 || !h { if (!/^#/) h = 1; print; next } \
+	    { for (s = 800; s <= 1500; s += 100) if (($$1 - s) ^ 2 < 100 && s != 900 && s != 1100 && s != 1300) { print; break } }' \
+	    $(OUT)/paper-bsfc-pred.csv | \
+	$(SVGPLOT) line -x pe_kw -y bsfc_g_kwh,bsfc_g_kwh_pred -g n_rpm --group-step 100 \
+	    --style bsfc_g_kwh=markers,label=measured --style bsfc_g_kwh_pred=line,label=predicted \
+	    --title 'Fig. 7: BSFC measured and predicted by the forest along each speed' \
+	    --caption '$(SYN).' > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+# Fig. 8 and 9: the BSFC map over the full-load envelope.
+$(OUT)/paper-grid.csv: $(OUT)/eta.rf $(PE)/engine.conf $(PE)/full-load.csv $(BSFCGRID)
+	$(BSFCGRID) -e $(PE)/engine.conf -m $(OUT)/eta.rf $(GRID) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/paper-grid-measured.csv: $(PE)/universal.csv $(PE)/engine.conf $(PE)/full-load.csv $(BSFCGRID)
+	@mkdir -p $(@D)
+	$(BSFCGRID) -e $(PE)/engine.conf --measured $(PE)/universal.csv $(GRID) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/fig8.svg: $(OUT)/paper-grid.csv $(SVGPLOT)
+	$(SVGPLOT) surface -x n_rpm -y pe_kw -z bsfc_g_kwh \
+	    --title 'Fig. 8: BSFC surface predicted by the forest' \
+	    --caption '$(SYN).' $(OUT)/paper-grid.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/fig9.svg: $(OUT)/paper-grid.csv $(OUT)/paper-grid-measured.csv $(SVGPLOT)
+	$(SVGPLOT) contour -x n_rpm -y pe_kw -z bsfc_g_kwh \
+	    --levels 198,200,203,206,210,215,220,230,240,260,290 \
+	    --label 'predicted (forest)' --overlay $(OUT)/paper-grid-measured.csv \
+	    --overlay-label measured \
+	    --title 'Fig. 9: iso-BSFC lines, predicted over measured' \
+	    --caption '$(SYN).' $(OUT)/paper-grid.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+# The numbers: the paper's beside ours, for the paper engine and the TNO map.
+$(OUT)/report.md: data/report.sh $(OUT)/paper-train.csv $(OUT)/tno-train.csv $(OUT)/fig3.csv $(OUT)/fig4.csv
+	sh data/report.sh $(OUT) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 bench: $(BIN)
 	@sh tests/bench/run -b $(B) $(BENCH)

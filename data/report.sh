@@ -1,0 +1,111 @@
+#!/bin/sh
+# report.sh: out/report.md from the outputs of `make figures`: the paper's
+# numbers beside ours.  usage: sh data/report.sh OUTDIR > report.md
+# Reads OUTDIR/paper-train.csv, tno-train.csv (rf-train key,value reports),
+# fig3.csv (trees,oob_mse), fig4.csv (minleaf,oob_mse) and, when present,
+# OUTDIR/fig10-summary.csv (the engine model's errors).
+set -eu
+out=$1
+
+# value FILE KEY: the value of KEY in an rf-train report
+value() {
+	awk -F, -v k="$2" '$1 == k { print $2; found = 1 } END { if (!found) print "n/a" }' "$1"
+}
+# fmt X: four significant digits
+fmt() {
+	awk -v x="$1" 'BEGIN { if (x == "n/a") print x; else printf "%.4g\n", x }'
+}
+
+forest_table() {	# report-file label
+	f=$1
+	echo "| metric | ours, OOB on training rows | ours, held-out test rows | ours, training rows in-sample |"
+	echo "|---|---|---|---|"
+	for m in rmse mae r2 rel_mae; do
+		case $m in
+		rmse) name="RMSE (Eq. 6)" ;; mae) name="MAE" ;;
+		r2) name="R2 (Eq. 7)" ;; rel_mae) name="relative MAE (Eq. 8)" ;;
+		esac
+		echo "| $name | $(fmt "$(value "$f" oob_$m)") | $(fmt "$(value "$f" test_$m)") | $(fmt "$(value "$f" train_$m)") |"
+	done
+	for m in rmse mae; do
+		echo "| $m, normalised target (Eq. 5) | $(fmt "$(value "$f" oob_${m}_norm)") | $(fmt "$(value "$f" test_${m}_norm)") | $(fmt "$(value "$f" train_${m}_norm)") |"
+	done
+}
+
+params() {
+	f=$1
+	echo "Rows: $(value "$f" rows) ($(value "$f" train_rows) training, $(value "$f" test_rows) test,"\
+	    "seeded 8:2 split, seed $(value "$f" seed)).  Forest: $(value "$f" trees) trees,"\
+	    "minleaf $(value "$f" min_leaf) (counting $(value "$f" leaf_rule)), mtry $(value "$f" mtry)"\
+	    "of $(value "$f" inputs) inputs, bootstrap, target normalised by Eq. 5: $(value "$f" normalize)."
+}
+
+p=$out/paper-train.csv
+cat <<HDR
+# Reproduction report
+
+Made by \`make figures\` from the data shipped in \`data/\`.  Wang, Li and Wu
+(2024) publish their numbers but not their data.
+
+## Random forest of the indicated efficiency, paper engine
+
+**Data set: \`data/paper-engine/universal.csv\`, a SYNTHETIC stand-in for the
+paper's unpublished test-bench map (Table 1 engine, 8 cylinders), not a
+measurement.**  Inputs n_rpm and pe_kw, target eta_i from eta-calc
+(Eq. 3-4, 11-13).
+
+$(params "$p")
+
+| metric | paper, training set | paper, test set | ours, OOB on training rows | ours, test rows |
+|---|---|---|---|---|
+| "MSE" as printed (read as RMSE, see below) | 0.0056 | 0.0059 | $(fmt "$(value "$p" oob_rmse)") | $(fmt "$(value "$p" test_rmse)") |
+| MAE | 0.0038 | 0.0043 | $(fmt "$(value "$p" oob_mae)") | $(fmt "$(value "$p" test_mae)") |
+| R2 | 0.9684 | 0.9612 | $(fmt "$(value "$p" oob_r2)") | $(fmt "$(value "$p" test_r2)") |
+
+The paper's "MSE" values are larger than its MAE values, which is impossible
+for a mean squared error of efficiencies near 0.45 unless it is a root mean
+square error; we compare them with our RMSE.  The paper evaluates its
+training set "using OOB estimation" (its Fig. 5), so our training column is
+the OOB one.
+
+All our metrics, in the target's units (eta_i) and normalised:
+
+$(forest_table "$p")
+
+HDR
+
+awk -F, 'NR > 1 { t[NR - 1] = $1; e[NR - 1] = $2; n = NR - 1 }
+	END {
+		final = e[n]; k = n
+		while (k > 1 && (e[k - 1] - final) ^ 2 <= (0.02 * final) ^ 2) k--
+		printf "Parameter choice (Fig. 3): the OOB error stays within 2 %% of its "
+		printf "%d-tree value (%.4g) from %d trees on; at 100 trees it is %.4g. ", t[n], final, t[k], e[100]
+		printf "The paper saw its curve flatten at 80 trees and chose 100.\n"
+	}' "$out/fig3.csv"
+echo
+awk -F, 'NR > 1 && (best == "" || $2 < best) { best = $2; at = $1 }
+	NR == 2 { first = $2 }
+	END {
+		printf "Fig. 4: the OOB error is smallest at minleaf %d (%.4g; %.4g at minleaf 1). ", at, best, first
+		printf "The paper found its minimum at minleaf 1 and chose 1.\n"
+	}' "$out/fig4.csv"
+echo
+
+t=$out/tno-train.csv
+cat <<TNO
+
+## Random forest of the indicated efficiency, TNO test-bed map (measured)
+
+**Data set: \`data/tno-40t/universal.csv\`, a steady-state fuel map measured on
+a heavy-duty test bed at TNO (VECTO demo data, EUPL), friction from its
+measured motoring-torque curve.**  Same settings as above.
+
+$(params "$t")
+
+$(forest_table "$t")
+TNO
+
+if [ -f "$out/fig10-summary.md" ]; then
+	echo
+	cat "$out/fig10-summary.md"
+fi
