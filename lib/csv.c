@@ -186,7 +186,16 @@ read_comments(struct csv_reader *r)
 {
 	int c;
 
-	while (peekch(r) == '#') {
+	for (;;) {
+		/* empty lines may separate comment blocks */
+		while ((c = peekch(r)) == '\n' || (c == '\r' &&
+		    r->ipos + 1 < r->ilen && r->ibuf[r->ipos + 1] == '\n')) {
+			if (getch(r) == '\r')
+				getch(r);
+			r->line++;
+		}
+		if (c != '#')
+			break;
 		r->reclen = 0;
 		while ((c = getch(r)) != EOF && c != '\n') {
 			if (c == '\0')
