@@ -430,7 +430,8 @@ csv_put_str(struct csv_writer *w, const char *s)
 	for (p = s; *p != '\0'; p++)
 		if (*p == w->delim || *p == '"' || *p == '\r' || *p == '\n')
 			break;
-	if (*p == '\0') {
+	/* a row starting with '#' would read back as a comment */
+	if (*p == '\0' && !(w->nfield == 1 && s[0] == '#')) {
 		fputs(s, w->fp);
 		return;
 	}

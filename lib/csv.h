@@ -76,7 +76,7 @@ void csv_close(struct csv_reader *r);
 /*
  * Writer: fields are written as they come and a row ends with LF.  CSV
  * fields are quoted only when they hold the delimiter, a quote, CR or
- * LF; a TSV field holding TAB, CR or LF is an error (die), since TSV has
+ * LF, or start a row with '#' (which would read as a comment); a TSV field holding TAB, CR or LF is an error (die), since TSV has
  * no quoting.  Numbers go through num_format with `digits`.
  */
 struct csv_writer {
