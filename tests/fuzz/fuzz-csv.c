@@ -96,11 +96,11 @@ write_all(void *arg)
 
 /*
  * A table the writer cannot give back unchanged by design: a lone empty
- * field (an empty line, skipped), or a first written field starting
- * with '#' or a BOM (read back as a comment or a BOM).
+ * field (an empty line, skipped), a first written field starting with a
+ * BOM, or in TSV (no quoting) with '#' (read back as a BOM, a comment).
  */
 static int
-lossy(const struct table *t, int header)
+lossy(const struct table *t, int header, int tsv)
 {
 	const char *p = t->text, *end = t->text + t->len;
 	size_t i;
@@ -113,7 +113,8 @@ lossy(const struct table *t, int header)
 	if (!header)
 		for (i = 0; i < t->ncols; i++)
 			p += strlen(p) + 1;
-	return p < end && (*p == '#' || (unsigned char)*p == 0xEF);
+	return p < end && ((*p == '#' && tsv) ||
+	    (unsigned char)*p == 0xEF);
 }
 
 int
@@ -133,7 +134,8 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	j.t = &t;
 	fz_file(NULL, NULL, 0);
 	fz_file("fuzz.csv", data + 1, size - 1);
-	if (fz_try(read_all, &j) || t.nrec + j.header == 0 || lossy(&t, j.header))
+	if (fz_try(read_all, &j) || t.nrec + j.header == 0 ||
+	    lossy(&t, j.header, j.delim == '\t'))
 		goto done;
 	if ((j.out = open_memstream(&out, &outlen)) == NULL)
 		abort();
