@@ -53,7 +53,7 @@ help(void)
 "  --levels A,B,...    contour levels; --nlevels N: about N automatic ones\n"
 "  --label, --overlay-label TEXT  names of the two contour data sets\n"
 "  --inside COL        rows where COL is 0 are outside (default 'inside')\n"
-"  --view AZ,EL        surface view angles in degrees (default -50,28)\n"
+"  --view AZ,EL        surface view angles in degrees (default -130,30)\n"
 "  --xrange, --yrange, --zrange A:B  fixed axis ranges\n"
 "  --title, --caption, --xlabel, --ylabel, --zlabel TEXT\n"
 "  --legend WHERE      auto, none, right, ne, nw, se or sw\n"

@@ -24,8 +24,8 @@ svgp_defaults(struct svgp_opts *o)
 	o->gstep = o->fstep = 0;
 	o->xlo = o->xhi = o->ylo = o->yhi = o->zlo = o->zhi = num_missing();
 	o->nlevels = 10;
-	o->azimuth_deg = -50;
-	o->elevation_deg = 28;
+	o->azimuth_deg = -130;
+	o->elevation_deg = 30;
 	o->inside = "inside";
 	o->legend = "auto";
 }
