@@ -369,6 +369,8 @@ drop_hull_slivers(const double *u, const double *v, size_t (*tri)[3],
 			    (i + 1 < ne && e[i + 1].a == e[i].a &&
 			    e[i + 1].b == e[i].b))
 				continue;	/* shared: not on the boundary */
+			if (tri[e[i].seg][0] == SVGM_NOVERT)
+				continue;	/* removed by its other edge */
 			a = e[i].a;
 			b = e[i].b;
 			c = tri[e[i].seg][(e[i].end + 2) % 3];
@@ -578,7 +580,8 @@ join_segs(struct segs *s, void (*fn)(const double *, const double *,
 	char *done = ecalloc(s->n + 1, 1);
 	size_t i, start, cur, np, pass;
 
-	memcpy(e, s->e, 2 * s->n * sizeof *e);
+	if (s->n > 0)
+		memcpy(e, s->e, 2 * s->n * sizeof *e);
 	qsort(e, 2 * s->n, sizeof *e, cmp_endp);
 	for (i = 0; i < 2 * s->n; i++)
 		partner[i] = SVGM_NOVERT;

@@ -40,6 +40,7 @@ static void fit_page(struct surf *s, double x0, double y0, double x1,
 static void draw_walls(struct surf *s);
 static void wall_grid(struct surf *s, int fixed, double val);
 static void draw_faces(struct surf *s);
+static int in_range(const struct surf *s, size_t i);
 static int cmp_face(const void *a, const void *b);
 static void draw_axis(struct surf *s, int which);
 static void label_box(double x, double y, int anchor, double w,
@@ -179,12 +180,28 @@ cmp_face(const void *a, const void *b)
 	return (p->cell > q->cell) - (p->cell < q->cell);
 }
 
+/* Whether every corner of cell i lies inside the x and y ranges. */
+static int
+in_range(const struct surf *s, size_t i)
+{
+	size_t k, v;
+	double x, y;
+
+	for (k = 0; k < 4 && (v = s->m.cell[i][k]) != SVGM_NOVERT; k++) {
+		x = norm(&s->ax, s->m.x[v]);
+		y = norm(&s->ay, s->m.y[v]);
+		if (x < -1e-9 || x > 1 + 1e-9 || y < -1e-9 || y > 1 + 1e-9)
+			return 0;
+	}
+	return 1;
+}
+
 /* Every cell, far ones first (painter's algorithm), by mean height. */
 static void
 draw_faces(struct surf *s)
 {
 	struct face *f = ereallocarray(NULL, s->m.ncell + 1, sizeof *f);
-	double px[4], py[4], d, zsum, area = 0;
+	double px[4], py[4], d, zsum, area = 0, a;
 	char col[8], attrs[160];
 	size_t i, k, nc, v;
 	int fine;
@@ -192,19 +209,21 @@ draw_faces(struct surf *s)
 	for (i = 0; i < s->m.ncell; i++) {
 		nc = s->m.cell[i][3] == SVGM_NOVERT ? 3 : 4;
 		f[i].depth = 0;
-		f[i].cell = i;
+		f[i].cell = in_range(s, i) ? i : SVGM_NOVERT;
 		for (k = 0; k < nc; k++) {
 			data_point(s, s->m.cell[i][k], &px[k], &py[k], &d);
 			f[i].depth += d / (double)nc;
 		}
-		for (k = 0; k < nc; k++)
-			area += fabs(px[k] * py[(k + 1) % nc] -
-			    px[(k + 1) % nc] * py[k]) / 2;
+		for (a = 0, k = 0; k < nc; k++)
+			a += px[k] * py[(k + 1) % nc] - px[(k + 1) % nc] * py[k];
+		area += fabs(a) / 2;
 	}
 	/* cells under ~6 px get no mesh lines, which would hide the colour */
 	fine = area / (double)(s->m.ncell ? s->m.ncell : 1) < 36;
 	qsort(f, s->m.ncell, sizeof *f, cmp_face);
 	for (i = 0; i < s->m.ncell; i++) {
+		if (f[i].cell == SVGM_NOVERT)
+			continue;
 		nc = s->m.cell[f[i].cell][3] == SVGM_NOVERT ? 3 : 4;
 		zsum = 0;
 		for (k = 0; k < nc; k++) {
@@ -404,8 +423,10 @@ svgp_surface(const struct svgp_opts *o, struct csv_reader *r, FILE *out)
 	svg_mesh_read(r, o->xcol ? o->xcol : "n_rpm",
 	    o->ycols ? o->ycols : "pe_kw", o->zcol ? o->zcol : "bsfc_g_kwh",
 	    o->inside, &s->m);
-	svg_axis_fixed(&s->ax, s->m.xmin, s->m.xmax, 6);
-	svg_axis_fixed(&s->ay, s->m.ymin, s->m.ymax, 6);
+	svg_axis_fixed(&s->ax, isnan(o->xlo) ? s->m.xmin : o->xlo,
+	    isnan(o->xlo) ? s->m.xmax : o->xhi, 6);
+	svg_axis_fixed(&s->ay, isnan(o->ylo) ? s->m.ymin : o->ylo,
+	    isnan(o->ylo) ? s->m.ymax : o->yhi, 6);
 	if (!isnan(o->zlo))
 		svg_axis_fixed(&s->az, o->zlo, o->zhi, 6);
 	else
