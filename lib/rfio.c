@@ -49,7 +49,7 @@ static size_t r_key_count(struct rin *r, const char *key, size_t max);
 static double r_key_num(struct rin *r, const char *key, int nan_ok);
 static char *r_name_line(struct rin *r, const char *key, double *min,
     double *max);
-static uint64_t r_varint(struct rin *r, uint64_t max);
+static uint64_t r_varint(struct rin *r, uint64_t max, const char *what);
 static double r_double(struct rin *r);
 static void r_header(struct rin *r, struct rf_model *m, size_t *nodes,
     size_t *leaves, size_t *nbin);
@@ -464,7 +464,7 @@ r_header(struct rin *r, struct rf_model *m, size_t *nodes, size_t *leaves,
 }
 
 static uint64_t
-r_varint(struct rin *r, uint64_t max)
+r_varint(struct rin *r, uint64_t max, const char *what)
 {
 	uint64_t v = 0;
 	int shift = 0;
@@ -481,7 +481,7 @@ r_varint(struct rin *r, uint64_t max)
 			break;
 	}
 	if (v > max)
-		bad(r, "damaged model file (a tree value is out of range)");
+		die_at(r->name, 0, "damaged model file (%s)", what);
 	return v;
 }
 
@@ -507,14 +507,16 @@ static void
 r_leaf(struct rin *r, struct rf_model *m, struct rf_tree *t,
     struct rf_node *nd, uint32_t *seen, uint32_t stamp)
 {
-	size_t k, len = (size_t)r_varint(r, t->nleaf);
+	size_t k, len = (size_t)r_varint(r, t->nleaf, "leaf size out of range");
 	struct rf_leafrow *lr = t->leaf + nd->right;
 
 	if (len < 1 || (size_t)nd->right + len > t->nleaf)
 		bad(r, "damaged model file (leaf rows out of range)");
 	for (k = 0; k < len; k++) {
-		lr[k].row = (uint32_t)r_varint(r, m->nrows - 1);
-		lr[k].count = (uint32_t)r_varint(r, 0xffffffffu);
+		lr[k].row = (uint32_t)r_varint(r, m->nrows - 1,
+		    "leaf row out of range");
+		lr[k].count = (uint32_t)r_varint(r, 0xffffffffu,
+		    "bad leaf count");
 		if (lr[k].count < 1 || seen[lr[k].row] == stamp)
 			bad(r, "damaged model file (bad leaf rows)");
 		seen[lr[k].row] = stamp;
@@ -535,15 +537,16 @@ r_tree(struct rin *r, struct rf_model *m, struct rf_tree *t,
 {
 	size_t i, sp = 0, np = 0;
 
-	t->nnodes = (size_t)r_varint(r, 0x7fffffff);
-	t->nleaf = (size_t)r_varint(r, m->nrows);
+	t->nnodes = (size_t)r_varint(r, 0x7fffffff, "bad tree size");
+	t->nleaf = (size_t)r_varint(r, m->nrows, "bad tree size");
 	if (t->nnodes < 1 || t->nleaf < 1 || t->nnodes > 2 * t->nleaf - 1)
 		bad(r, "damaged model file (bad tree size)");
 	t->node = ereallocarray(NULL, t->nnodes, sizeof(*t->node));
 	t->leaf = ereallocarray(NULL, t->nleaf, sizeof(*t->leaf));
 	for (i = 0; i < t->nnodes; i++) {
 		struct rf_node *nd = t->node + i;
-		uint64_t tag = r_varint(r, m->p);
+		uint64_t tag = r_varint(r, m->p,
+		    "split feature out of range");
 
 		if (tag > 0) {
 			nd->feat = (int32_t)(tag - 1);

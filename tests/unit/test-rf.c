@@ -463,11 +463,13 @@ test_leaf_rules(void)
 }
 
 /*
- * test-rf damage KIND IN OUT: write IN with one kind of structural
- * damage and a valid checksum, for the loader tests: root-leaf (the
- * root becomes a leaf, so the tree ends early), feature (a split names
- * an input that does not exist), row (a leaf names a row past the end),
- * resum (no damage, checksum recomputed).
+ * test-rf damage KIND IN OUT: write IN with one kind of damage to the
+ * first tree and a valid checksum, for the loader tests: more-nodes and
+ * fewer-nodes (the node count no longer matches the structure: a tree
+ * ending early, or a right child past the tree's end), feature (a split
+ * names an input that does not exist), row (a leaf names a row past the
+ * end), resum (no damage, checksum recomputed).  Node counts and rows
+ * are assumed below 128 (one-byte varints).
  */
 static int
 damage(int argc, char **argv)
@@ -484,23 +486,18 @@ damage(int argc, char **argv)
 	d = strstr((char *)b, "\ndata ");
 	rows = (size_t)atol(strstr((char *)b, "\nrows ") + 6);
 	hl = (size_t)(strchr(d + 1, '\n') - (char *)b) + 1;
-	pos = hl + 8 * rows;	/* first tree: nnodes, nleaf, root tag */
-	while (b[pos] & 0x80)
-		pos++;
-	pos++;
-	while (b[pos] & 0x80)
-		pos++;
-	pos++;
-	if (strcmp(argv[2], "root-leaf") == 0)
-		b[pos] = 0;
+	pos = hl + 8 * rows;	/* first tree: nnodes, nleaf, nodes */
+	if (strcmp(argv[2], "more-nodes") == 0) {
+		b[pos] += 2;
+		b[pos + 1]++;
+	} else if (strcmp(argv[2], "fewer-nodes") == 0)
+		b[pos]--;
 	else if (strcmp(argv[2], "feature") == 0)
-		b[pos] = 9;
+		b[pos + 2] = 9;
 	else if (strcmp(argv[2], "row") == 0) {
-		while (b[pos] != 0) {	/* skip splits: tag + 8 bytes */
-			pos += 9;
-		}
-		b[pos + 2] = 0x7f;	/* k = 1 assumed, row's first byte */
-		b[pos + 1] = 1;
+		for (pos += 2; b[pos] != 0; pos += 9)
+			;	/* splits: tag and 8 bytes */
+		b[pos + 2] = 0x7f;	/* the first leaf's first row */
 	} else if (strcmp(argv[2], "resum") != 0)
 		return 2;
 	snprintf(end, sizeof(end), "end %016llx\n", (unsigned long long)
