@@ -1,4 +1,5 @@
 /* mvem-sim: the dynamic mean value engine model (paper Fig. 6, Fig. 10). */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -165,8 +166,9 @@ main(int argc, char **argv)
 		opt_fail("an engine definition is required (-e file)");
 	if ((run == RUN_SCENARIO || run == RUN_LOADCHAR) && eta == NULL)
 		opt_fail("an efficiency source is required (--eta src)");
-	if (run == RUN_SCENARIO && o.interval_s < o.h_s * (1 - 1e-9))
-		opt_fail("--interval must not be shorter than --step");
+	if (run == RUN_SCENARIO && fabs(o.interval_s / o.h_s -
+	    round(o.interval_s / o.h_s)) > 1e-6 * o.interval_s / o.h_s + 1e-9)
+		opt_fail("--interval must be a whole number of steps (--step)");
 	if (eta != NULL)
 		src = mvem_src_open(eta);
 	if (engine != NULL) {

@@ -14,6 +14,7 @@
 #define LAMBDA_CAP 12.0		/* lambda without fuel (E7) */
 #define P_GUARD 0.3e5		/* pressures in formulas [Pa] (spec 3.9) */
 
+
 /* Parameters read straight from a key: field, key, factor to SI. */
 static const struct {
 	size_t off;
@@ -62,6 +63,25 @@ static const struct {
 	{ offsetof(struct mvem_par, t_cm), ENG_K_turb_c_m, 1 },
 	{ offsetof(struct mvem_par, xi_w), ENG_K_wall_loss_frac, 1 },
 };
+
+/* Inline min, max and clamp: the hot path calls no libm for these. */
+static inline double
+maxd(double a, double b)
+{
+	return a > b ? a : b;
+}
+
+static inline double
+mind(double a, double b)
+{
+	return a < b ? a : b;
+}
+
+static inline double
+clampd(double x, double lo, double hi)
+{
+	return x < lo ? lo : x > hi ? hi : x;
+}
 
 static void compressor(const struct mvem_par *p, double p_im, double w_tc,
     struct mvem_out *o);
@@ -143,20 +163,20 @@ compressor(const struct mvem_par *p, double p_im, double w_tc,
     struct mvem_out *o)
 {
 	double p_af = p->p_amb * (1 - p->eps_af);
-	double wc = fmax(w_tc, 0) * p->sqrt_tref_taf, u = p->c_r * wc;
+	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf, u = p->c_r * wc;
 	double pimax, mmax, ms, r, dev, tc;
 
-	o->pi_c = fmax(p_im / (1 - p->eps_ic) / p_af, 1);
+	o->pi_c = maxd(p_im / (1 - p->eps_ic) / p_af, 1);
 	o->n_corr = wc / p->c_wn;
 	pimax = pow(1 + p->kc_pimax * u * u, 1 / p->ka);
-	mmax = fmax(p->c_a0 + o->n_corr * (p->c_a1 + o->n_corr * p->c_a2),
+	mmax = maxd(p->c_a0 + o->n_corr * (p->c_a1 + o->n_corr * p->c_a2),
 	    1e-6);
 	r = o->pi_c / pimax;
 	ms = r < 1 ? mmax * sqrt(1 - r * r) : 0;
 	o->mu = ms / mmax;
 	o->w_c = ms * (p_af / p->c_pref) / p->sqrt_tref_taf;
 	dev = o->n_corr - p->c_nopt;
-	o->eta_c = stats_clamp(p->c_etamax - p->c_qmu * (o->mu - p->c_muopt) *
+	o->eta_c = clampd(p->c_etamax - p->c_qmu * (o->mu - p->c_muopt) *
 	    (o->mu - p->c_muopt) - p->c_qn * dev * dev, 0.40, 0.90);
 	tc = p->t_amb * (1 + (pow(o->pi_c, p->ka) - 1) / o->eta_c);
 	o->t_c = tc;
@@ -172,7 +192,7 @@ cylinder_air(const struct mvem_par *p, double p_im, double p_em,
 	double nu = o->n_rpm / p->n_r_rpm;
 	double res = (p->rc - pow(p_em / p_im, 1 / p->g_a)) / (p->rc - 1);
 
-	o->eta_v = (p->ve0 + nu * (p->ve1 + nu * p->ve2)) * fmax(res, 0);
+	o->eta_v = (p->ve0 + nu * (p->ve1 + nu * p->ve2)) * maxd(res, 0);
 	o->w_e = o->eta_v * p_im * p->vd_m3 * o->n_rpm /
 	    (120 * p->r_a * o->t_im);
 }
@@ -187,9 +207,9 @@ fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
 {
 	double qmax = stats_interp(p->qmax->x, p->qmax->y, p->qmax->n,
 	    o->n_rpm);
-	double qsmoke = o->w_e * 120 / (p->z * fmax(o->n_rpm, 1)) /
+	double qsmoke = o->w_e * 120 / (p->z * maxd(o->n_rpm, 1)) /
 	    (p->lambda_min * p->afs) / p->q_r_kg;
-	double qlim = fmin(qmax, qsmoke), e, u = 0, q;
+	double qlim = mind(qmax, qsmoke), e, u = 0, q;
 
 	*dxi = 0;
 	if (in->mode == MVEM_FREE) {
@@ -203,9 +223,9 @@ fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
 	else {
 		/* fixed fuel: the limiters do not apply (map building) */
 		o->limiter = 0;
-		return in->fuel_cut ? 0 : fmax(in->q_fix_pu, 0);
+		return in->fuel_cut ? 0 : maxd(in->q_fix_pu, 0);
 	}
-	q = stats_clamp(u, 0, fmax(qlim, 0));
+	q = clampd(u, 0, maxd(qlim, 0));
 	o->limiter = 0;
 	if (u > qlim)
 		o->limiter = qmax <= qsmoke ? MVEM_LIM_QMAX : MVEM_LIM_SMOKE;
@@ -226,7 +246,7 @@ set_fuel(const struct mvem_par *p, const struct mvem_in *in, double q,
 	o->q_pu = q;
 	o->mf_kg_s = q * p->q_r_kg * p->z * o->n_rpm / 120;
 	o->lambda = o->mf_kg_s > 0 ?
-	    fmin(o->w_e / (p->afs * o->mf_kg_s), LAMBDA_CAP) : LAMBDA_CAP;
+	    mind(o->w_e / (p->afs * o->mf_kg_s), LAMBDA_CAP) : LAMBDA_CAP;
 	o->eta_i = mvem_src_uses_power(in->src) ? in->eta_hold :
 	    mvem_src_eta(in->src, o->lambda, o->n_rpm, NAN);
 }
@@ -267,12 +287,12 @@ turbine(const struct mvem_par *p, double p_im, double p_em, double w_tc,
 	o->pi_t = pi;
 	a = p_em * f / sqrt(p->r_e * o->t_em);
 	o->w_t = p->t_area * a;
-	uwg = stats_clamp((p_im - p->wg_p_open) /
+	uwg = clampd((p_im - p->wg_p_open) /
 	    (p->wg_p_full - p->wg_p_open), 0, 1);
 	o->w_wg = p->wg_area > 0 ? uwg * p->wg_area * a : 0;
 	dh = pi < 1 ? p->cp_e * o->t_em * (1 - pow(pi, p->ke)) : 0;
-	o->bsr = p->t_r * fmax(w_tc, 0) / sqrt(2 * dh + 1e-6);
-	o->eta_t = stats_clamp(p->t_etamax - p->t_cm * (o->bsr - p->t_bsropt) *
+	o->bsr = p->t_r * maxd(w_tc, 0) / sqrt(2 * dh + 1e-6);
+	o->eta_t = clampd(p->t_etamax - p->t_cm * (o->bsr - p->t_bsropt) *
 	    (o->bsr - p->t_bsropt), 0.30, 0.90);
 	o->p_t_w = o->w_t * o->eta_t * dh;
 }
@@ -285,11 +305,11 @@ load_torque(const struct mvem_par *p, const struct mvem_in *in, double w)
 
 	switch (in->load) {
 	case MVEM_LOAD_POWER:
-		return in->load_val * 1e3 / fmax(w, 1);
+		return in->load_val * 1e3 / maxd(w, 1);
 	case MVEM_LOAD_PROPELLER:
 		return in->load_val * p->prop_k * n * n;
 	case MVEM_LOAD_GENERATOR:
-		return in->load_val * 1e3 / (p->gen_eff * fmax(w, 1));
+		return in->load_val * 1e3 / (p->gen_eff * maxd(w, 1));
 	default:
 		return in->load_val;
 	}
@@ -300,12 +320,12 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o)
 {
 	struct mvem_out tmp;
-	double w, p_im = fmax(x[MVEM_PIM], P_GUARD);
-	double p_em = fmax(x[MVEM_PEM], P_GUARD), q, dxi, pref;
+	double w, p_im = maxd(x[MVEM_PIM], P_GUARD);
+	double p_em = maxd(x[MVEM_PEM], P_GUARD), q, dxi, pref;
 
 	if (o == NULL)
 		o = &tmp;
-	w = in->mode == MVEM_FREE ? fmax(x[MVEM_WE], 0) :
+	w = in->mode == MVEM_FREE ? maxd(x[MVEM_WE], 0) :
 	    in->n_set_rpm * NUM_PI / 30;
 	o->n_rpm = RPM(w);
 	compressor(p, p_im, x[MVEM_WTC], o);
@@ -315,7 +335,7 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 	exhaust_temp(p, in, o);
 	turbine(p, p_im, p_em, x[MVEM_WTC], o);
 	/* (E9), paper Eq. 9 and Eq. 11-13 */
-	o->t_i_nm = o->eta_i * p->hu_j_kg * o->mf_kg_s / fmax(w, 1);
+	o->t_i_nm = o->eta_i * p->hu_j_kg * o->mf_kg_s / maxd(w, 1);
 	o->t_f_nm = eng_friction_torque_nm(p->eng, o->n_rpm);
 	o->t_e_nm = o->t_i_nm - o->t_f_nm;
 	o->pe_w = o->t_e_nm * w;
@@ -324,7 +344,7 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 	o->t_load_nm = in->mode == MVEM_FREE ? load_torque(p, in, w) :
 	    o->t_e_nm;
 	if (in->mode == MVEM_SPEED) {
-		pref = p->p_r_w * fmax(o->n_rpm, 1) / p->n_r_rpm;
+		pref = p->p_r_w * maxd(o->n_rpm, 1) / p->n_r_rpm;
 		dxi = (in->p_dem_kw * 1e3 - o->pe_w) / pref / p->fc_tau_s;
 		if ((x[MVEM_XI] > o->q_pu && dxi > 0) ||
 		    (x[MVEM_XI] < 0 && dxi < 0))
@@ -336,7 +356,7 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 	dx[MVEM_PEM] = p->r_e * o->t_em *
 	    (o->w_e + o->mf_kg_s - o->w_t - o->w_wg) / p->v_em;	/* E12 */
 	dx[MVEM_WTC] = (o->p_t_w - o->p_c_w) /
-	    (p->j_tc * fmax(x[MVEM_WTC], 10));	/* E13 */
+	    (p->j_tc * maxd(x[MVEM_WTC], 10));	/* E13 */
 	dx[MVEM_XI] = dxi;
 }
 

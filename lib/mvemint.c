@@ -13,6 +13,7 @@ static const double scale[MVEM_NX] = { 157, 3e5, 3e5, 6500, 1 };
 
 static void hold_eta(struct mvem_sim *s);
 static const char *domain(const struct mvem_sim *s);
+static int same_in(const struct mvem_in *a, const struct mvem_in *b);
 
 /* Evaluate the forest once for the coming step (mvem-spec 3.8). */
 static void
@@ -33,13 +34,22 @@ hold_eta(struct mvem_sim *s)
 	s->in.eta_hold = mvem_src_eta(s->in.src, NAN, n_rpm, pe_kw);
 }
 
+/* Equal inputs: the derivative at the end of a step serves the next. */
+static int
+same_in(const struct mvem_in *a, const struct mvem_in *b)
+{
+	return a->mode == b->mode && a->n_set_rpm == b->n_set_rpm &&
+	    a->load == b->load && a->load_val == b->load_val &&
+	    a->p_dem_kw == b->p_dem_kw && a->q_fix_pu == b->q_fix_pu &&
+	    a->src == b->src && a->eta_hold == b->eta_hold &&
+	    a->fuel_cut == b->fuel_cut;
+}
+
 void
 mvem_sim_init(struct mvem_sim *s, const struct mvem_par *p,
     const struct mvem_in *in, const double *x0, double h_s,
     double pe_hint_kw)
 {
-	double dx[MVEM_NX];
-
 	memset(s, 0, sizeof(*s));
 	s->p = p;
 	s->in = *in;
@@ -47,7 +57,8 @@ mvem_sim_init(struct mvem_sim *s, const struct mvem_par *p,
 	s->h_s = h_s;
 	s->pe_prev_kw = pe_hint_kw;
 	hold_eta(s);
-	mvem_deriv(p, &s->in, s->x, dx, &s->out);
+	mvem_deriv(p, &s->in, s->x, s->dx, &s->out);
+	s->in_dx = s->in;
 	s->pe_prev_kw = s->out.pe_w / 1e3;
 }
 
@@ -80,7 +91,10 @@ mvem_step(struct mvem_sim *s)
 	static const double c[3] = { 0.5, 0.5, 1 };
 
 	hold_eta(s);
-	mvem_deriv(s->p, &s->in, s->x, k[0], NULL);
+	if (same_in(&s->in, &s->in_dx))
+		memcpy(k[0], s->dx, sizeof(k[0]));
+	else
+		mvem_deriv(s->p, &s->in, s->x, k[0], NULL);
 	for (j = 0; j < 3; j++) {
 		for (i = 0; i < MVEM_NX; i++)
 			xs[i] = s->x[i] + c[j] * h * k[j][i];
@@ -92,7 +106,8 @@ mvem_step(struct mvem_sim *s)
 	if (s->x[MVEM_WE] < 0)
 		s->x[MVEM_WE] = 0;
 	s->t_s += h;
-	mvem_deriv(s->p, &s->in, s->x, k[0], &s->out);
+	mvem_deriv(s->p, &s->in, s->x, s->dx, &s->out);
+	s->in_dx = s->in;
 	s->pe_prev_kw = s->out.pe_w / 1e3;
 	return domain(s);
 }
@@ -127,13 +142,11 @@ static int
 is_steady(const struct mvem_sim *s, const double *x_old,
     const struct mvem_steady *c)
 {
-	double dx[MVEM_NX];
 	int i;
 
-	mvem_deriv(s->p, &s->in, s->x, dx, NULL);
 	for (i = 0; i < MVEM_NX; i++)
 		if (fabs(s->x[i] - x_old[i]) / scale[i] > c->tol_dx ||
-		    fabs(dx[i]) / scale[i] > c->tol_rate)
+		    fabs(s->dx[i]) / scale[i] > c->tol_rate)
 			return 0;
 	return 1;
 }

@@ -15,6 +15,8 @@ struct mvem_sim {
 	double t_s, h_s;
 	double pe_prev_kw;	/* brake power after the last step (ZOH) */
 	struct mvem_out out;	/* algebraic variables at (t_s, x) */
+	double dx[MVEM_NX];	/* derivative at (t_s, x) with inputs in_dx */
+	struct mvem_in in_dx;
 };
 
 /* Start at state x0, time 0, step h_s; evaluates out at x0.  For a

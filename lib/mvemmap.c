@@ -295,12 +295,14 @@ mvem_summary(struct csv_reader *r, FILE *out, int digits)
 	fputs("n_rpm,set,points,mean_abs_err_pct,max_abs_err_pct,"
 	    "worst_err_pct\n", out);
 	for (i = 0; i < ng; i++) {
+		w.digits = 0;	/* speeds and counts in full */
 		if (isinf(g[i].n_rpm))
 			csv_put_str(&w, "all");
 		else
 			csv_put_num(&w, g[i].n_rpm);
 		csv_put_str(&w, g[i].set);
 		csv_put_num(&w, (double)g[i].n);
+		w.digits = digits;
 		csv_put_num(&w, g[i].sum_abs / (double)g[i].n);
 		csv_put_num(&w, g[i].max_abs);
 		csv_put_num(&w, g[i].worst);

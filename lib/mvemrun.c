@@ -214,7 +214,7 @@ mvem_load_char(const struct mvem_run_opts *o, struct csv_reader *r,
 {
 	struct lc_point *pt;
 	struct csv_writer w;
-	size_t i, npt = read_points(o, r, &pt);
+	size_t i, bad = 0, npt = read_points(o, r, &pt);
 
 	qsort(pt, npt, sizeof(*pt), cmp_point);
 	run_all(o, pt, npt);
@@ -224,7 +224,12 @@ mvem_load_char(const struct mvem_run_opts *o, struct csv_reader *r,
 	csv_end_row(&w);
 	for (i = 0; i < npt; i++) {
 		write_point(&w, o, &pt[i]);
+		bad += !pt[i].converged;
 		free(pt[i].set);
 	}
 	free(pt);
+	if (bad > 0)
+		warnx("%zu point%s reached no steady state in %g s "
+		    "(converged = 0)", bad, bad == 1 ? "" : "s",
+		    o->steady.t_max_s);
 }

@@ -97,7 +97,7 @@ write_sample(struct csv_writer *w, const struct mvem_sim *s)
 {
 	const struct mvem_out *o = &s->out;
 	double v[] = {
-		s->t_s, s->in.n_set_rpm, s->x[MVEM_WE] * 30 / NUM_PI,
+		round(s->t_s * 1e9) / 1e9, s->in.n_set_rpm, s->x[MVEM_WE] * 30 / NUM_PI,
 		o->t_load_nm, o->pe_w / 1e3, o->q_pu * s->p->q_r_kg * 1e6,
 		o->mf_kg_s * 3600, o->lambda, o->eta_i, s->x[MVEM_PIM] / 1e5,
 		s->x[MVEM_PEM] / 1e5, o->t_em - 273.15,

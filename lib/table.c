@@ -10,6 +10,8 @@
 #include "table.h"
 
 static void read_header(struct table *t, struct csv_reader *r);
+static double uniform_step(const double *a, size_t n);
+static size_t cell(const double *a, size_t n, double step, double v);
 static void read_rows(struct table *t, struct csv_reader *r, double zmin,
     double zmax);
 
@@ -95,6 +97,39 @@ read_rows(struct table *t, struct csv_reader *r, double zmin, double zmax)
 		die_at(csv_name(r), 0, "a table needs at least 2 rows");
 }
 
+/* The step of an axis whose points are equally spaced (to 1e-9 of the
+ * step), else 0. */
+static double
+uniform_step(const double *a, size_t n)
+{
+	double step = (a[n - 1] - a[0]) / (double)(n - 1);
+	size_t i;
+
+	for (i = 1; i < n; i++)
+		if (fabs(a[i] - (a[0] + step * (double)i)) > 1e-9 * step)
+			return 0;
+	return step;
+}
+
+/* The cell i of a clamped v: a[i] <= v <= a[i + 1]; index arithmetic on a
+ * uniform axis (mvem-spec 3.7), else binary search. */
+static size_t
+cell(const double *a, size_t n, double step, double v)
+{
+	size_t i;
+
+	if (step == 0)
+		return stats_bracket(a, n, v);
+	i = (size_t)((v - a[0]) / step);
+	if (i > n - 2)
+		i = n - 2;
+	if (i > 0 && v < a[i])
+		i--;
+	else if (v > a[i + 1])
+		i++;
+	return i;
+}
+
 struct table *
 table_load(const char *path, double zmin, double zmax)
 {
@@ -104,6 +139,8 @@ table_load(const char *path, double zmin, double zmax)
 	read_header(t, r);
 	read_rows(t, r, zmin, zmax);
 	csv_close(r);
+	t->dx = uniform_step(t->x, t->nx);
+	t->dy = uniform_step(t->y, t->ny);
 	return t;
 }
 
@@ -116,8 +153,8 @@ table_lookup(const struct table *t, double x, double y)
 
 	x = stats_clamp(x, t->x[0], t->x[t->nx - 1]);
 	y = stats_clamp(y, t->y[0], t->y[t->ny - 1]);
-	i = stats_bracket(t->x, t->nx, x);
-	j = stats_bracket(t->y, t->ny, y);
+	i = cell(t->x, t->nx, t->dx, x);
+	j = cell(t->y, t->ny, t->dy, y);
 	tx = (x - t->x[i]) / (t->x[i + 1] - t->x[i]);
 	ty = (y - t->y[j]) / (t->y[j + 1] - t->y[j]);
 	z0 = t->z + i * t->ny + j;

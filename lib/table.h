@@ -18,6 +18,7 @@ struct table {
 	double *x;	/* row axis [nx] */
 	double *y;	/* column axis [ny] */
 	double *z;	/* z[i * ny + j] = f(x[i], y[j]) */
+	double dx, dy;	/* the axis step when uniform, else 0 */
 };
 
 /*
@@ -28,7 +29,8 @@ struct table {
  */
 struct table *table_load(const char *path, double zmin, double zmax);
 
-/* A table of nx by ny zeros with the given axis name (axes unset). */
+/* A table of nx by ny zeros with the given axis name (axes unset, so
+ * not uniform). */
 struct table *table_new(const char *xname, size_t nx, size_t ny);
 
 void table_free(struct table *t);
