@@ -83,6 +83,7 @@ clampd(double x, double lo, double hi)
 	return x < lo ? lo : x > hi ? hi : x;
 }
 
+static double zero_flow_pr(const struct mvem_par *p, double y);
 static void compressor(const struct mvem_par *p, double p_im, double w_tc,
     struct mvem_out *o);
 static void cylinder_air(const struct mvem_par *p, double p_im,
@@ -143,6 +144,7 @@ mvem_par_init(struct mvem_par *p, const struct eng *e)
 	p->ka = (p->g_a - 1) / p->g_a;
 	p->ke = (p->g_e - 1) / p->g_e;
 	p->kc_pimax = p->c_psi / (2 * p->cp_a * p->c_tref);
+	p->pimax_35 = fabs(1 / p->ka - 3.5) < 1e-12;
 	p->sqrt_tref_taf = sqrt(p->c_tref / p->t_amb);
 }
 
@@ -157,6 +159,15 @@ mvem_cold_state(const struct mvem_par *p, double n_rpm, double q0_pu,
 	x[MVEM_XI] = q0_pu;
 }
 
+/* y^(gamma/(gamma - 1)): y^3 sqrt(y) for air's 1.4, else pow. */
+static double
+zero_flow_pr(const struct mvem_par *p, double y)
+{
+	if (p->pimax_35)
+		return y * y * y * sqrt(y);
+	return pow(y, 1 / p->ka);
+}
+
 /* (E1)-(E3): filter, compressor (ellipse speed lines), cooler. */
 static void
 compressor(const struct mvem_par *p, double p_im, double w_tc,
@@ -168,7 +179,7 @@ compressor(const struct mvem_par *p, double p_im, double w_tc,
 
 	o->pi_c = maxd(p_im / (1 - p->eps_ic) / p_af, 1);
 	o->n_corr = wc / p->c_wn;
-	pimax = pow(1 + p->kc_pimax * u * u, 1 / p->ka);
+	pimax = zero_flow_pr(p, 1 + p->kc_pimax * u * u);
 	mmax = maxd(p->c_a0 + o->n_corr * (p->c_a1 + o->n_corr * p->c_a2),
 	    1e-6);
 	r = o->pi_c / pimax;

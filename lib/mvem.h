@@ -57,6 +57,7 @@ struct mvem_par {
 	double prop_k, gen_eff;
 	/* derived constants */
 	double ka, ke, kc_pimax, sqrt_tref_taf;
+	int pimax_35;		/* gamma_air/(gamma_air - 1) is 3.5 */
 };
 
 /*

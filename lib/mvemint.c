@@ -31,6 +31,11 @@ hold_eta(struct mvem_sim *s)
 		pe_kw = s->in.mode == MVEM_SPEED ? s->in.p_dem_kw :
 		    s->pe_prev_kw;
 	}
+	/* the same inputs give the same prediction: keep it */
+	if (n_rpm == s->eta_n_rpm && pe_kw == s->eta_pe_kw)
+		return;
+	s->eta_n_rpm = n_rpm;
+	s->eta_pe_kw = pe_kw;
 	s->in.eta_hold = mvem_src_eta(s->in.src, NAN, n_rpm, pe_kw);
 }
 
@@ -56,6 +61,7 @@ mvem_sim_init(struct mvem_sim *s, const struct mvem_par *p,
 	memcpy(s->x, x0, sizeof(s->x));
 	s->h_s = h_s;
 	s->pe_prev_kw = pe_hint_kw;
+	s->eta_n_rpm = s->eta_pe_kw = NAN;
 	hold_eta(s);
 	mvem_deriv(p, &s->in, s->x, s->dx, &s->out);
 	s->in_dx = s->in;

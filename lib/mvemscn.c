@@ -13,6 +13,7 @@ struct scn {
 	double *t, *n, *load;
 	size_t n_rows;
 	int load_nm;		/* the load column is load_nm (else kW) */
+	size_t cur;		/* row of the last lookup (times only grow) */
 };
 
 static const char *const ts_cols[] = {
@@ -23,7 +24,7 @@ static const char *const ts_cols[] = {
 
 static void read_scenario(const struct mvem_run_opts *o,
     struct csv_reader *r, struct scn *sc);
-static void inputs_at(const struct scn *sc, double t, struct mvem_in *in);
+static void inputs_at(struct scn *sc, double t, struct mvem_in *in);
 static void write_sample(struct csv_writer *w, const struct mvem_sim *s);
 
 static void
@@ -75,13 +76,14 @@ read_scenario(const struct mvem_run_opts *o, struct csv_reader *r,
 /* Set point and load at time t: linear between rows; at equal times the
  * later row holds (a step). */
 static void
-inputs_at(const struct scn *sc, double t, struct mvem_in *in)
+inputs_at(struct scn *sc, double t, struct mvem_in *in)
 {
-	size_t i = 0;
+	size_t i = sc->cur;
 	double f;
 
 	while (i + 1 < sc->n_rows && sc->t[i + 1] <= t)
 		i++;
+	sc->cur = i;
 	if (i + 1 == sc->n_rows || sc->t[i + 1] == sc->t[i]) {
 		in->n_set_rpm = sc->n[i];
 		in->load_val = sc->load[i];

@@ -168,6 +168,51 @@ test_generator_step(void)
 	CHECK(nmin < 1500 - 1, "generator 10 % step: the speed dips");
 }
 
+/* A state outside the domain is reported with the time and the state. */
+static void
+test_domain(void)
+{
+	struct mvem_sim s;
+	const char *bad;
+	char msg[400];
+
+	free_start(&s, MVEM_LOAD_TORQUE, 2000);
+	s.x[MVEM_PIM] = 0.05e5;
+	s.t_s = 2.5;
+	bad = mvem_step(&s);
+	CHECK(bad != NULL && strstr(bad, "below 0.2 bar") != NULL,
+	    "domain: a manifold pressure below 0.2 bar is caught");
+	mvem_state_text(&s, "stall", msg, sizeof(msg));
+	CHECK(strncmp(msg, "t = 2.505 s: stall (n = ", 24) == 0 &&
+	    strstr(msg, "p_im = ") != NULL && strstr(msg, "x_I = ") != NULL,
+	    "domain: the message names the time and the state");
+	s.x[MVEM_WTC] = NAN;
+	CHECK(mvem_step(&s) != NULL, "domain: a NaN state is caught");
+}
+
+/* The exhaust-temperature limiter holds T_em at its threshold. */
+static void
+test_tem_limiter(void)
+{
+	struct mvem_par lp = par;
+	struct mvem_in in;
+	struct mvem_out o;
+	double x[MVEM_NX], dx[MVEM_NX];
+
+	memset(&in, 0, sizeof(in));
+	in.mode = MVEM_SPEED;
+	in.n_set_rpm = 800;
+	in.src = &cs;
+	mvem_cold_state(&par, 800, 0.9, x);
+	x[MVEM_PIM] = 1.2e5;
+	mvem_deriv(&par, &in, x, dx, &o);
+	CHECK(o.t_em > 873.15, "tem limiter: hot point without the limiter");
+	lp.t_em_lim = 873.15;
+	mvem_deriv(&lp, &in, x, dx, &o);
+	CHECK_NEAR(o.t_em, 873.15, 1e-6, "tem limiter: T_em held at 600 C");
+	CHECK(o.limiter & MVEM_LIM_TEM, "tem limiter: flagged");
+}
+
 int
 main(void)
 {
@@ -177,6 +222,8 @@ main(void)
 	test_step_halving();
 	test_zero_fuel();
 	test_generator_step();
+	test_domain();
+	test_tem_limiter();
 	eng_free(eng);
 	return unit_done();
 }

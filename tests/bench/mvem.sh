@@ -1,0 +1,73 @@
+#!/bin/sh
+# Benchmark of mvem-sim: real-time factor (simulated s per wall s) at the
+# default step with the map and with the forest, the whole load-
+# characteristic sweep of both methods, and a profile when perf exists.
+# usage: sh tests/bench/mvem.sh (from tests/bench/run: $B, $TOP set)
+set -u
+: "${B:=build}" "${TOP:=$(cd "$(dirname "$0")/../.." && pwd)}"
+case $B in /*) ;; *) B=$TOP/$B ;; esac
+PATH=$B/bin:$PATH
+E=$TOP/data/paper-engine/engine.conf
+w=$(mktemp -d "${TMPDIR:-/tmp}/mvem-bench.XXXXXX") || exit 1
+trap 'rm -rf "$w"' EXIT INT TERM
+
+now() { date +%s.%N; }
+# wall seconds of a command (its stdout to /dev/null)
+wall() {
+	t0=$(now)
+	"$@" > /dev/null || { echo "failed: $*" >&2; exit 1; }
+	t1=$(now)
+	awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }'
+}
+
+eta-calc -e "$E" "$TOP/data/paper-engine/universal.csv" > "$w/eta.csv"
+have_rf=0
+if command -v rf-train > /dev/null 2>&1; then
+	rf-train -x n_rpm,pe_kw -y eta_i --holdout 0.2 -o "$w/eta.rf" \
+	    --split-out "$w/split.csv" "$w/eta.csv" > /dev/null && have_rf=1
+fi
+[ $have_rf = 1 ] || cp "$w/eta.csv" "$w/split.csv"
+mvem-sim --build-map -e "$E" "$w/split.csv" > "$w/map.csv"
+
+# 2000 s of generator load changing every 10 s (the forest sees a new
+# power every step), and a one-row scenario for the start-up cost.
+awk 'BEGIN { print "t_s,n_set_rpm,load_kw"
+	for (i = 0; i <= 200; i++) printf "%d,1500,%g\n", 10 * i,
+	    150 + 300 * ((i * 37) % 11) / 10 }' > "$w/long.csv"
+printf 't_s,n_set_rpm,load_kw\n0,1500,150\n' > "$w/short.csv"
+
+srcs="map:$w/map.csv"
+[ $have_rf = 1 ] && srcs="$srcs rf:$w/eta.rf"
+printf '%-8s %12s %12s %12s\n' source startup_s run_s rt_factor
+for s in $srcs; do
+	t_s=$(wall mvem-sim -e "$E" --eta "$s" --load-mode generator \
+	    --interval 10 "$w/short.csv")
+	t_l=$(wall mvem-sim -e "$E" --eta "$s" --load-mode generator \
+	    --interval 10 "$w/long.csv")
+	awk -v n="${s%%:*}" -v a="$t_s" -v b="$t_l" 'BEGIN {
+	    d = b - a; if (d <= 0) d = 1e-3
+	    printf "%-8s %12.3f %12.3f %12.0f\n", n, a, b, 2000 / d }'
+done
+
+echo
+n=$(mvem-sim --load-char -e "$E" --eta const:0.45 "$w/split.csv" |
+    awk 'END { print NR - 1 }')
+printf 'load characteristics, %s points at 800 1000 1200 1400 1500 r/min\n' "$n"
+printf '%-8s %10s %10s\n' source j1_s j2_s
+for s in $srcs; do
+	a=$(wall mvem-sim --load-char -e "$E" --eta "$s" "$w/split.csv")
+	b=$(wall mvem-sim --load-char -j 2 -e "$E" --eta "$s" "$w/split.csv")
+	printf '%-8s %10s %10s\n' "${s%%:*}" "$a" "$b"
+done
+
+if command -v perf > /dev/null 2>&1; then
+	for s in $srcs; do
+		echo
+		echo "profile (perf, self time), ${s%%:*}, 2000 s scenario:"
+		perf record -q -o "$w/perf.data" mvem-sim -e "$E" --eta "$s" \
+		    --load-mode generator --interval 10 "$w/long.csv" \
+		    > /dev/null 2>&1 &&
+		perf report -q -i "$w/perf.data" --no-children --stdio \
+		    2>/dev/null | grep '%' | head -n 8
+	done
+fi
