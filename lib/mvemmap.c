@@ -42,6 +42,7 @@ read_training(const struct mvem_run_opts *o, struct csv_reader *r,
 		if (n == cap) {
 			cap = cap ? 2 * cap : 64;
 			pt = ereallocarray(pt, cap, sizeof(*pt));
+			*pts = pt;	/* reachable if a later row dies */
 		}
 		q = &pt[n++];
 		q->n_rpm = csv_num(r, cn);

@@ -7,6 +7,7 @@
 #include "mvemsrc.h"
 #include "num.h"
 #include "opt.h"
+#include "rf.h"
 #include "table.h"
 
 static void open_map(struct mvem_src *s, const char *path);
@@ -24,11 +25,19 @@ open_map(struct mvem_src *s, const char *path)
 		    "'%s'", s->map->xname);
 }
 
+/* The forest must map (n_rpm, pe_kw) to eta_i (mvem-spec 3.8). */
 static void
 open_rf(struct mvem_src *s, const char *path)
 {
-	(void)s;
-	die("%s: forest sources need lib/rf, not in this build", path);
+	struct rf_model *m = rf_load(path);
+
+	if (rf_ninputs(m) != 2 || strcmp(rf_input_name(m, 0), "n_rpm") != 0 ||
+	    strcmp(rf_input_name(m, 1), "pe_kw") != 0)
+		die("%s: the forest's inputs must be n_rpm,pe_kw", path);
+	if (strcmp(rf_target_name(m), "eta_i") != 0)
+		die("%s: the forest's target must be eta_i, not '%s'", path,
+		    rf_target_name(m));
+	s->rf = m;
 }
 
 struct mvem_src *
@@ -61,6 +70,7 @@ mvem_src_free(struct mvem_src *s)
 	if (s == NULL)
 		return;
 	table_free(s->map);
+	rf_free(s->rf);
 	free(s);
 }
 
@@ -74,7 +84,8 @@ double
 mvem_src_eta(const struct mvem_src *s, double lambda, double n_rpm,
     double pe_kw)
 {
-	(void)pe_kw;
+	double x[2];
+
 	switch (s->kind) {
 	case MVEM_SRC_MAP:
 		/* Eq. E8, Method 1; lambda >= 1e-3 keeps 1/lambda finite */
@@ -83,7 +94,10 @@ mvem_src_eta(const struct mvem_src *s, double lambda, double n_rpm,
 			    n_rpm);
 		return table_lookup(s->map, lambda, n_rpm);
 	case MVEM_SRC_RF:
-		return NAN;
+		/* Method 2 */
+		x[0] = n_rpm;
+		x[1] = pe_kw;
+		return rf_predict(s->rf, x);
 	default:
 		return s->c;
 	}

@@ -11,13 +11,12 @@ E=$TOP/data/paper-engine/engine.conf
 w=$(mktemp -d "${TMPDIR:-/tmp}/mvem-bench.XXXXXX") || exit 1
 trap 'rm -rf "$w"' EXIT INT TERM
 
-now() { date +%s.%N; }
-# wall seconds of a command (its stdout to /dev/null)
+# "wall cpu" seconds of a command (its stdout to /dev/null); cpu is user
+# + system, which a busy shared machine does not inflate
 wall() {
-	t0=$(now)
-	"$@" > /dev/null || { echo "failed: $*" >&2; exit 1; }
-	t1=$(now)
-	awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }'
+	/usr/bin/time -f '%e %U %S' -o "$w/time" "$@" > /dev/null ||
+	    { echo "failed: $*" >&2; exit 1; }
+	awk '{ printf "%.3f %.3f", $1, $2 + $3 }' "$w/time"
 }
 
 eta-calc -e "$E" "$TOP/data/paper-engine/universal.csv" > "$w/eta.csv"
@@ -38,26 +37,31 @@ printf 't_s,n_set_rpm,load_kw\n0,1500,150\n' > "$w/short.csv"
 
 srcs="map:$w/map.csv"
 [ $have_rf = 1 ] && srcs="$srcs rf:$w/eta.rf"
-printf '%-8s %12s %12s %12s\n' source startup_s run_s rt_factor
+echo "real-time factor at the default step, 2000 s of generator load steps"
+echo "(start-up: loading and settling, from a one-row scenario, subtracted)"
+printf '%-6s %9s %9s %9s %9s %9s %9s\n' source start_w start_c run_w \
+    run_c rtf_wall rtf_cpu
 for s in $srcs; do
 	t_s=$(wall mvem-sim -e "$E" --eta "$s" --load-mode generator \
 	    --interval 10 "$w/short.csv")
 	t_l=$(wall mvem-sim -e "$E" --eta "$s" --load-mode generator \
 	    --interval 10 "$w/long.csv")
-	awk -v n="${s%%:*}" -v a="$t_s" -v b="$t_l" 'BEGIN {
-	    d = b - a; if (d <= 0) d = 1e-3
-	    printf "%-8s %12.3f %12.3f %12.0f\n", n, a, b, 2000 / d }'
+	echo "${s%%:*} $t_s $t_l" | awk '{
+	    dw = $4 - $2; dc = $5 - $3; if (dw <= 0) dw = 1e-3
+	    if (dc <= 0) dc = 1e-3
+	    printf "%-6s %9.3f %9.3f %9.3f %9.3f %9.0f %9.0f\n", $1, $2, $3,
+	        $4, $5, 2000 / dw, 2000 / dc }'
 done
 
 echo
 n=$(mvem-sim --load-char -e "$E" --eta const:0.45 "$w/split.csv" |
     awk 'END { print NR - 1 }')
 printf 'load characteristics, %s points at 800 1000 1200 1400 1500 r/min\n' "$n"
-printf '%-8s %10s %10s\n' source j1_s j2_s
+printf '%-6s %9s %9s %9s %9s\n' source j1_wall j1_cpu j2_wall j2_cpu
 for s in $srcs; do
 	a=$(wall mvem-sim --load-char -e "$E" --eta "$s" "$w/split.csv")
 	b=$(wall mvem-sim --load-char -j 2 -e "$E" --eta "$s" "$w/split.csv")
-	printf '%-8s %10s %10s\n' "${s%%:*}" "$a" "$b"
+	echo "${s%%:*} $a $b" | awk '{ printf "%-6s %9s %9s %9s %9s\n", $1, $2, $3, $4, $5 }'
 done
 
 if command -v perf > /dev/null 2>&1; then
