@@ -14,7 +14,10 @@ struct mvem_sim {
 	double x[MVEM_NX];
 	double t_s, h_s;
 	double pe_prev_kw;	/* brake power after the last step (ZOH) */
+	double eta_n_rpm, eta_pe_kw;	/* inputs of the held eta_hold */
 	struct mvem_out out;	/* algebraic variables at (t_s, x) */
+	double dx[MVEM_NX];	/* derivative at (t_s, x) with inputs in_dx */
+	struct mvem_in in_dx;
 };
 
 /* Start at state x0, time 0, step h_s; evaluates out at x0.  For a
