@@ -539,7 +539,8 @@ r_tree(struct rin *r, struct rf_model *m, struct rf_tree *t,
 
 	t->nnodes = (size_t)r_varint(r, 0x7fffffff, "bad tree size");
 	t->nleaf = (size_t)r_varint(r, m->nrows, "bad tree size");
-	if (t->nnodes < 1 || t->nleaf < 1 || t->nnodes > 2 * t->nleaf - 1)
+	if (t->nnodes < 1 || t->nleaf < 1 || t->nnodes > 2 * t->nleaf - 1 ||
+	    t->nnodes > r->end - r->pos)
 		bad(r, "damaged model file (bad tree size)");
 	t->node = ereallocarray(NULL, t->nnodes, sizeof(*t->node));
 	t->leaf = ereallocarray(NULL, t->nleaf, sizeof(*t->leaf));
@@ -598,9 +599,15 @@ rf_parse(unsigned char *buf, size_t len, const char *name)
 		die_at(name, 0, "unsupported model version '%s'", s);
 	m = ecalloc(1, sizeof(*m));
 	r_header(&r, m, &nodes, &leaves, &nbin);
+	/* refuse counts the data cannot hold before allocating for them: a
+	 * row takes 8 bytes, a tree at least 6 (a one-leaf tree) */
+	if (m->nrows > nbin / 8 || m->ntrees > nbin / 6)
+		bad(&r, "damaged model file (counts larger than the data)");
 	m->y = ereallocarray(NULL, m->nrows, sizeof(*m->y));
 	for (i = 0; i < m->nrows; i++)
-		m->y[i] = r_double(&r);
+		if (!((m->y[i] = r_double(&r)) >= m->ymin && m->y[i] <= m->ymax))
+			bad(&r, "damaged model file (a target outside its "
+			    "range)");
 	m->tree = ecalloc(m->ntrees, sizeof(*m->tree));
 	seen = ecalloc(m->nrows, sizeof(*seen));
 	pending = ereallocarray(NULL, 2 * m->nrows + 1, sizeof(*pending));
