@@ -7,7 +7,9 @@
 #include "err.h"
 #include "num.h"
 
-#define IBUFSZ 65536
+#ifndef IBUFSZ
+#define IBUFSZ 65536	/* the fuzz build makes it tiny to test refills */
+#endif
 
 struct csv_reader {
 	FILE *fp;
@@ -187,13 +189,11 @@ read_comments(struct csv_reader *r)
 	int c;
 
 	for (;;) {
-		/* empty lines may separate comment blocks */
-		while ((c = peekch(r)) == '\n' || (c == '\r' &&
-		    r->ipos + 1 < r->ilen && r->ibuf[r->ipos + 1] == '\n')) {
-			if (getch(r) == '\r')
-				getch(r);
-			r->line++;
-		}
+		/* empty lines may separate comment blocks (a CR there is
+		 * dropped, so no look-ahead across a refill is needed) */
+		while ((c = peekch(r)) == '\n' || c == '\r')
+			if (getch(r) == '\n')
+				r->line++;
 		if (c != '#')
 			break;
 		r->reclen = 0;
