@@ -8,10 +8,13 @@
 FZ        = build-fuzz
 FZCC      = clang
 FZSAN     = -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+# IBUFSZ: the CSV reader refills its buffer every 7 bytes, so that every
+# buffer-boundary case is reached by small inputs
 FZCFLAGS  = -g -O1 -fno-omit-frame-pointer $(FZSAN) -std=c11 -Ilib \
-            -Itests/fuzz -DVERSION=\"$(VERSION)\"
+            -Itests/fuzz -DVERSION=\"$(VERSION)\" -DIBUFSZ=7
 FUZZ_RUNS = 1000000
 FUZZ_ARGS =
+, = ,
 FZTARGETS = $(sort $(patsubst tests/fuzz/fuzz-%.c,%,$(wildcard tests/fuzz/fuzz-*.c)))
 FZBIN     = $(FZTARGETS:%=$(FZ)/fuzz-%)
 FZLIBOBJ  = $(LIBSRC:lib/%.c=$(FZ)/lib/%.o)
@@ -31,18 +34,21 @@ $(FZ)/lib/%.o: lib/%.c $(HDR)
 	$(FZCC) $(FZCFLAGS) -c -o $@.tmp $<
 	objcopy $(FZREDEF) $@.tmp $@ && rm -f $@.tmp
 
+# the harness is not coverage-instrumented: its own branches are not
+# features of the library
 $(FZ)/harness.o: tests/fuzz/harness.c tests/fuzz/harness.h $(HDR)
 	@mkdir -p $(@D)
-	$(FZCC) $(FZCFLAGS) -c -o $@ $<
+	$(FZCC) $(subst fuzzer$(,),,$(FZCFLAGS)) -c -o $@ $<
 
 $(FZ)/fuzz-%: tests/fuzz/fuzz-%.c $(FZ)/harness.o $(FZLIBOBJ) tests/fuzz/harness.h $(HDR)
 	$(FZCC) $(FZCFLAGS) -o $@ $< $(FZ)/harness.o $(FZLIBOBJ) -lm -lpthread
 
 # Seed corpus: shipped data and test inputs (tests/fuzz/seeds), then the
 # regression inputs; libFuzzer adds what it finds to $(FZ)/corpus/NAME.
-$(FZ)/seeds/%.stamp: tests/fuzz/seeds $(wildcard lib/*.def)
+# (the model seeds are trained by rf-train, hence $(BIN))
+$(FZ)/seeds/%.stamp: tests/fuzz/seeds $(wildcard lib/*.def) $(BIN)
 	@mkdir -p $(@D)
-	sh tests/fuzz/seeds $* $(FZ)/seeds/$* && touch $@
+	B=$(B) sh tests/fuzz/seeds $* $(FZ)/seeds/$* && touch $@
 
 $(FZ)/%.dict: tests/fuzz/seeds
 	@mkdir -p $(@D)

@@ -11,7 +11,7 @@
 #include "err.h"
 #include "harness.h"
 
-#define NBUCKET 4096
+#define NBUCKET 512
 #define MAXFILES 4
 
 struct node {
