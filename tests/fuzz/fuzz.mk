@@ -23,7 +23,7 @@ FZREDEF   = $(foreach s,malloc calloc realloc free fopen fclose,--redefine-sym $
 FZOPTS    = -max_len=4096 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
 
 .PHONY: fuzz fuzz-build fuzz-clean $(FZTARGETS:%=fuzz-%)
-.PRECIOUS: $(FZ)/lib/%.o $(FZ)/harness.o $(FZ)/seeds/%.stamp $(FZ)/%.dict
+.PRECIOUS: $(FZ)/lib/%.o $(FZ)/harness.o $(FZ)/scn.o $(FZ)/seeds/%.stamp $(FZ)/%.dict
 
 fuzz-build: $(FZBIN)
 
@@ -42,6 +42,17 @@ $(FZ)/harness.o: tests/fuzz/harness.c tests/fuzz/harness.h $(HDR)
 
 $(FZ)/fuzz-%: tests/fuzz/fuzz-%.c $(FZ)/harness.o $(FZLIBOBJ) tests/fuzz/harness.h $(HDR)
 	$(FZCC) $(FZCFLAGS) -o $@ $< $(FZ)/harness.o $(FZLIBOBJ) -lm -lpthread
+
+# The scenario reader is static in lib/mvemscn.c: scn.c includes that
+# file and exports it, and replaces mvemscn.o in this target.
+$(FZ)/scn.o: tests/fuzz/scn.c lib/mvemscn.c $(HDR)
+	@mkdir -p $(@D)
+	$(FZCC) $(FZCFLAGS) -c -o $@.tmp $<
+	objcopy $(FZREDEF) $@.tmp $@ && rm -f $@.tmp
+
+$(FZ)/fuzz-scenario: tests/fuzz/fuzz-scenario.c $(FZ)/harness.o $(FZ)/scn.o $(FZLIBOBJ) tests/fuzz/harness.h $(HDR)
+	$(FZCC) $(FZCFLAGS) -o $@ $< $(FZ)/harness.o $(FZ)/scn.o \
+	    $(filter-out $(FZ)/lib/mvemscn.o,$(FZLIBOBJ)) -lm -lpthread
 
 # Seed corpus: shipped data and test inputs (tests/fuzz/seeds), then the
 # regression inputs; libFuzzer adds what it finds to $(FZ)/corpus/NAME.
