@@ -9,7 +9,14 @@
 #include "rng.h"
 
 /* Rows per block in rf_predict_rows: a tree's top stays in cache. */
-#define BLOCK 256
+#define BLOCK 4096
+/* Walks interleaved by rf_walk_block. */
+#define GROUP 8
+
+struct rowkey {
+	uint64_t key;
+	size_t row;
+};
 
 struct qent {
 	double y, w;
@@ -18,6 +25,13 @@ struct qent {
 
 static int any_nan(const struct rf_model *m, const double *x);
 static int qent_cmp(const void *a, const void *b);
+static uint64_t spread_bits(uint64_t x, unsigned gap);
+static uint64_t morton(const struct rf_model *m, const double *x);
+static int key_cmp(const void *a, const void *b);
+static struct rowkey *zorder(const struct rf_model *m, const double *x,
+    size_t n);
+static void predict_block(const struct rf_model *m, const double *x,
+    const struct rowkey *idx, size_t n, double *xb, double *out);
 
 void
 rf_params_default(struct rf_params *p)
@@ -66,6 +80,48 @@ rf_leaf_value(const struct rf_leafrow *e, size_t k, const double *y)
 		swy += e[i].count * yi;
 	}
 	return same ? y0 : swy / sw;
+}
+
+/*
+ * Walking a deep tree is a chain of dependent loads that miss the cache,
+ * so walk GROUP rows at once: their chains are independent and their
+ * misses overlap.
+ */
+void
+rf_walk_block(const struct rf_node *tree, const double *x, size_t stride,
+    size_t n, double *v)
+{
+	uint32_t ix[GROUP];
+	size_t i, k;
+
+	for (i = 0; i + GROUP <= n; i += GROUP) {
+		const double *xr = x + i * stride;
+		int busy;
+
+		for (k = 0; k < GROUP; k++)
+			ix[k] = 0;
+		do {
+			busy = 0;
+			for (k = 0; k < GROUP; k++) {
+				const struct rf_node *a = tree + ix[k];
+				uint32_t go, msk;
+
+				if (a->feat < 0)
+					continue;
+				busy = 1;
+				/* Branch-free: the direction is a coin toss
+				 * that a predictor would miss half the time. */
+				go = xr[k * stride + (size_t)a->feat] <= a->v;
+				msk = 0u - go;
+				ix[k] = ((ix[k] + 1) & msk) |
+				    ((uint32_t)a->right & ~msk);
+			}
+		} while (busy);
+		for (k = 0; k < GROUP; k++)
+			v[i + k] = tree[ix[k]].v;
+	}
+	for (; i < n; i++)
+		v[i] = rf_walk(tree, x + i * stride)->v;
 }
 
 const struct rf_node *
@@ -127,36 +183,124 @@ rf_predict(const struct rf_model *m, const double *x)
 	return mean;
 }
 
+/* Spread the low bits of x so that there is a zero bit between
+ * consecutive ones (for 2 inputs) or two (for 3 and 4, within 16 bits). */
+static uint64_t
+spread_bits(uint64_t x, unsigned gap)
+{
+	uint64_t r = 0;
+	unsigned i;
+
+	for (i = 0; i < 64 / (gap + 1); i++)
+		r |= ((x >> i) & 1) << (i * (gap + 1));
+	return r;
+}
+
+/* Morton (Z-order) key of row x over its first inputs (at most 4),
+ * quantised in the training ranges: rows close in input space get close
+ * keys. */
+static uint64_t
+morton(const struct rf_model *m, const double *x)
+{
+	size_t d = m->p < 4 ? m->p : 4, j;
+	unsigned bits = (unsigned)(64 / d);
+	uint64_t key = 0, top = ((uint64_t)1 << (bits > 32 ? 32 : bits)) - 1;
+
+	for (j = 0; j < d; j++) {
+		double r = m->xmax[j] - m->xmin[j], u;
+
+		u = r > 0 ? (x[j] - m->xmin[j]) / r : 0;
+		u = u > 0 ? (u < 1 ? u : 1) : 0;	/* NaN -> 0 */
+		key |= spread_bits((uint64_t)(u * (double)top),
+		    (unsigned)d - 1) << j;
+	}
+	return key;
+}
+
+static int
+key_cmp(const void *a, const void *b)
+{
+	const struct rowkey *u = a, *v = b;
+
+	if (u->key != v->key)
+		return u->key < v->key ? -1 : 1;
+	return (u->row > v->row) - (u->row < v->row);
+}
+
+static struct rowkey *
+zorder(const struct rf_model *m, const double *x, size_t n)
+{
+	struct rowkey *idx = ereallocarray(NULL, n + 1, sizeof(*idx));
+	size_t i;
+
+	for (i = 0; i < n; i++) {
+		idx[i].key = morton(m, x + i * m->p);
+		idx[i].row = i;
+	}
+	qsort(idx, n, sizeof(*idx), key_cmp);
+	return idx;
+}
+
+uint32_t *
+rf_zorder(const struct rf_model *m, const double *x, size_t n)
+{
+	struct rowkey *idx = zorder(m, x, n);
+	uint32_t *r = ereallocarray(NULL, n + 1, sizeof(*r));
+	size_t i;
+
+	for (i = 0; i < n; i++)
+		r[i] = (uint32_t)idx[i].row;
+	free(idx);
+	return r;
+}
+
+/* Predict rows x[idx[0..n)] (gathered into xb) tree-major. */
+static void
+predict_block(const struct rf_model *m, const double *x,
+    const struct rowkey *idx, size_t n, double *xb, double *out)
+{
+	double v[BLOCK], mean[BLOCK];
+	size_t i, t, p = m->p;
+
+	for (i = 0; i < n; i++) {
+		for (t = 0; t < p; t++)
+			xb[i * p + t] = x[idx[i].row * p + t];
+		mean[i] = 0;
+	}
+	for (t = 0; t < m->ntrees; t++) {
+		double inv = m->inv[t];
+
+		rf_walk_block(m->tree[t].node, xb, p, n, v);
+		for (i = 0; i < n; i++)
+			mean[i] += (v[i] - mean[i]) * inv;
+	}
+	for (i = 0; i < n; i++)
+		out[idx[i].row] = any_nan(m, xb + i * p) ? (double)NAN :
+		    mean[i];
+}
+
 void
 rf_predict_rows(const struct rf_model *m, const double *x, size_t n,
     double *out)
 {
-	size_t b, i, t, p = m->p;
+	struct rowkey *idx;
+	double *xb;
+	size_t b, i;
 
 	if (m->table != NULL || m->ntrees == 0) {
 		for (i = 0; i < n; i++)
-			out[i] = rf_predict(m, x + i * p);
+			out[i] = rf_predict(m, x + i * m->p);
 		return;
 	}
-	for (b = 0; b < n; b += BLOCK) {
-		size_t e = b + BLOCK < n ? b + BLOCK : n;
-
-		for (i = b; i < e; i++)
-			out[i] = 0;
-		for (t = 0; t < m->ntrees; t++) {
-			const struct rf_node *tree = m->tree[t].node;
-			double inv = m->inv[t];
-
-			for (i = b; i < e; i++) {
-				double v = rf_walk(tree, x + i * p)->v;
-
-				out[i] += (v - out[i]) * inv;
-			}
-		}
-		for (i = b; i < e; i++)
-			if (any_nan(m, x + i * p))
-				out[i] = NAN;
-	}
+	/* Visit the rows in Z-order, so that a block's walks share their
+	 * paths through each tree and its nodes stay in cache. */
+	idx = zorder(m, x, n);
+	xb = ereallocarray(NULL, BLOCK, m->p * sizeof(*xb));
+	for (b = 0; b < n; b += BLOCK)
+		predict_block(m, x, idx + b, b + BLOCK < n ? BLOCK : n - b, xb,
+		    out);
+	free(idx);
+	free(xb);
 }
 
 double

@@ -53,8 +53,9 @@ int rf_outside(const struct rf_model *m, const double *x);
 
 /*
  * Predict n rows (row-major, n * rf_ninputs values) into out[0..n),
- * bit-identical to rf_predict row by row, but tree-major over blocks of
- * rows for speed.  Allocates nothing.
+ * bit-identical to rf_predict row by row, but faster: rows are visited
+ * in Z-order of their inputs, tree-major over blocks, with several walks
+ * interleaved.  Allocates O(n) scratch (dies when out of memory).
  */
 void rf_predict_rows(const struct rf_model *m, const double *x, size_t n,
     double *out);
@@ -137,6 +138,7 @@ struct rf_data {
  */
 struct rf_fit {
 	double *oob_pred;	/* n: OOB prediction, running mean in tree order */
+	double *train_pred;	/* n: the forest's prediction (= rf_predict) */
 	double oob_mse;		/* over rows with an OOB prediction (PE*) */
 	size_t oob_n;		/* rows with an OOB prediction */
 	double *oob_curve;	/* ntrees: OOB MSE using trees 0..t */

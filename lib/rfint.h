@@ -84,6 +84,14 @@ double rf_leaf_value(const struct rf_leafrow *e, size_t k, const double *y);
 /* Walk one tree (its first node) to its leaf. */
 const struct rf_node *rf_walk(const struct rf_node *tree, const double *x);
 
+/* The leaf values of one tree for n rows (row i at x + i * stride). */
+void rf_walk_block(const struct rf_node *tree, const double *x,
+    size_t stride, size_t n, double *v);
+
+/* The rows x[0..n) in Z-order of their inputs in m's ranges (n < 2^32;
+ * allocated). */
+uint32_t *rf_zorder(const struct rf_model *m, const double *x, size_t n);
+
 /* Allocate the model's derived arrays (inv) once trees are in place;
  * and compute maxleaf_sum. */
 void rf_finish(struct rf_model *m);

@@ -291,8 +291,7 @@ report(const struct rf_train_opts *o, const struct tab *t,
 	    t->ntest));
 	put_kv(&w, "nodes", NULL, (double)fit->nodes);
 	h = ereallocarray(NULL, t->ntrain + t->ntest + 1, sizeof(*h));
-	rf_predict_rows(m, tr->x, tr->d.n, h);
-	put_metrics(&w, "train", h, tr->y, tr->d.n, ymin, ymax);
+	put_metrics(&w, "train", fit->train_pred, tr->y, tr->d.n, ymin, ymax);
 	put_metrics(&w, "oob", fit->oob_pred, tr->y, tr->d.n, ymin, ymax);
 	if (t->ntest > 0) {
 		struct set ts;

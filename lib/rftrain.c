@@ -32,6 +32,7 @@ struct xsort {
 struct item {
 	uint32_t lo, hi, depth;
 	int32_t parent;		/* node whose right child this is, or -1 */
+	uint64_t mask;		/* bit f: the buffer holding feature f's list */
 };
 
 /* Read-only training state shared by the workers. */
@@ -40,7 +41,8 @@ struct ctx {
 	const struct rf_params *prm;
 	size_t n, p, mtry, draws;
 	struct xsort **sorted;	/* p lists of n, sorted by (x, row) */
-	double *ys;		/* split target (normalised or not) */
+	uint32_t *zorder;	/* the rows in Z-order, for the OOB walks */
+	double mse_scale;	/* --mse-stop's unit in target units^2 */
 	struct rf_model *m;
 	struct rf_fit *fit;
 	mtx_t mu;
@@ -48,6 +50,7 @@ struct ctx {
 	struct tout *out;	/* per tree, until reduced */
 	double *oob_sum;	/* n running OOB means, NaN before the first */
 	uint32_t *oob_k;	/* n counts of OOB trees */
+	double *train_sum;	/* n running means of every tree */
 	double *imp_sum;	/* p */
 	size_t imp_trees;
 	struct timespec start;
@@ -70,20 +73,20 @@ struct work {
 	struct ctx *c;
 	uint32_t *cnt;
 	uint32_t *perm;		/* n, sampling without replacement */
-	struct ent **e;		/* p lists */
-	struct ent *tmp;
+	struct ent **e[2];	/* p lists, twice: a split copies across */
 	unsigned char *left;
 	struct rf_node *node;
 	struct rf_leafrow *leaf;
 	struct item *stack;
 	size_t *feat;
-	double *xrow;
+	double *xo;		/* n * p: the OOB rows' inputs */
+	double *col, *vo;	/* n: a saved column, permuted predictions */
 	struct rng r;
 };
 
 /* The best split found in a node. */
 struct split {
-	double score, thr;
+	double num, den, thr;	/* gain num / den, see scan() */
 	long feat;
 	size_t nl;
 };
@@ -97,11 +100,14 @@ static size_t fill(struct work *w);
 static void grow(struct work *w, struct rf_tree *tree);
 static int grow_node(struct work *w, const struct item *it,
     struct split *best);
-static void scan(const struct work *w, size_t f, size_t lo, size_t hi,
-    double W, double ybar, double sc, struct split *best);
-static void partition(struct work *w, const struct split *s, size_t lo,
-    size_t hi);
-static size_t make_leaf(struct work *w, size_t lo, size_t hi, size_t npool);
+static void scan(const struct ent *e, size_t f, size_t lo, size_t hi,
+    double W, double ybar, const struct rf_params *prm, struct split *best);
+static struct ent *list(const struct work *w, uint64_t mask, size_t f);
+static uint64_t child_mask(const struct work *w, uint64_t mask, size_t bf);
+static void partition(struct work *w, const struct split *s, uint64_t mask,
+    size_t lo, size_t hi);
+static double make_leaf(struct work *w, uint64_t mask, size_t lo, size_t hi,
+    size_t npool);
 static double midpoint(double a, double b);
 static void tree_oob(struct work *w, const struct rf_tree *tree,
     struct tout *o);
@@ -110,6 +116,7 @@ static void tree_importance(struct work *w, const struct rf_tree *tree,
 static int worker(void *arg);
 static void one_tree(struct work *w, size_t t);
 static void reduce(struct ctx *c, size_t t);
+static void train_fold(struct ctx *c, size_t t, const struct tout *o);
 static double oob_mse_now(const struct ctx *c);
 static void progress(struct ctx *c, size_t done);
 static struct rf_model *model_new(const struct rf_data *d,
@@ -148,41 +155,45 @@ static void
 work_init(struct work *w, struct ctx *c)
 {
 	size_t f, n = c->n;
+	int b;
 
 	memset(w, 0, sizeof(*w));
 	w->c = c;
 	w->cnt = ereallocarray(NULL, n, sizeof(*w->cnt));
 	w->perm = c->prm->replace ? NULL :
 	    ereallocarray(NULL, n, sizeof(*w->perm));
-	w->e = ereallocarray(NULL, c->p, sizeof(*w->e));
-	for (f = 0; f < c->p; f++)
-		w->e[f] = ereallocarray(NULL, n, sizeof(**w->e));
-	w->tmp = ereallocarray(NULL, n, sizeof(*w->tmp));
+	for (b = 0; b < 2; b++) {
+		w->e[b] = ereallocarray(NULL, c->p, sizeof(*w->e[b]));
+		for (f = 0; f < c->p; f++)
+			w->e[b][f] = ereallocarray(NULL, n, sizeof(**w->e[b]));
+	}
 	w->left = emalloc(n);
-	w->node = ereallocarray(NULL, 2 * n, sizeof(*w->node));
-	w->leaf = ereallocarray(NULL, n, sizeof(*w->leaf));
 	w->stack = ereallocarray(NULL, 2 * n + 1, sizeof(*w->stack));
 	w->feat = ereallocarray(NULL, c->p, sizeof(*w->feat));
-	w->xrow = ereallocarray(NULL, c->p, sizeof(*w->xrow));
+	w->xo = ereallocarray(NULL, n, c->p * sizeof(*w->xo));
+	w->col = ereallocarray(NULL, n, sizeof(*w->col));
+	w->vo = ereallocarray(NULL, n, sizeof(*w->vo));
 }
 
 static void
 work_free(struct work *w)
 {
 	size_t f;
+	int b;
 
-	for (f = 0; f < w->c->p; f++)
-		free(w->e[f]);
-	free(w->e);
+	for (b = 0; b < 2; b++) {
+		for (f = 0; f < w->c->p; f++)
+			free(w->e[b][f]);
+		free(w->e[b]);
+	}
 	free(w->cnt);
 	free(w->perm);
-	free(w->tmp);
 	free(w->left);
-	free(w->node);
-	free(w->leaf);
 	free(w->stack);
 	free(w->feat);
-	free(w->xrow);
+	free(w->xo);
+	free(w->col);
+	free(w->vo);
 }
 
 /* The tree's sample as counts over the rows: draws with replacement,
@@ -219,7 +230,7 @@ fill(struct work *w)
 
 	for (f = 0; f < c->p; f++) {
 		const struct xsort *s = c->sorted[f];
-		struct ent *e = w->e[f];
+		struct ent *e = w->e[0][f];
 
 		m = 0;
 		for (i = 0; i < c->n; i++) {
@@ -228,7 +239,7 @@ fill(struct work *w)
 			if (w->cnt[r] == 0)
 				continue;
 			e[m].x = s[i].x;
-			e[m].y = c->ys[r];
+			e[m].y = c->d->y[r];
 			e[m].row = r;
 			e[m].w = w->cnt[r];
 			m++;
@@ -250,41 +261,45 @@ midpoint(double a, double b)
 }
 
 /*
- * Find the best split of [lo, hi) on feature f (entries sorted by x):
- * the position maximising sL^2/wL + sR^2/wR, which is minimising the
- * children's summed squared error of Eq. 2, with sums of y - ybar for
- * accuracy.  Only positions between distinct values whose two sides
- * both satisfy the minimum leaf size qualify.
+ * Find the best split of [lo, hi) on feature f (entries sorted by x).
+ * Eq. 2's summed squared error of the children is the node's minus the
+ * gain sL^2 W / (wL wR), with sL the left sum of w (y - ybar); the best
+ * position maximises the gain, compared as a fraction so that no
+ * candidate costs a division.  Only positions between distinct values
+ * whose two sides both satisfy the minimum leaf size qualify.
  */
 static void
-scan(const struct work *w, size_t f, size_t lo, size_t hi, double W,
-    double ybar, double sc, struct split *best)
+scan(const struct ent *e, size_t f, size_t lo, size_t hi, double W,
+    double ybar, const struct rf_params *prm, struct split *best)
 {
-	const struct ent *e = w->e[f];
-	double minleaf = (double)w->c->prm->minleaf;
-	int rows = w->c->prm->leaf_rows;
-	double wl = 0, sl = 0;
-	size_t i;
+	double minleaf = (double)prm->minleaf, wl = 0, sl = 0;
+	size_t i, first = lo, last = hi - 1;
 
-	for (i = lo; i + 1 < hi; i++) {
-		double wr, sr, score;
+	if (prm->leaf_rows) {
+		first = lo + prm->minleaf - 1;
+		last = hi - prm->minleaf;
+		for (i = lo; i < first; i++) {
+			wl += e[i].w;
+			sl += e[i].w * (e[i].y - ybar);
+		}
+		minleaf = 0;
+	}
+	for (i = first; i < last; i++) {
+		double num, den;
 
 		wl += e[i].w;
 		sl += e[i].w * (e[i].y - ybar);
-		if (e[i].x == e[i + 1].x)
+		if (e[i].x == e[i + 1].x || wl < minleaf)
 			continue;
-		wr = W - wl;
-		if (rows ? (double)(i + 1 - lo) < minleaf : wl < minleaf)
-			continue;
-		if (rows ? (double)(hi - i - 1) < minleaf : wr < minleaf)
+		if (W - wl < minleaf)
 			break;
-		sr = sc - sl;
-		score = sl * sl / wl + sr * sr / wr;
-		if (score > best->score) {
-			best->score = score;
+		num = sl * sl;
+		den = wl * (W - wl);
+		if (num * best->den > best->num * den) {
+			best->num = num;
+			best->den = den;
 			best->feat = (long)f;
 			best->nl = i + 1 - lo;
-			best->thr = midpoint(e[i].x, e[i + 1].x);
 		}
 	}
 }
@@ -293,16 +308,17 @@ scan(const struct work *w, size_t f, size_t lo, size_t hi, double W,
  * Decide node it: 1 with *best filled when it splits, 0 for a leaf.
  * Features are drawn at random without replacement until mtry features
  * that are not constant in the node have been scanned (a constant one
- * does not count), or none is left.
+ * does not count), or none is left.  A node that is not pure always
+ * splits when some candidate is valid, as in scikit-learn.
  */
 static int
 grow_node(struct work *w, const struct item *it, struct split *best)
 {
 	const struct ctx *c = w->c;
 	const struct rf_params *prm = c->prm;
-	const struct ent *e = w->e[0];
+	const struct ent *e = list(w, it->mask, 0);
 	size_t i, j, lo = it->lo, hi = it->hi, tried = 0;
-	double W = 0, S = 0, ybar, sc = 0, sse = 0;
+	double W = 0, S = 0, ybar;
 	int pure = 1;
 
 	for (i = lo; i < hi; i++) {
@@ -316,15 +332,16 @@ grow_node(struct work *w, const struct item *it, struct split *best)
 	if (prm->max_depth > 0 && it->depth >= prm->max_depth)
 		return 0;
 	ybar = S / W;
-	for (i = lo; i < hi; i++) {
-		double d = e[i].y - ybar;
+	if (prm->mse_stop > 0) {
+		double sse = 0;
 
-		sc += e[i].w * d;
-		sse += e[i].w * d * d;
+		for (i = lo; i < hi; i++)
+			sse += e[i].w * (e[i].y - ybar) * (e[i].y - ybar);
+		if (sse / W < prm->mse_stop * c->mse_scale)
+			return 0;
 	}
-	if (prm->mse_stop > 0 && sse / W < prm->mse_stop)
-		return 0;
-	best->score = sc * sc / W;
+	best->num = -1;	/* below any candidate: the first valid one wins */
+	best->den = 1;
 	best->feat = -1;
 	for (j = 0; j < c->p; j++)
 		w->feat[j] = j;
@@ -334,54 +351,94 @@ grow_node(struct work *w, const struct item *it, struct split *best)
 
 		w->feat[k] = w->feat[j];
 		w->feat[j] = f;
-		if (w->e[f][lo].x == w->e[f][hi - 1].x)
+		e = list(w, it->mask, f);
+		if (e[lo].x == e[hi - 1].x)
 			continue;
 		tried++;
-		scan(w, f, lo, hi, W, ybar, sc, best);
+		scan(e, f, lo, hi, W, ybar, prm, best);
 	}
-	/* A gain lost in rounding is no gain: such a node stays a leaf. */
-	return best->feat >= 0 && best->score - sc * sc / W > 1e-12 * sse;
+	if (best->feat < 0)
+		return 0;
+	e = list(w, it->mask, (size_t)best->feat) + lo + best->nl;
+	best->thr = midpoint(e[-1].x, e[0].x);
+	return 1;
 }
 
-/* Move the left rows of [lo, hi) to the front of every feature's list,
- * keeping each side sorted. */
-static void
-partition(struct work *w, const struct split *s, size_t lo, size_t hi)
+/* Feature f's list for a node whose buffers are given by mask: with at
+ * most 64 inputs each has its own bit, beyond that they move together. */
+static struct ent *
+list(const struct work *w, uint64_t mask, size_t f)
 {
-	size_t f, i, bf = (size_t)s->feat, mid = lo + s->nl;
+	return w->e[(mask >> (w->c->p <= 64 ? f : 0)) & 1][f];
+}
+
+/* The children's mask: every list moves to the other buffer except the
+ * split feature's, already in order (with more than 64 inputs it is
+ * copied too). */
+static uint64_t
+child_mask(const struct work *w, uint64_t mask, size_t bf)
+{
+	size_t p = w->c->p;
+
+	if (p > 64)
+		return mask ^ 1;
+	return mask ^ ((p == 64 ? ~(uint64_t)0 : ((uint64_t)1 << p) - 1) &
+	    ~((uint64_t)1 << bf));
+}
+
+/* Copy [lo, hi) of every feature's list to its other buffer, left rows
+ * first, each side still sorted; the split feature's list stays. */
+static void
+partition(struct work *w, const struct split *s, uint64_t mask, size_t lo,
+    size_t hi)
+{
+	size_t f, i, bf = (size_t)s->feat, mid = lo + s->nl, p = w->c->p;
+	uint64_t cm = child_mask(w, mask, bf);
+	const struct ent *e = list(w, mask, bf);
 
 	for (i = lo; i < hi; i++)
-		w->left[w->e[bf][i].row] = i < mid;
-	for (f = 0; f < w->c->p; f++) {
-		struct ent *e = w->e[f];
-		size_t nl = lo, nr = 0;
+		w->left[e[i].row] = i < mid;
+	if (p > 64)
+		memcpy(list(w, cm, bf) + lo, e + lo, (hi - lo) * sizeof(*e));
+	for (f = 0; f < p; f++) {
+		struct ent *l, *r;
 
 		if (f == bf)
 			continue;
+		e = list(w, mask, f);
+		l = list(w, cm, f) + lo;
+		r = l + s->nl;
 		for (i = lo; i < hi; i++) {
 			if (w->left[e[i].row])
-				e[nl++] = e[i];
+				*l++ = e[i];
 			else
-				w->tmp[nr++] = e[i];
+				*r++ = e[i];
 		}
-		memcpy(e + nl, w->tmp, nr * sizeof(*e));
 	}
 }
 
-/* Turn [lo, hi) into the leaf node w->node[...] (caller sets the index);
- * return the new pool size. */
-static size_t
-make_leaf(struct work *w, size_t lo, size_t hi, size_t npool)
+/*
+ * Turn [lo, hi) into leaf rows at w->leaf[npool...] and return the leaf
+ * value: the arithmetic of rf_leaf_value (the loader's) on the same
+ * values in the same order, so a loaded model is bit-identical.
+ */
+static double
+make_leaf(struct work *w, uint64_t mask, size_t lo, size_t hi, size_t npool)
 {
-	const struct ent *e = w->e[0];
+	const struct ent *e = list(w, mask, 0);
 	struct rf_leafrow *lr = w->leaf + npool;
+	double sw = 0, swy = 0, y0 = e[lo].y;
 	size_t i;
+	int same = 1;
 
 	for (i = lo; i < hi; i++) {
 		lr[i - lo].row = e[i].row;
 		lr[i - lo].count = e[i].w;
+		same &= e[i].y == y0;
+		sw += e[i].w;
+		swy += e[i].w * e[i].y;
 	}
-	return npool + (hi - lo);
+	return same ? y0 : swy / sw;
 }
 
 /* Grow one tree depth-first (pre-order, so a left child follows its
@@ -391,70 +448,83 @@ grow(struct work *w, struct rf_tree *tree)
 {
 	size_t m = fill(w), nn = 0, np = 0, sp = 0;
 
-	w->stack[sp++] = (struct item){ 0, (uint32_t)m, 0, -1 };
+	/* The tree is grown in its own arrays, which the model keeps. */
+	w->node = ereallocarray(NULL, 2 * m + 1, sizeof(*w->node));
+	w->leaf = ereallocarray(NULL, m + 1, sizeof(*w->leaf));
+	w->stack[sp++] = (struct item){ 0, (uint32_t)m, 0, -1, 0 };
 	while (sp > 0) {
 		struct item it = w->stack[--sp];
 		struct rf_node *nd = w->node + nn;
 		struct split s;
+		uint32_t mid;
 
 		if (it.parent >= 0)
 			w->node[it.parent].right = (int32_t)nn;
 		nn++;
 		if (grow_node(w, &it, &s)) {
-			partition(w, &s, it.lo, it.hi);
+			uint64_t cm = child_mask(w, it.mask, (size_t)s.feat);
+
+			partition(w, &s, it.mask, it.lo, it.hi);
 			nd->v = s.thr;
 			nd->feat = (int32_t)s.feat;
 			nd->right = -1;
-			w->stack[sp++] = (struct item){ it.lo + (uint32_t)s.nl,
-			    it.hi, it.depth + 1, (int32_t)(nn - 1) };
-			w->stack[sp++] = (struct item){ it.lo,
-			    it.lo + (uint32_t)s.nl, it.depth + 1, -1 };
+			mid = it.lo + (uint32_t)s.nl;
+			w->stack[sp++] = (struct item){ mid, it.hi,
+			    it.depth + 1, (int32_t)(nn - 1), cm };
+			w->stack[sp++] = (struct item){ it.lo, mid,
+			    it.depth + 1, -1, cm };
 		} else {
 			nd->right = (int32_t)np;
 			nd->feat = -(int32_t)(it.hi - it.lo);
-			np = make_leaf(w, it.lo, it.hi, np);
-			nd->v = rf_leaf_value(w->leaf + nd->right,
-			    it.hi - it.lo, w->c->d->y);
+			nd->v = make_leaf(w, it.mask, it.lo, it.hi, np);
+			np += it.hi - it.lo;
 		}
 	}
+	/* Shrinking gives the unused tail back without a copy. */
 	tree->nnodes = nn;
 	tree->nleaf = np;
-	tree->node = ereallocarray(NULL, nn, sizeof(*tree->node));
-	memcpy(tree->node, w->node, nn * sizeof(*tree->node));
-	tree->leaf = ereallocarray(NULL, np, sizeof(*tree->leaf));
-	memcpy(tree->leaf, w->leaf, np * sizeof(*tree->leaf));
+	tree->node = ereallocarray(w->node, nn, sizeof(*tree->node));
+	tree->leaf = ereallocarray(w->leaf, np, sizeof(*tree->leaf));
+	w->node = NULL;
+	w->leaf = NULL;
 }
 
-/* The tree's predictions for its out-of-bag rows. */
+/* The tree's predictions for its out-of-bag rows, whose inputs are
+ * gathered in Z-order into w->xo for the interleaved walk. */
 static void
 tree_oob(struct work *w, const struct rf_tree *tree, struct tout *o)
 {
 	const struct ctx *c = w->c;
-	size_t i, k = 0;
+	size_t i, j, k = 0, p = c->p;
 
 	for (i = 0; i < c->n; i++)
 		k += w->cnt[i] == 0;
 	o->noob = k;
 	o->oob_row = ereallocarray(NULL, k + 1, sizeof(*o->oob_row));
 	o->oob_pred = ereallocarray(NULL, k + 1, sizeof(*o->oob_pred));
-	for (i = 0, k = 0; i < c->n; i++)
-		if (w->cnt[i] == 0) {
-			o->oob_row[k] = (uint32_t)i;
-			o->oob_pred[k++] = rf_walk(tree->node,
-			    c->d->x + i * c->p)->v;
+	for (i = 0, k = 0; i < c->n; i++) {
+		uint32_t r = c->zorder[i];
+
+		if (w->cnt[r] == 0) {
+			o->oob_row[k] = r;
+			for (j = 0; j < p; j++)
+				w->xo[k * p + j] = c->d->x[r * p + j];
+			k++;
 		}
+	}
+	rf_walk_block(tree->node, w->xo, p, k, o->oob_pred);
 }
 
 /* Breiman's permutation importance on this tree's OOB rows: the
- * increase of the tree's OOB MSE when input j is permuted among them. */
+ * increase of the tree's OOB MSE when input f is permuted among them. */
 static void
 tree_importance(struct work *w, const struct rf_tree *tree, struct tout *o)
 {
 	const struct ctx *c = w->c;
-	size_t i, j, f, k = o->noob;
-	double base = 0;
+	size_t i, f, k = o->noob, p = c->p;
+	double base = 0, *col = w->col, *v = w->vo;
 
-	o->imp = ecalloc(c->p, sizeof(*o->imp));
+	o->imp = ecalloc(p, sizeof(*o->imp));
 	if (k < 2)
 		return;
 	for (i = 0; i < k; i++) {
@@ -462,28 +532,24 @@ tree_importance(struct work *w, const struct rf_tree *tree, struct tout *o)
 
 		base += d * d;
 	}
-	for (f = 0; f < c->p; f++) {
+	for (f = 0; f < p; f++) {
 		double sse = 0;
 
 		for (i = 0; i < k; i++)
-			w->cnt[i] = o->oob_row[i];
+			col[i] = w->xo[i * p + f];
 		for (i = k - 1; i > 0; i--) {
 			size_t r = (size_t)rng_below(&w->r, i + 1);
-			uint32_t t = w->cnt[i];
+			double t = w->xo[i * p + f];
 
-			w->cnt[i] = w->cnt[r];
-			w->cnt[r] = t;
+			w->xo[i * p + f] = w->xo[r * p + f];
+			w->xo[r * p + f] = t;
 		}
+		rf_walk_block(tree->node, w->xo, p, k, v);
 		for (i = 0; i < k; i++) {
-			const double *xr = c->d->x + o->oob_row[i] * c->p;
-			double d;
+			double d = v[i] - c->d->y[o->oob_row[i]];
 
-			for (j = 0; j < c->p; j++)
-				w->xrow[j] = xr[j];
-			w->xrow[f] = c->d->x[w->cnt[i] * c->p + f];
-			d = rf_walk(tree->node, w->xrow)->v -
-			    c->d->y[o->oob_row[i]];
 			sse += d * d;
+			w->xo[i * p + f] = col[i];
 		}
 		o->imp[f] = (sse - base) / (double)k;
 	}
@@ -545,6 +611,34 @@ oob_mse_now(const struct ctx *c)
 	return s.mse;
 }
 
+/* The forest's predictions for its own training rows, for free: an
+ * in-bag row's leaf is the one that lists it, an OOB row's value was
+ * just computed.  Same arithmetic and order as rf_predict. */
+static void
+train_fold(struct ctx *c, size_t t, const struct tout *o)
+{
+	const struct rf_tree *tr = &o->tree;
+	double inv = 1.0 / (double)(t + 1), *s = c->train_sum;
+	size_t i, k;
+
+	for (i = 0; i < tr->nnodes; i++) {
+		const struct rf_node *nd = tr->node + i;
+
+		if (nd->feat >= 0)
+			continue;
+		for (k = 0; k < (size_t)-nd->feat; k++) {
+			uint32_t r = tr->leaf[nd->right + k].row;
+
+			s[r] += (nd->v - s[r]) * inv;
+		}
+	}
+	for (i = 0; i < o->noob; i++) {
+		uint32_t r = o->oob_row[i];
+
+		s[r] += (o->oob_pred[i] - s[r]) * inv;
+	}
+}
+
 /* Fold tree t into the model and the OOB sums: called in tree order
  * under the lock, so every sum has a fixed order. */
 static void
@@ -554,6 +648,8 @@ reduce(struct ctx *c, size_t t)
 	size_t i;
 
 	c->m->tree[t] = o->tree;
+	if (c->train_sum != NULL)
+		train_fold(c, t, o);
 	for (i = 0; i < o->noob; i++) {
 		uint32_t r = o->oob_row[i];
 
@@ -661,10 +757,7 @@ rf_train(const struct rf_data *d, const struct rf_params *prm,
 	c.m = model_new(d, prm);
 	c.fit = fit;
 	range = c.m->ymax - c.m->ymin;
-	c.ys = ereallocarray(NULL, d->n, sizeof(*c.ys));
-	for (i = 0; i < d->n; i++)
-		c.ys[i] = !prm->normalize ? d->y[i] : range > 0 ?
-		    (d->y[i] - c.m->ymin) / range : d->y[i] - c.m->ymin;
+	c.mse_scale = prm->normalize && range > 0 ? range * range : 1;
 	if (fit != NULL) {
 		memset(fit, 0, sizeof(*fit));
 		fit->oob_curve = ereallocarray(NULL, prm->ntrees,
@@ -678,9 +771,11 @@ rf_train(const struct rf_data *d, const struct rf_params *prm,
 	for (i = 0; i < d->n; i++)
 		c.oob_sum[i] = NAN;
 	c.oob_k = ecalloc(d->n, sizeof(*c.oob_k));
+	c.train_sum = fit != NULL ? ecalloc(d->n, sizeof(*c.train_sum)) : NULL;
 	c.imp_sum = ecalloc(d->p, sizeof(*c.imp_sum));
 	timespec_get(&c.start, TIME_UTC);
 	presort(&c);
+	c.zorder = rf_zorder(c.m, d->x, d->n);
 	if (mtx_init(&c.mu, mtx_plain) != thrd_success)
 		die("cannot create a mutex");
 	nth = (size_t)prm->nthreads < prm->ntrees ? (size_t)prm->nthreads :
@@ -704,6 +799,7 @@ rf_train(const struct rf_data *d, const struct rf_params *prm,
 	if (fit != NULL) {
 		fit->oob_mse = c.m->oob_mse;
 		fit->oob_pred = c.oob_sum;
+		fit->train_pred = c.train_sum;
 		for (i = 0; i < d->n; i++)
 			fit->oob_n += c.oob_k[i] > 0;
 		if (prm->importance) {
@@ -718,7 +814,7 @@ rf_train(const struct rf_data *d, const struct rf_params *prm,
 	for (i = 0; i < d->p; i++)
 		free(c.sorted[i]);
 	free(c.sorted);
-	free(c.ys);
+	free(c.zorder);
 	free(c.out);
 	free(c.oob_sum);
 	free(c.oob_k);
@@ -735,6 +831,7 @@ rf_fit_free(struct rf_fit *fit)
 	if (fit == NULL)
 		return;
 	free(fit->oob_pred);
+	free(fit->train_pred);
 	free(fit->oob_curve);
 	free(fit->importance);
 	free(fit->inbag);

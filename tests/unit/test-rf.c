@@ -228,6 +228,14 @@ test_oob(void)
 		free(seen);
 	}
 	CHECK(badbag == 0, "OOB rows were out of each tree's sample");
+	{
+		double *h = malloc(n * sizeof(*h));
+
+		rf_predict_rows(m, s.x, n, h);
+		CHECK(memcmp(h, fit.train_pred, n * sizeof(*h)) == 0,
+		    "training predictions from the leaves = rf_predict_rows");
+		free(h);
+	}
 	CHECK(fit.oob_curve[prm.ntrees - 1] == fit.oob_mse,
 	    "OOB curve ends on the OOB error");
 	CHECK(fit.importance != NULL && fit.importance[0] > 0 &&
