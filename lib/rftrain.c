@@ -408,11 +408,14 @@ partition(struct work *w, const struct split *s, uint64_t mask, size_t lo,
 		e = list(w, mask, f);
 		l = list(w, cm, f) + lo;
 		r = l + s->nl;
+		/* Branch-free: which side a row goes is a coin toss. */
 		for (i = lo; i < hi; i++) {
-			if (w->left[e[i].row])
-				*l++ = e[i];
-			else
-				*r++ = e[i];
+			size_t go = w->left[e[i].row];
+			struct ent *dst = go ? l : r;
+
+			*dst = e[i];
+			l += go;
+			r += 1 - go;
 		}
 	}
 }

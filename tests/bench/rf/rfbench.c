@@ -1,4 +1,4 @@
-/* rfbench: time rf_train and rf_predict_rows in-process (for tests/bench/rf.sh). */
+/* rfbench: time rf_train (with OOB) and prediction in-process, for tests/bench/rf.sh. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,10 +9,15 @@
 #include "rf.h"
 #include "stats.h"
 
-/* usage: rfbench train.csv test.csv ntrees threads reps [mtry]
- * Inputs: every column but the last; target: the last.  Prints
- * train_s (min over reps, wall), cpu_s, predict_s (100k rows or the
- * test set), oob_mse, test_mse, nodes. */
+/*
+ * usage: rfbench train.csv test.csv query.csv trees threads reps mtry
+ *            model.rf [compile]
+ * Inputs: every column but the last; target: the last (the query file
+ * needs only the inputs).  Prints one line of key=value: train_s,
+ * train_cpu_s (medians over reps), predict_s, predict_cpu_s (query rows),
+ * oob_mse, test_mse, nodes, model_bytes.  With "compile" the forest is
+ * compiled before predicting.
+ */
 
 struct tab {
 	size_t n, p;
@@ -20,14 +25,20 @@ struct tab {
 	char **names;
 };
 
+static void load(const char *path, struct tab *t, size_t p);
+static double now(void);
+static double cpu(void);
+static int dbl_cmp(const void *a, const void *b);
+static double median(double *v, int n);
+
 static void
-load(const char *path, struct tab *t)
+load(const char *path, struct tab *t, size_t p)
 {
 	struct csv_reader *r = csv_open(path, ',', 1);
 	size_t cap = 0, j;
 
 	memset(t, 0, sizeof(*t));
-	t->p = csv_ncols(r) - 1;
+	t->p = p > 0 ? p : csv_ncols(r) - 1;
 	t->names = ereallocarray(NULL, t->p, sizeof(*t->names));
 	for (j = 0; j < t->p; j++)
 		t->names[j] = estrdup(csv_colname(r, j));
@@ -39,7 +50,7 @@ load(const char *path, struct tab *t)
 		}
 		for (j = 0; j < t->p; j++)
 			t->x[t->n * t->p + j] = csv_num(r, j);
-		t->y[t->n++] = csv_num(r, t->p);
+		t->y[t->n++] = csv_ncols(r) > t->p ? csv_num(r, t->p) : 0;
 	}
 	csv_close(r);
 }
@@ -53,30 +64,55 @@ now(void)
 	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
+static double
+cpu(void)
+{
+	return (double)clock() / CLOCKS_PER_SEC;
+}
+
+static int
+dbl_cmp(const void *a, const void *b)
+{
+	double u = *(const double *)a, v = *(const double *)b;
+
+	return (u > v) - (u < v);
+}
+
+static double
+median(double *v, int n)
+{
+	qsort(v, (size_t)n, sizeof(*v), dbl_cmp);
+	return v[n / 2];
+}
+
 int
 main(int argc, char **argv)
 {
-	struct tab tr, ts;
+	struct tab tr, ts, q;
 	struct rf_data d;
 	struct rf_params prm;
 	struct rf_fit fit;
 	struct rf_model *m = NULL;
 	struct stats_metrics s;
-	double best = 1e300, bestcpu = 1e300, pbest = 1e300, pcpu = 1e300, *h;
+	double tw[16], tc[16], pw[16], pc[16], *h;
 	int k, reps;
+	FILE *fp;
+	long bytes;
 
 	err_init("rfbench");
-	if (argc < 6)
-		die("usage: rfbench train.csv test.csv trees threads reps [mtry] [noimp]");
-	load(argv[1], &tr);
-	load(argv[2], &ts);
+	if (argc < 9)
+		die("usage: rfbench train test query trees threads reps mtry "
+		    "model [compile]");
+	load(argv[1], &tr, 0);
+	load(argv[2], &ts, tr.p);
+	load(argv[3], &q, tr.p);
 	rf_params_default(&prm);
-	prm.ntrees = (size_t)atol(argv[3]);
-	prm.nthreads = atoi(argv[4]);
-	reps = atoi(argv[5]);
-	if (argc > 6)
-		prm.mtry = (size_t)atol(argv[6]);
-	prm.importance = argc > 7 ? 0 : 1;
+	prm.ntrees = (size_t)atol(argv[4]);
+	prm.nthreads = atoi(argv[5]);
+	reps = atoi(argv[6]);
+	reps = reps < 1 ? 1 : reps > 16 ? 16 : reps;
+	prm.mtry = (size_t)atol(argv[7]);
+	prm.importance = 0;
 	d.n = tr.n;
 	d.p = tr.p;
 	d.x = tr.x;
@@ -84,34 +120,38 @@ main(int argc, char **argv)
 	d.names = tr.names;
 	d.target = "y";
 	for (k = 0; k < reps; k++) {
-		double t0 = now(), c0 = (double)clock(), t1, c1;
+		double t0, c0;
 
 		if (m != NULL) {
 			rf_free(m);
 			rf_fit_free(&fit);
 		}
+		t0 = now();
+		c0 = cpu();
 		m = rf_train(&d, &prm, &fit);
-		t1 = now();
-		c1 = (double)clock();
-		if (t1 - t0 < best)
-			best = t1 - t0;
-		if ((c1 - c0) / CLOCKS_PER_SEC < bestcpu)
-			bestcpu = (c1 - c0) / CLOCKS_PER_SEC;
+		tw[k] = now() - t0;
+		tc[k] = cpu() - c0;
 	}
-	h = ereallocarray(NULL, ts.n, sizeof(*h));
-	rf_compile(m, 0);
+	rf_save(m, argv[8]);
+	fp = fopen(argv[8], "rb");
+	fseek(fp, 0, SEEK_END);
+	bytes = ftell(fp);
+	fclose(fp);
+	rf_compile(m, argc > 9 ? RF_COMPILE_BYTES : 0);
+	h = ereallocarray(NULL, ts.n + q.n + 1, sizeof(*h));
 	for (k = 0; k < reps; k++) {
-		double t0 = now(), c0 = (double)clock();
+		double t0 = now(), c0 = cpu();
 
-		rf_predict_rows(m, ts.x, ts.n, h);
-		if (now() - t0 < pbest)
-			pbest = now() - t0;
-		if (((double)clock() - c0) / CLOCKS_PER_SEC < pcpu)
-			pcpu = ((double)clock() - c0) / CLOCKS_PER_SEC;
+		rf_predict_rows(m, q.x, q.n, h);
+		pw[k] = now() - t0;
+		pc[k] = cpu() - c0;
 	}
+	rf_predict_rows(m, ts.x, ts.n, h);
 	stats_metrics(h, ts.y, ts.n, &s);
-	printf("train_s %.4f cpu_s %.4f predict_s %.4f pcpu_s %.4f oob_mse %.6g "
-	    "test_mse %.6g nodes %zu\n", best, bestcpu, pbest, pcpu,
-	    fit.oob_mse, s.mse, rf_nnodes(m));
+	printf("train_s=%.4f train_cpu_s=%.4f predict_s=%.4f "
+	    "predict_cpu_s=%.4f oob_mse=%.6g test_mse=%.6g nodes=%zu "
+	    "model_bytes=%ld compiled=%zu\n", median(tw, reps), median(tc, reps),
+	    median(pw, reps), median(pc, reps), fit.oob_mse, s.mse,
+	    rf_nnodes(m), bytes, rf_compiled_bytes(m));
 	return 0;
 }

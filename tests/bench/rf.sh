@@ -1,0 +1,157 @@
+#!/bin/sh
+# rf.sh: the forest against scikit-learn and ranger, side by side in one run.
+# usage: make bench BENCH=rf   (or sh tests/bench/rf.sh with B and TOP set)
+# Environment: RF_BENCH_REPS (3) repetitions, medians reported;
+# RF_BENCH_SETS (paper surf friedman big) data sets; RF_BENCH_BIG=1 runs
+# the references on the 1,000,000-row set too (minutes, gigabytes);
+# RF_BENCH_THREADS ("1 2").  Installs nothing: see the message printed
+# when a reference is missing.
+set -u
+B=${B:-build}
+TOP=${TOP:-$(cd "$(dirname "$0")/../.." && pwd)}
+REPS=${RF_BENCH_REPS:-3}
+SETS=${RF_BENCH_SETS:-paper surf friedman big}
+THREADS=${RF_BENCH_THREADS:-1 2}
+BIG=${RF_BENCH_BIG:-0}
+PY=/usr/bin/python3
+D=$TOP/tests/bench/rf
+work=$(mktemp -d "${TMPDIR:-/tmp}/rf-bench.XXXXXX") || exit 1
+trap 'rm -rf "$work"' EXIT INT TERM
+PATH=$B/bin:$PATH
+export PATH LC_ALL=C
+
+cc -O2 -std=c11 -I"$TOP/lib" -o "$work/rfbench" "$D/rfbench.c" \
+    "$B/libmvem.a" -lm -lpthread || exit 1
+have_sk=0 have_ranger=0
+$PY -c 'import sklearn' 2>/dev/null && have_sk=1
+Rscript -e 'library(ranger)' >/dev/null 2>&1 && have_ranger=1
+if [ $have_sk = 0 ] || [ $have_ranger = 0 ]; then
+	echo "# missing references: install them with"
+	echo "#   apt-get update && apt-get install -y r-cran-ranger python3-sklearn"
+	echo "# (Debian's scikit-learn runs under /usr/bin/python3)"
+fi
+memtime=
+[ -x /usr/bin/time ] && memtime="/usr/bin/time -f %M -o $work/mem"
+
+# Data: NAME.train.csv, NAME.test.csv (inputs..., target) and NAME.query.csv
+# (100,000 rows of inputs).
+gen_paper() {
+	eta-calc -e "$TOP/data/paper-engine/engine.conf" \
+	    "$TOP/data/paper-engine/universal.csv" |
+	    rf-train -x n_rpm,pe_kw -y eta_i -n 1 --holdout 0.2 \
+	    --split-out "$work/paper.split.csv" >/dev/null
+	awk -F, -v out="$work/paper" '
+	    /^#/ { next }
+	    !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1
+		print "n_rpm,pe_kw,eta_i" > (out ".train.csv")
+		print "n_rpm,pe_kw,eta_i" > (out ".test.csv"); next }
+	    { f = $c["set"] == "test" ? ".test.csv" : ".train.csv"
+		print $c["n_rpm"] "," $c["pe_kw"] "," $c["eta_i"] > (out f) }
+	' "$work/paper.split.csv"
+	awk 'BEGIN { srand(11); print "n_rpm,pe_kw"
+	    for (i = 0; i < 100000; i++)
+		printf "%.3f,%.3f\n", 800 + 700 * rand(), 26 + 774 * rand() }' \
+	    >"$work/paper.query.csv"
+}
+
+# A smooth efficiency-like surface of two inputs with noise.
+gen_surface() {	# name rows
+	awk -v n="$2" 'BEGIN { srand(42); print "x1,x2,y"
+	    for (i = 0; i < n; i++) { a = rand(); b = rand()
+		z = sqrt(-2 * log(rand() + 1e-300)) * cos(6.283185307 * rand())
+		printf "%.6f,%.6f,%.8f\n", 600 + 900 * a, 20 + 780 * b,
+		    0.45 - 0.05 * (a - 0.6)^2 - 0.08 * (b - 0.7)^2 + 0.02 * a * b +
+		    0.005 * z } }' >"$work/$1.all.csv"
+	split_set "$1" "$2" 2
+}
+
+# Friedman #1: 10 uniform inputs, 5 of them noise.
+gen_friedman() {
+	awk 'BEGIN { srand(7); printf "x1"; for (j = 2; j <= 10; j++)
+		printf ",x%d", j; print ",y"
+	    for (i = 0; i < 100000; i++) { for (j = 1; j <= 10; j++) x[j] = rand()
+		z = sqrt(-2 * log(rand() + 1e-300)) * cos(6.283185307 * rand())
+		for (j = 1; j <= 10; j++) printf "%.6f,", x[j]
+		printf "%.6f\n", 10 * sin(3.141592653589793 * x[1] * x[2]) +
+		    20 * (x[3] - 0.5)^2 + 10 * x[4] + 5 * x[5] + z } }' \
+	    >"$work/friedman.all.csv"
+	split_set friedman 100000 10
+}
+
+split_set() {	# name rows inputs: first 80 % train, rest test
+	ntr=$(($2 * 4 / 5 + 1))
+	head -n "$ntr" "$work/$1.all.csv" >"$work/$1.train.csv"
+	{ head -n 1 "$work/$1.all.csv"; tail -n +"$((ntr + 1))" "$work/$1.all.csv"; } \
+	    >"$work/$1.test.csv"
+	cut -d, -f1-"$3" "$work/$1.all.csv" | head -n 100001 >"$work/$1.query.csv"
+}
+
+# run TOOL NAME THREADS MTRY [compile]: one line "key=value ..." plus peak_kb.
+run() {
+	tool=$1 name=$2 th=$3 mtry=$4
+	args="$work/$name.train.csv $work/$name.test.csv $work/$name.query.csv 100 $th $REPS $mtry"
+	case $tool in
+	ours|compiled) cmd="$work/rfbench $args $work/m.rf ${5:-}" ;;
+	sklearn) cmd="$PY $D/sk.py $args $work/m.pkl" ;;
+	ranger) cmd="Rscript $D/ranger.R $args $work/m.rds" ;;
+	esac
+	: >"$work/mem"
+	line=$($memtime $cmd 2>"$work/err" | tail -n 1)
+	[ -n "$line" ] || { echo "# $tool $name failed: $(tail -n 1 "$work/err")"; return; }
+	echo "data=$name tool=$tool threads=$th $line peak_kb=$(tail -n 1 "$work/mem")"
+}
+
+for s in $SETS; do
+	case $s in
+	paper) gen_paper; mtry=1 ;;
+	surf) gen_surface surf 100000; mtry=1 ;;
+	friedman) gen_friedman; mtry=3 ;;
+	big) gen_surface big 1000000; mtry=1 ;;
+	esac
+	for th in $THREADS; do
+		run ours $s $th $mtry
+		[ $s = paper ] && run compiled $s $th $mtry compile
+		[ $s = big ] && [ "$BIG" != 1 ] && continue
+		[ $have_sk = 1 ] && run sklearn $s $th $mtry
+		[ $have_ranger = 1 ] && run ranger $s $th $mtry
+	done
+done >"$work/results"
+
+# The table, then the ratios against the faster reference of each row.
+awk '
+function v(line, key,   i, a, n, kv) {
+	n = split(line, a, " ")
+	for (i = 1; i <= n; i++) { split(a[i], kv, "="); if (kv[1] == key) return kv[2] }
+	return ""
+}
+/^#/ { print; next }
+{ r[NR] = $0; k = v($0, "data") " " v($0, "threads"); t = v($0, "tool")
+  rows[k] = rows[k] " " NR; if (t != "ours" && t != "compiled") {
+	if (!(k in bt) || v($0, "train_cpu_s") < bt[k]) bt[k] = v($0, "train_cpu_s")
+	if (!(k in btw) || v($0, "train_s") < btw[k]) btw[k] = v($0, "train_s")
+	if (!(k in bp) || v($0, "predict_s") < bp[k]) bp[k] = v($0, "predict_s")
+	if (!(k in bm) || v($0, "peak_kb") < bm[k]) bm[k] = v($0, "peak_kb")
+	if (t == "ranger") rs[k] = v($0, "model_bytes")
+	if (!(k in bo) || v($0, "oob_mse") < bo[k]) bo[k] = v($0, "oob_mse")
+	if (!(k in bte) || v($0, "test_mse") < bte[k]) bte[k] = v($0, "test_mse") } }
+END {
+	printf "%-8s %-8s %2s %9s %9s %9s %9s %8s %8s %11s %11s\n", "data", "tool",
+	    "j", "train_s", "train_cpu", "pred_s", "pred_cpu", "peak_MB", "model_MB",
+	    "oob_mse", "test_mse"
+	for (i = 1; i <= NR; i++) if (i in r) { l = r[i]
+		printf "%-8s %-8s %2s %9.4f %9.4f %9.4f %9.4f %8.1f %8.1f %11.5g %11.5g\n",
+		    v(l, "data"), v(l, "tool"), v(l, "threads"), v(l, "train_s"),
+		    v(l, "train_cpu_s"), v(l, "predict_s"), v(l, "predict_cpu_s"),
+		    v(l, "peak_kb") / 1024, v(l, "model_bytes") / 1048576,
+		    v(l, "oob_mse"), v(l, "test_mse") }
+	print ""
+	print "ratios, faster reference / ours (train: CPU time; predict: wall time of 100,000 rows):"
+	for (i = 1; i <= NR; i++) if ((i in r) && v(r[i], "tool") ~ /^(ours|compiled)$/) {
+		l = r[i]; k = v(l, "data") " " v(l, "threads"); if (!(k in bt)) continue
+		printf "%-8s %-8s j=%s train %.1fx (wall %.1fx)  predict %.1fx  memory %.2f  model/ranger %.2f  oob %.3f  test %.3f\n",
+		    v(l, "data"), v(l, "tool"), v(l, "threads"),
+		    bt[k] / v(l, "train_cpu_s"), btw[k] / v(l, "train_s"),
+		    bp[k] / v(l, "predict_s"), v(l, "peak_kb") / bm[k],
+		    (k in rs) ? v(l, "model_bytes") / rs[k] : 0,
+		    v(l, "oob_mse") / bo[k], v(l, "test_mse") / bte[k] }
+}' "$work/results"

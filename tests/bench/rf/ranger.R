@@ -1,0 +1,32 @@
+# ranger.R: ranger on the bench data (tests/bench/rf.sh).
+# usage: Rscript ranger.R train.csv test.csv query.csv trees threads reps mtry model
+suppressMessages(library(ranger))
+a <- commandArgs(trailingOnly = TRUE)
+rd <- function(f) read.csv(f, comment.char = "#")
+tr <- rd(a[1]); ts <- rd(a[2]); q <- rd(a[3])
+trees <- as.integer(a[4]); threads <- as.integer(a[5])
+reps <- as.integer(a[6]); mtry <- as.integer(a[7])
+p <- ncol(tr) - 1
+names(tr)[p + 1] <- "target"; names(ts)[p + 1] <- "target"
+tw <- tc <- pw <- pc <- numeric(0)
+for (k in seq_len(reps)) {
+	t0 <- proc.time()
+	rf <- ranger(target ~ ., data = tr, num.trees = trees, mtry = mtry,
+	    min.node.size = 1, replace = TRUE, num.threads = threads,
+	    seed = k, oob.error = TRUE)
+	d <- proc.time() - t0
+	tw <- c(tw, d[["elapsed"]]); tc <- c(tc, d[["user.self"]] + d[["sys.self"]])
+}
+for (k in seq_len(reps)) {
+	t0 <- proc.time()
+	pr <- predict(rf, q[, 1:p, drop = FALSE], num.threads = threads)
+	d <- proc.time() - t0
+	pw <- c(pw, d[["elapsed"]]); pc <- c(pc, d[["user.self"]] + d[["sys.self"]])
+}
+test <- mean((predict(rf, ts, num.threads = threads)$predictions - ts$target)^2)
+saveRDS(rf, a[8])
+med <- function(v) sort(v)[length(v) %/% 2 + 1]
+nodes <- sum(sapply(rf$forest$child.nodeIDs, function(t) length(t[[1]])))
+cat(sprintf("train_s=%.4f train_cpu_s=%.4f predict_s=%.4f predict_cpu_s=%.4f oob_mse=%.6g test_mse=%.6g nodes=%d model_bytes=%d\n",
+    med(tw), med(tc), med(pw), med(pc), rf$prediction.error, test, nodes,
+    file.size(a[8])))
