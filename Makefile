@@ -78,7 +78,7 @@ BSFCGRID = $(B)/bin/bsfc-grid
 SVGPLOT  = $(B)/bin/svg-plot
 SYN      = Paper engine: SYNTHETIC stand-in data, not measured (the paper published none)
 RFOPT    = -x n_rpm,pe_kw -y eta_i --holdout 0.2
-GRID     = --speed 800:1500:20 --power 20:660:20
+GRID     = --speed 800:1500:20 --power 20:660:20 --min-load 0.1
 FIGURES  = $(OUT)/fig3.svg $(OUT)/fig4.svg $(OUT)/fig5.svg $(OUT)/fig7.svg \
            $(OUT)/fig8.svg $(OUT)/fig9.svg
 

@@ -15,7 +15,7 @@ static const char synopsis[] =
     "[-ht] [-d delim] -e engine -m model | --measured file [-p digits]\n"
     "                 [--line-gap rpm] [--speed from:to:step]\n"
     "                 [--power from:to:step] [--full-load file] [--no-envelope]\n"
-    "                 [--mark] [--matrix | --optimum | --propeller]\n"
+    "                 [--min-load frac] [--mark] [--matrix | --optimum | --propeller]\n"
     "                 [--propeller-k k] [--speed-input col] [--power-input col]";
 
 static void
@@ -39,7 +39,8 @@ help(void)
 "      --full-load FILE    full-load curve (n_rpm, pe_max_kw or torque_max_nm);\n"
 "                          default: full_load_curve of the engine definition\n"
 "      --no-envelope       no full-load limit (every grid point)\n"
-"      --mark              keep points above full load, with inside = 0\n"
+"      --min-load F        points below F x full-load power are outside too\n"
+"      --mark              keep points outside the envelope, with inside = 0\n"
 "      --matrix            one row per speed, one column per power\n"
 "      --optimum           minimum BSFC over speed at each power\n"
 "      --propeller         BSFC along P = k n^3 (k through the rated point)\n"
@@ -106,6 +107,7 @@ main(int argc, char **argv)
 		{ "propeller", OPT_NOARG, 8 }, { "propeller-k", OPT_ARG, 9 },
 		{ "speed-input", OPT_ARG, 10 }, { "power-input", OPT_ARG, 11 },
 		{ "measured", OPT_ARG, 12 }, { "line-gap", OPT_ARG, 13 },
+		{ "min-load", OPT_ARG, 14 },
 		{ NULL, 0, 0 }
 	};
 	struct opt_state st = { 1, NULL, NULL, 0, "" };
@@ -151,6 +153,7 @@ main(int argc, char **argv)
 		case 11: power_col = st.arg; break;
 		case 12: measured = st.arg; break;
 		case 13: gap = opt_num_arg(st.name, st.arg, 0, 1e5); break;
+		case 14: o.min_load = opt_num_arg(st.name, st.arg, 0, 1); break;
 		}
 	}
 	if (st.ind < argc)
@@ -162,8 +165,9 @@ main(int argc, char **argv)
 		opt_fail("--matrix, --optimum and --propeller exclude each other");
 	if (!isnan(o.prop_k) && o.mode != BSFC_PROPELLER)
 		opt_fail("--propeller-k needs --propeller");
-	if (no_envelope && (full_load != NULL || o.mark))
-		opt_fail("--no-envelope excludes --full-load and --mark");
+	if (no_envelope && (full_load != NULL || o.mark || o.min_load > 0))
+		opt_fail("--no-envelope excludes --full-load, --min-load and "
+		    "--mark");
 	e = eng_load(engine);
 	o.eng = e;
 	if (model != NULL) {

@@ -43,7 +43,8 @@ struct bsfc_opts {
 	struct bsfc_range speed, power;
 	double *fl_n, *fl_pe;		/* full-load curve: power vs speed */
 	size_t nfl;
-	int mark;		/* keep points above full load, flagged */
+	double min_load;	/* points below min_load * full load are outside */
+	int mark;		/* keep points outside the envelope, flagged */
 	enum bsfc_mode mode;
 	double prop_k;		/* propeller law P = k n^3 [kW/(r/min)^3] */
 	char delim;
