@@ -312,8 +312,8 @@ is_inside(const struct bsfc_opts *o, double n, double p)
 {
 	double full = bsfc_full_load_kw(o, n);
 
-	return p > 0 && p <= full * (1 + ENVELOPE_TOL) &&
-	    p >= o->min_load * full * (1 - ENVELOPE_TOL);
+	return p > 0 && p <= full * (1 + ENVELOPE_TOL) && (o->min_load <= 0 ||
+	    p >= o->min_load * full * (1 - ENVELOPE_TOL));
 }
 
 /*
