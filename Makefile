@@ -76,11 +76,12 @@ RFTRAIN  = $(B)/bin/rf-train
 RFPRED   = $(B)/bin/rf-predict
 BSFCGRID = $(B)/bin/bsfc-grid
 SVGPLOT  = $(B)/bin/svg-plot
+MVEMSIM  = $(B)/bin/mvem-sim
 SYN      = Paper engine: SYNTHETIC stand-in data, not measured (the paper published none)
 RFOPT    = -x n_rpm,pe_kw -y eta_i --holdout 0.2
 GRID     = --speed 800:1500:20 --power 20:660:20 --min-load 0.1
 FIGURES  = $(OUT)/fig3.svg $(OUT)/fig4.svg $(OUT)/fig5.svg $(OUT)/fig7.svg \
-           $(OUT)/fig8.svg $(OUT)/fig9.svg
+           $(OUT)/fig8.svg $(OUT)/fig9.svg $(OUT)/fig10.svg $(OUT)/fig10-error.svg
 
 figures: $(FIGURES) $(OUT)/report.md
 
@@ -163,8 +164,52 @@ $(OUT)/fig9.svg: $(OUT)/paper-grid.csv $(OUT)/paper-grid-measured.csv $(SVGPLOT)
 	    --title 'Fig. 9: iso-BSFC lines, predicted over measured' \
 	    --caption '$(SYN).' $(OUT)/paper-grid.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
+# Fig. 10: the engine model on the load characteristics, speed imposed, with
+# the Method 1 map (built from the forest's training rows) and the forest.
+$(OUT)/eta-map.csv: $(OUT)/paper-split.csv $(PE)/engine.conf $(MVEMSIM)
+	$(MVEMSIM) --build-map -e $(PE)/engine.conf $(OUT)/paper-split.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/loadchar-map.csv: $(OUT)/eta-map.csv $(OUT)/paper-split.csv $(PE)/engine.conf $(MVEMSIM)
+	$(MVEMSIM) --load-char -j 2 -e $(PE)/engine.conf --eta map:$(OUT)/eta-map.csv \
+	    $(OUT)/paper-split.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/loadchar-rf.csv: $(OUT)/eta.rf $(OUT)/paper-split.csv $(PE)/engine.conf $(MVEMSIM)
+	$(MVEMSIM) --load-char -j 2 -e $(PE)/engine.conf --eta rf:$(OUT)/eta.rf \
+	    $(OUT)/paper-split.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+# Both methods side by side, one row per operating point.
+$(OUT)/fig10.csv: $(OUT)/loadchar-map.csv $(OUT)/loadchar-rf.csv
+	awk -F, 'FNR == 1 { for (i = 1; i <= NF; i++) c[$$i] = i; next } \
+	    NR == FNR { rf[FNR] = $$c["bsfc_sim_g_kwh"]; rfe[FNR] = $$c["err_pct"]; next } \
+	    FNR == 2 { print "n_line_rpm,pe_kw,bsfc_meas_g_kwh,bsfc_map_g_kwh,bsfc_rf_g_kwh,err_map_pct,err_rf_pct,set" } \
+	    { print $$c["n_line_rpm"] "," $$c["pe_kw"] "," $$c["bsfc_meas_g_kwh"] "," $$c["bsfc_sim_g_kwh"] "," \
+	      rf[FNR] "," $$c["err_pct"] "," rfe[FNR] "," $$c["set"] }' \
+	    $(OUT)/loadchar-rf.csv $(OUT)/loadchar-map.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/fig10.svg: $(OUT)/fig10.csv $(SVGPLOT)
+	$(SVGPLOT) line -x pe_kw -y bsfc_meas_g_kwh,bsfc_map_g_kwh,bsfc_rf_g_kwh --facet n_line_rpm \
+	    --band-pct 5 --style bsfc_meas_g_kwh=markers,band,label='measured (5 % band)' \
+	    --style bsfc_map_g_kwh=dashed,label='Method 1 (map)' \
+	    --style bsfc_rf_g_kwh=line,label='Method 2 (forest)' --width 1000 --height 680 \
+	    --title 'Fig. 10: simulated against measured BSFC on the load characteristics' \
+	    --caption '$(SYN). Speed imposed; steady state per point.' \
+	    $(OUT)/fig10.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/fig10-error.svg: $(OUT)/fig10.csv $(SVGPLOT)
+	$(SVGPLOT) line -x pe_kw -y err_map_pct,err_rf_pct --facet n_line_rpm --yrange -6:6 \
+	    --style err_map_pct=dashed,markers,label='Method 1 (map)' \
+	    --style err_rf_pct=line,markers,label='Method 2 (forest)' --width 1000 --height 680 \
+	    --ylabel 'BSFC error, simulated - measured [%]' \
+	    --title 'Fig. 10: BSFC simulation error of the two methods' \
+	    --caption '$(SYN). The paper: Method 2 within 5 %, Method 1 up to 5.96 %.' \
+	    $(OUT)/fig10.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/fig10-summary.md: $(OUT)/loadchar-map.csv $(OUT)/loadchar-rf.csv $(MVEMSIM) data/report.sh
+	sh data/report.sh -s $(MVEMSIM) $(OUT) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
 # The numbers: the paper's beside ours, for the paper engine and the TNO map.
-$(OUT)/report.md: data/report.sh $(OUT)/paper-train.csv $(OUT)/tno-train.csv $(OUT)/fig3.csv $(OUT)/fig4.csv
+$(OUT)/report.md: data/report.sh $(OUT)/paper-train.csv $(OUT)/tno-train.csv $(OUT)/fig3.csv \
+    $(OUT)/fig4.csv $(OUT)/fig10-summary.md
 	sh data/report.sh $(OUT) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 bench: $(BIN)

@@ -4,7 +4,45 @@
 # Reads OUTDIR/paper-train.csv, tno-train.csv (rf-train key,value reports),
 # fig3.csv (trees,oob_mse), fig4.csv (minleaf,oob_mse) and, when present,
 # OUTDIR/fig10-summary.csv (the engine model's errors).
+#        sh data/report.sh -s MVEMSIM OUTDIR > fig10-summary.md
+# The second form makes the Fig. 10 error table from OUTDIR/loadchar-map.csv
+# and loadchar-rf.csv with `mvem-sim --summary`.
 set -eu
+if [ "$1" = -s ]; then
+	sim=$2 out=$3
+	"$sim" --summary "$out/loadchar-map.csv" > "$out/summary-map.csv.tmp"
+	"$sim" --summary "$out/loadchar-rf.csv" > "$out/summary-rf.csv.tmp"
+	cat <<EOF
+## Engine model: BSFC on the load characteristics (Fig. 10)
+
+**Data set: the SYNTHETIC paper-engine map** (speeds 800, 1000, 1200, 1400
+and 1500 r/min).  mvem-sim runs each measured point to steady state with the
+speed imposed and the governor holding the measured brake power.  Method 1
+takes eta_i from the eta_i(lambda, n) map built from the forest's training
+rows (\`mvem-sim --build-map\`, lambda from the model's own air path);
+Method 2 from the forest (rf:out/eta.rf).  Error = 100 (simulated -
+measured) / measured; "train" rows are the forest's training points,
+"test" its held-out points.
+
+The paper reports Method 2 within 5 % (worst case -1.45 %) and Method 1 up
+to 5.96 %.
+
+| n [r/min] | set | points | Method 1 mean abs. error [%] | Method 1 worst [%] | Method 2 mean abs. error [%] | Method 2 worst [%] |
+|---|---|---|---|---|---|---|
+EOF
+	awk -F, 'NR == FNR { if (FNR > 1) { m[$1 "," $2] = $4; w[$1 "," $2] = $6 }; next }
+		FNR > 1 { k = $1 "," $2
+			printf "| %s | %s | %d | %.2f | %+.2f | %.2f | %+.2f |\n", $1, $2, $3, m[k], w[k], $4, $6 }' \
+	    "$out/summary-map.csv.tmp" "$out/summary-rf.csv.tmp"
+	rm -f "$out/summary-map.csv.tmp" "$out/summary-rf.csv.tmp"
+	for f in map rf; do
+		awk -F, -v f=$f 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+			{ n++; if ($c["converged"] != 1) bad++; if ($c["limiter"] != "none") lim++ }
+			END { printf "\n%s: %d points, %d not converged, %d with a limiter active.\n", \
+			    f == "map" ? "Method 1" : "Method 2", n, bad, lim }' "$out/loadchar-$f.csv"
+	done
+	exit 0
+fi
 out=$1
 
 # value FILE KEY: the value of KEY in an rf-train report
