@@ -304,6 +304,12 @@ svg_palette(size_t i)
 char *
 svg_cmap(char *buf, double t)
 {
+	return svg_cmap_shade(buf, t, 1);
+}
+
+char *
+svg_cmap_shade(char *buf, double t, double light)
+{
 	/* Nine samples of matplotlib's viridis, interpolated linearly. */
 	static const unsigned char v[9][3] = {
 		{ 68, 1, 84 }, { 71, 44, 122 }, { 59, 81, 139 },
@@ -318,13 +324,18 @@ svg_cmap(char *buf, double t)
 		t = 0;
 	if (t > 1)
 		t = 1;
+	if (!(light > 0))
+		light = 0;
+	if (light > 1)
+		light = 1;
 	u = t * 8;
 	k = (size_t)u;
 	if (k > 7)
 		k = 7;
 	f = u - (double)k;
 	for (c = 0; c < 3; c++)
-		rgb[c] = (int)lround(v[k][c] + f * (v[k + 1][c] - v[k][c]));
+		rgb[c] = (int)lround(light * (v[k][c] + f * (v[k + 1][c] -
+		    v[k][c])));
 	snprintf(buf, 8, "#%02x%02x%02x", rgb[0], rgb[1], rgb[2]);
 	return buf;
 }

@@ -73,4 +73,7 @@ const char *svg_palette(size_t i);
  * written into buf (at least 8 bytes) as "#rrggbb"; t is clamped. */
 char *svg_cmap(char *buf, double t);
 
+/* As svg_cmap with the colour scaled by light in [0, 1] (shading). */
+char *svg_cmap_shade(char *buf, double t, double light);
+
 #endif

@@ -210,7 +210,7 @@ static const char *const names[][2] = {
 	{ "eta_m", "\u03b7_m" }, { "eta", "\u03b7" }, { "lambda", "\u03bb" },
 	{ "oob_mse", "OOB MSE" }, { "mse", "MSE" }, { "rmse", "RMSE" },
 	{ "mae", "MAE" }, { "trees", "number of trees" },
-	{ "minleaf", "minimum leaf size" }, { "n", "n" }, { "pe", "P_e" },
+	{ "minleaf", "minimum leaf size" }, { "n", "n" }, { "n_line", "n" }, { "pe", "P_e" },
 	{ "pf", "P_f" }, { "pi", "P_i" }, { "bsfc", "BSFC" },
 	{ "fmep", "FMEP" }, { "bmep", "BMEP" }, { "torque", "torque" },
 	{ "p_im", "p_im" }, { "t_im", "T_im" }, { "p_em", "p_em" },
@@ -294,12 +294,12 @@ col_label(char *buf, size_t size, const char *col, int withmod)
 	size_t i, len = 0;
 
 	snprintf(base, sizeof base, "%s", col);
-	unit = unit_of(col, &len);
-	if (unit != NULL && len < strlen(base))
-		base[strlen(base) - len] = '\0';
 	for (i = 0; i < NELEM(modifiers) && mod == NULL; i++)
 		if (take_word(base, modifiers[i][0]))
 			mod = modifiers[i][1];
+	unit = unit_of(base, &len);
+	if (unit != NULL)
+		base[strlen(base) - len] = '\0';
 	buf[0] = '\0';
 	if (mod != NULL && withmod) {
 		append(buf, size, mod);

@@ -69,6 +69,8 @@ svgp_check(const struct svgp_opts *o)
 		return "line and scatter charts need -x and -y";
 	if (o->kind >= SVGP_CONTOUR && o->fcol != NULL)
 		return "--facet is for line and scatter charts";
+	if (o->free_x && o->fcol == NULL)
+		return "--free-x needs --facet";
 	if (o->levels != NULL && (msg = check_levels(o->levels)) != NULL)
 		return msg;
 	for (i = 0; i < o->nstyle; i++) {
@@ -146,7 +148,7 @@ svgp_page(const struct svgp_opts *o, double w_px, double h_px,
 	*top = 18;
 	if (o->title != NULL) {
 		svg_text(out, w_px / 2, 28, 'm', TITLE_PX, 0,
-		    "font-weight=\"bold\" fill=\"#111111\"", 0, o->title);
+		    "font-weight=\"bold\" fill=\"#111111\"", 1, o->title);
 		*top = 40;
 	}
 	*bottom = h_px - 8;

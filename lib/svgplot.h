@@ -22,6 +22,7 @@ struct svgp_opts {
 	const char *band;		/* "LO,HI" column names */
 	double band_pct;		/* +- percent band (0: none) */
 	int ref_yx;			/* draw y = x, equal x and y ranges */
+	int free_x;			/* each facet fits its own x range */
 	const char *title, *caption;
 	const char *xlabel, *ylabel, *zlabel;
 	double width_px, height_px;

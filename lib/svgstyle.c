@@ -129,7 +129,7 @@ svg_legend_size(const struct svg_legend_item *it, size_t n,
 		if (tw > w)
 			w = tw;
 	}
-	*w_px = SWATCH + 16 + w;
+	*w_px = SWATCH + 24 + w;
 	*h_px = (double)n * ROW_PX + 8;
 }
 

@@ -41,6 +41,8 @@ static void draw_walls(struct surf *s);
 static void wall_grid(struct surf *s, int fixed, double val);
 static void draw_faces(struct surf *s);
 static int in_range(const struct surf *s, size_t i);
+static void z_range(struct surf *s);
+static double shade(const struct surf *s, const size_t *c);
 static int cmp_face(const void *a, const void *b);
 static void draw_axis(struct surf *s, int which);
 static void label_box(double x, double y, int anchor, double w,
@@ -180,6 +182,27 @@ cmp_face(const void *a, const void *b)
 	return (p->cell > q->cell) - (p->cell < q->cell);
 }
 
+/* A nice z axis over the points inside the x and y ranges. */
+static void
+z_range(struct surf *s)
+{
+	double lo = HUGE_VAL, hi = -HUGE_VAL, x, y;
+	size_t i;
+
+	for (i = 0; i < s->m.nv; i++) {
+		x = norm(&s->ax, s->m.x[i]);
+		y = norm(&s->ay, s->m.y[i]);
+		if (isnan(s->m.z[i]) || x < -1e-9 || x > 1 + 1e-9 ||
+		    y < -1e-9 || y > 1 + 1e-9)
+			continue;
+		lo = fmin(lo, s->m.z[i]);
+		hi = fmax(hi, s->m.z[i]);
+	}
+	if (lo > hi)
+		die("no data inside the --xrange and --yrange");
+	svg_axis_auto(&s->az, lo, hi, 6);
+}
+
 /* Whether every corner of cell i lies inside the x and y ranges. */
 static int
 in_range(const struct surf *s, size_t i)
@@ -194,6 +217,36 @@ in_range(const struct surf *s, size_t i)
 			return 0;
 	}
 	return 1;
+}
+
+/*
+ * Light on a cell (0.7 .. 1) from its normal in box coordinates, lit
+ * from above and the side: shading shows the shape where the colour
+ * changes slowly.
+ */
+static double
+shade(const struct surf *s, const size_t *c)
+{
+	static const double l[3] = { 0.36, -0.48, 0.8 };
+	double p[3][3], a[3], b[3], n[3], len;
+	size_t k;
+
+	for (k = 0; k < 3; k++) {
+		p[k][0] = norm(&s->ax, s->m.x[c[k]]);
+		p[k][1] = norm(&s->ay, s->m.y[c[k]]);
+		p[k][2] = norm(&s->az, s->m.z[c[k]]) * BOX_HEIGHT;
+	}
+	for (k = 0; k < 3; k++) {
+		a[k] = p[1][k] - p[0][k];
+		b[k] = p[2][k] - p[0][k];
+	}
+	n[0] = a[1] * b[2] - a[2] * b[1];
+	n[1] = a[2] * b[0] - a[0] * b[2];
+	n[2] = a[0] * b[1] - a[1] * b[0];
+	len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+	if (!(len > 0))
+		return 1;
+	return 0.7 + 0.3 * fabs(n[0] * l[0] + n[1] * l[1] + n[2] * l[2]) / len;
 }
 
 /* Every cell, far ones first (painter's algorithm), by mean height. */
@@ -231,7 +284,8 @@ draw_faces(struct surf *s)
 			data_point(s, v, &px[k], &py[k], NULL);
 			zsum += s->m.z[v];
 		}
-		svg_cmap(col, norm(&s->az, zsum / (double)nc));
+		svg_cmap_shade(col, norm(&s->az, zsum / (double)nc),
+		    shade(s, s->m.cell[f[i].cell]));
 		if (fine)
 			snprintf(attrs, sizeof attrs, "fill=\"%s\" stroke=\"%s\" "
 			    "stroke-width=\"0.5\" stroke-linejoin=\"round\"",
@@ -430,7 +484,7 @@ svgp_surface(const struct svgp_opts *o, struct csv_reader *r, FILE *out)
 	if (!isnan(o->zlo))
 		svg_axis_fixed(&s->az, o->zlo, o->zhi, 6);
 	else
-		svg_axis_auto(&s->az, s->m.zmin, s->m.zmax, 6);
+		z_range(s);
 	s->ca = cos(a);
 	s->sa = sin(a);
 	s->ce = cos(e);

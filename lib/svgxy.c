@@ -1,5 +1,6 @@
 /* svgxy: line and scatter charts: series by column and group, facets. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -48,6 +49,7 @@ struct xy {
 	struct series *ser;
 	size_t nser, last;
 	struct svg_axis ax, ay;
+	struct svg_axis fax[MAXFACET];	/* x axis of each facet */
 	int any_band_style;
 	/* layout */
 	double w, h, top, bottom, left, right;
@@ -70,6 +72,7 @@ static void make_keys(struct xy *p);
 static void style_defaults(struct xy *p, struct key *k);
 static void apply_styles(struct xy *p, struct key *k);
 static void set_ranges(struct xy *p);
+static void data_extent(const struct xy *p, long f, double *e);
 static void sort_series(struct series *s);
 static void layout(struct xy *p, double right);
 static void panel_box(const struct xy *p, size_t f, double *x0,
@@ -314,10 +317,14 @@ style_defaults(struct xy *p, struct key *k)
 		s->marker = -1;
 		return;
 	}
+	/* a lone short series gets markers, several lines do not */
 	s->line = SVG_SOLID;
-	for (i = 0; i < p->nser; i++)
+	for (i = 0; i < p->nser; i++) {
 		if (p->ser[i].key == k->yk + k->g * SVGP_MAXY)
 			n += p->ser[i].n;
+		if (p->ser[i].key != p->ser[0].key)
+			n = SIZE_MAX / 2;
+	}
 	if (n > 25 * (p->facets.n ? p->facets.n : 1))
 		s->marker = -1;
 }
@@ -422,45 +429,75 @@ sort_series(struct series *s)
 	free(t);
 }
 
-/* Data ranges of every series, bands and marker lines; nice axes. */
+/* Extent of the points (and bands) of facet f, or of all when f < 0. */
 static void
-set_ranges(struct xy *p)
+data_extent(const struct xy *p, long f, double *e)
 {
-	const struct svgp_opts *o = p->o;
-	double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
 	size_t i, j;
 
+	e[0] = e[2] = HUGE_VAL;
+	e[1] = e[3] = -HUGE_VAL;
 	for (i = 0; i < p->nser; i++) {
 		const struct series *s = &p->ser[i];
 		int band = p->keys[s->key].st.band;
 
+		if (f >= 0 && s->f != (size_t)f)
+			continue;
 		for (j = 0; j < s->n; j++) {
-			x0 = fmin(x0, s->x[j]);
-			x1 = fmax(x1, s->x[j]);
-			y0 = fmin(y0, s->y[j]);
-			y1 = fmax(y1, s->y[j]);
+			e[0] = fmin(e[0], s->x[j]);
+			e[1] = fmax(e[1], s->x[j]);
+			e[2] = fmin(e[2], s->y[j]);
+			e[3] = fmax(e[3], s->y[j]);
 			if (band && !isnan(s->lo[j]) && !isnan(s->hi[j])) {
-				y0 = fmin(y0, s->lo[j]);
-				y1 = fmax(y1, s->hi[j]);
+				e[2] = fmin(e[2], s->lo[j]);
+				e[3] = fmax(e[3], s->hi[j]);
 			}
 		}
 	}
+}
+
+/*
+ * Nice axes over every series, band and marker line, with about one
+ * tick per 80 px across and 50 px up a panel; with --free-x, an x axis
+ * for each facet too.
+ */
+static void
+set_ranges(struct xy *p)
+{
+	const struct svgp_opts *o = p->o;
+	size_t nf = p->facets.n > 0 ? p->facets.n : 1, i;
+	size_t ncol = nf <= 3 ? nf : (size_t)ceil(sqrt((double)nf));
+	size_t nrow = (nf + ncol - 1) / ncol;
+	int nx = (int)((p->w - 140) / (double)ncol / 80);
+	int ny = (int)((p->h - 150) / (double)nrow / 50);
+	double e[4];
+
+	nx = nx < 3 ? 3 : nx > 8 ? 8 : nx;
+	ny = ny < 3 ? 3 : ny > 8 ? 8 : ny;
+	data_extent(p, -1, e);
 	for (i = 0; i < o->nvline; i++) {
-		x0 = fmin(x0, o->vline[i]);
-		x1 = fmax(x1, o->vline[i]);
+		e[0] = fmin(e[0], o->vline[i]);
+		e[1] = fmax(e[1], o->vline[i]);
 	}
 	if (o->ref_yx) {
-		x0 = y0 = fmin(x0, y0);
-		x1 = y1 = fmax(x1, y1);
+		e[0] = e[2] = fmin(e[0], e[2]);
+		e[1] = e[3] = fmax(e[1], e[3]);
 	}
 	if (!isnan(o->xlo))
-		svg_axis_fixed(&p->ax, o->xlo, o->xhi, 7);
+		svg_axis_fixed(&p->ax, o->xlo, o->xhi, nx);
 	else
-		svg_axis_auto(&p->ax, x0, x1, 7);
+		svg_axis_auto(&p->ax, e[0], e[1], nx);
 	if (!isnan(o->ylo))
-		svg_axis_fixed(&p->ay, o->ylo, o->yhi, 7);
+		svg_axis_fixed(&p->ay, o->ylo, o->yhi, ny);
 	else
-		svg_axis_auto(&p->ay, y0, y1, 7);
+		svg_axis_auto(&p->ay, e[2], e[3], ny);
+	for (i = 0; i < p->facets.n; i++) {
+		p->fax[i] = p->ax;
+		if (!o->free_x || !isnan(o->xlo))
+			continue;
+		data_extent(p, (long)i, e);
+		svg_axis_auto(&p->fax[i], e[0], e[1], nx);
+	}
 }
 
 /* Room between panels for the last and first x tick labels. */
@@ -482,12 +519,14 @@ xtick_gap(const struct svg_axis *a)
 static void
 layout(struct xy *p, double right)
 {
-	size_t nf = p->facets.n > 0 ? p->facets.n : 1;
+	size_t nf = p->facets.n > 0 ? p->facets.n : 1, i;
 
 	p->ncol = nf <= 3 ? nf : (size_t)ceil(sqrt((double)nf));
 	p->nrow = (nf + p->ncol - 1) / p->ncol;
 	p->strip = nf > 1 ? 20 : 0;
 	p->gapx = fmax(16, xtick_gap(&p->ax));
+	for (i = 0; i < p->facets.n; i++)
+		p->gapx = fmax(p->gapx, xtick_gap(&p->fax[i]));
 	p->gapy = 30;
 	p->left = 12 + 18 + 12 + svg_axis_label_width(&p->ay) + 8;
 	p->right = right;
@@ -627,6 +666,8 @@ draw_panel(struct xy *p, size_t f, FILE *out)
 	char buf[256];
 	int what;
 
+	if (p->facets.n > 0)
+		p->ax = p->fax[f];
 	map_panel(p, pos);
 	panel_box(p, pos, &x0, &y0, &x1, &y1);
 	svg_axis_draw(out, &p->ax, 'x', x0, y0, x1, y1, 1, NULL);
@@ -849,12 +890,12 @@ svgp_xy(const struct svgp_opts *o, struct csv_reader *r, FILE *out)
 	if (o->kind == SVGP_LINE)
 		for (i = 0; i < p->nser; i++)
 			sort_series(&p->ser[i]);
-	set_ranges(p);
 	nf = p->facets.n > 0 ? p->facets.n : 1;
 	p->w = o->width_px > 0 ? o->width_px : nf > 1 ? 900 : o->ref_yx ?
 	    600 : 720;
 	p->h = o->height_px > 0 ? o->height_px : nf > 3 ? 640 : o->ref_yx ?
 	    600 : 480;
+	set_ranges(p);
 	svgp_page(o, p->w, p->h, out, &p->top, &p->bottom);
 	layout(p, 24);
 	place_legend(p, out, 0);

@@ -100,7 +100,9 @@ test_labels(void)
 		{ "bsfc_meas_g_kwh", "measured BSFC [g/kWh]" },
 		{ "bsfc_sim_g_kwh", "simulated BSFC [g/kWh]" },
 		{ "foo_thing", "foo thing" }, { "p_bar", "p [bar]" }, { "t_im_c", "T_im [\u00b0C]" },
-		{ "minleaf", "minimum leaf size" }
+		{ "minleaf", "minimum leaf size" },
+		{ "bsfc_g_kwh_pred", "predicted BSFC [g/kWh]" },
+		{ "n_line_rpm", "n [r/min]" }, { "rpm", "rpm" }
 	};
 	char buf[128], name[160];
 	size_t i;
