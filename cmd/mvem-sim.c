@@ -22,7 +22,7 @@ static const char synopsis[] =
     "                 [--step s] [--window s] [--tol-dx x] [--tol-rate x]\n"
     "                 [--timeout s] [file]\n"
     "       mvem-sim --build-map [-ht] [-d delim] -e engine [-p digits] [file]\n"
-    "       mvem-sim --summary [-ht] [-d delim] [-p digits] [file]";
+    "       mvem-sim --summary [-ht] [-d delim] [-p digits] [--markdown] [file]";
 
 enum { RUN_SCENARIO, RUN_LOADCHAR, RUN_MAP, RUN_SUMMARY };
 
@@ -46,6 +46,7 @@ help(void)
 "      --load-mode M     dyno (default), propeller or generator\n"
 "      --speeds LIST     speed lines kept (default 800,1000,1200,1400,1500)\n"
 "      --speed-tol R     a point belongs to a line within R r/min (default 10)\n"
+"      --markdown        --summary: a markdown table instead of CSV\n"
 "      --window S; --tol-dx X; --tol-rate X; --timeout S\n"
 "                        steady-state criterion (default 3, 2e-5, 1e-5, 200)\n"
 "  -h, --help; --version\n", stdout);
@@ -102,6 +103,7 @@ main(int argc, char **argv)
 		{ "speeds", OPT_ARG, 4 }, { "speed-tol", OPT_ARG, 5 },
 		{ "window", OPT_ARG, 6 }, { "tol-dx", OPT_ARG, 7 },
 		{ "tol-rate", OPT_ARG, 8 }, { "timeout", OPT_ARG, 9 },
+		{ "markdown", OPT_NOARG, 10 },
 		{ NULL, 0, 0 }
 	};
 	static double speeds[64] = { 800, 1000, 1200, 1400, 1500 };
@@ -113,7 +115,7 @@ main(int argc, char **argv)
 	struct csv_reader *r;
 	struct eng *e = NULL;
 	char delim = ',';
-	int c, run = RUN_SCENARIO;
+	int c, run = RUN_SCENARIO, markdown = 0;
 
 	err_init("mvem-sim");
 	opt_set_usage(synopsis);
@@ -156,10 +158,13 @@ main(int argc, char **argv)
 			break;
 		case 9: o.steady.t_max_s = opt_num_arg(st.name, st.arg, 0.01,
 		    1e6); break;
+		case 10: markdown = 1; break;
 		}
 	}
 	if (argc - st.ind > 1)
 		opt_fail("too many operands");
+	if (markdown && run != RUN_SUMMARY)
+		opt_fail("--markdown needs --summary");
 	if (st.ind < argc)
 		input = argv[st.ind];
 	if (run != RUN_SUMMARY && engine == NULL)
@@ -183,7 +188,7 @@ main(int argc, char **argv)
 	else if (run == RUN_MAP)
 		mvem_build_map(&o, r, stdout);
 	else if (run == RUN_SUMMARY)
-		mvem_summary(r, stdout, o.digits);
+		mvem_summary(r, stdout, o.digits, markdown);
 	else
 		mvem_scenario(&o, r, stdout);
 	csv_close(r);

@@ -271,43 +271,65 @@ cmp_group(const void *a, const void *b)
 	return (p->n_rpm > q->n_rpm) - (p->n_rpm < q->n_rpm);
 }
 
-void
-mvem_summary(struct csv_reader *r, FILE *out, int digits)
+/* One row of cells, as CSV through w or as a markdown table row. */
+static void
+sm_row(struct csv_writer *w, int markdown, const char *const *cell, int n)
 {
+	int i;
+
+	for (i = 0; i < n; i++) {
+		if (markdown)
+			fprintf(w->fp, "| %s ", cell[i]);
+		else
+			csv_put_str(w, cell[i]);
+	}
+	if (markdown)
+		fputs("|\n", w->fp);
+	else
+		csv_end_row(w);
+}
+
+void
+mvem_summary(struct csv_reader *r, FILE *out, int digits, int markdown)
+{
+	static const char *const head[6] = { "n_rpm", "set", "points",
+		"mean_abs_err_pct", "max_abs_err_pct", "worst_err_pct" };
+	static const char *const rule[6] = { "---:", "---", "---:", "---:",
+		"---:", "---:" };
 	size_t cl = csv_col(r, "n_line_rpm"), ce = csv_col(r, "err_pct"), i;
 	long cs = csv_find(r, "set");
 	struct sm_group *g = NULL;
 	size_t ng = 0;
 	struct csv_writer w;
+	char b[6][NUM_BUFSZ];
+	const char *cell[6];
 	double err, line;
-	const char *set;
 
 	while (csv_read(r)) {
 		line = csv_num(r, cl);
 		err = csv_num(r, ce);
 		if (isnan(line) || isnan(err))
 			continue;
-		set = cs >= 0 ? csv_field(r, (size_t)cs) : "all";
-		sm_add(sm_find(&g, &ng, line, set), err);
-		sm_add(sm_find(&g, &ng, INFINITY, set), err);
+		cell[1] = cs >= 0 ? csv_field(r, (size_t)cs) : "";
+		if (cell[1][0] == '\0')
+			cell[1] = "all";
+		sm_add(sm_find(&g, &ng, line, cell[1]), err);
+		sm_add(sm_find(&g, &ng, INFINITY, cell[1]), err);
 	}
 	qsort(g, ng, sizeof(*g), cmp_group);
 	csv_writer_init(&w, out, csv_delim(r), digits);
-	fputs("n_rpm,set,points,mean_abs_err_pct,max_abs_err_pct,"
-	    "worst_err_pct\n", out);
+	sm_row(&w, markdown, head, 6);
+	if (markdown)
+		sm_row(&w, markdown, rule, 6);
 	for (i = 0; i < ng; i++) {
-		w.digits = 0;	/* speeds and counts in full */
-		if (isinf(g[i].n_rpm))
-			csv_put_str(&w, "all");
-		else
-			csv_put_num(&w, g[i].n_rpm);
-		csv_put_str(&w, g[i].set);
-		csv_put_num(&w, (double)g[i].n);
-		w.digits = digits;
-		csv_put_num(&w, g[i].sum_abs / (double)g[i].n);
-		csv_put_num(&w, g[i].max_abs);
-		csv_put_num(&w, g[i].worst);
-		csv_end_row(&w);
+		cell[0] = isinf(g[i].n_rpm) ? "all" :
+		    num_format(b[0], g[i].n_rpm, 0);
+		cell[1] = g[i].set;
+		cell[2] = num_format(b[2], (double)g[i].n, 0);
+		cell[3] = num_format(b[3], g[i].sum_abs / (double)g[i].n, digits);
+		cell[4] = num_format(b[4], g[i].max_abs, digits);
+		cell[5] = num_format(b[5], g[i].worst, digits);
+		sm_row(&w, markdown, cell, 6);
 		free(g[i].set);
 	}
 	free(g);

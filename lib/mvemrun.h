@@ -64,9 +64,12 @@ void mvem_build_map(const struct mvem_run_opts *o, struct csv_reader *r,
 
 /*
  * Error table of load-characteristic rows (n_line_rpm, err_pct, set):
- * per line and set, and over all lines, the number of points, mean and
- * maximum |err_pct| and the signed error of largest magnitude.
+ * per set and line, and over all lines, the number of points, mean and
+ * maximum |err_pct| and the signed error of largest magnitude; as CSV in
+ * r's delimiter, or as a markdown table.  Rows with a missing error are
+ * left out.
  */
-void mvem_summary(struct csv_reader *r, FILE *out, int digits);
+void mvem_summary(struct csv_reader *r, FILE *out, int digits,
+    int markdown);
 
 #endif
