@@ -146,6 +146,15 @@ mvem_par_init(struct mvem_par *p, const struct eng *e)
 	p->kc_pimax = p->c_psi / (2 * p->cp_a * p->c_tref);
 	p->pimax_35 = fabs(1 / p->ka - 3.5) < 1e-12;
 	p->sqrt_tref_taf = sqrt(p->c_tref / p->t_amb);
+	p->k_pic = 1 / ((1 - p->eps_ic) * p->p_amb * (1 - p->eps_af));
+	p->k_wc = p->p_amb * (1 - p->eps_af) / p->c_pref / p->sqrt_tref_taf;
+	p->inv_wn = 1 / p->c_wn;
+	p->inv_nr = 1 / p->n_r_rpm;
+	p->inv_ga = 1 / p->g_a;
+	p->inv_rc1 = 1 / (p->rc - 1);
+	p->k_we = p->vd_m3 / (120 * p->r_a);
+	p->k_smoke = 120 / (p->z * p->lambda_min * p->afs * p->q_r_kg);
+	p->hu_cpe = p->hu_j_kg / p->cp_e;
 }
 
 void
@@ -173,19 +182,18 @@ static void
 compressor(const struct mvem_par *p, double p_im, double w_tc,
     struct mvem_out *o)
 {
-	double p_af = p->p_amb * (1 - p->eps_af);
 	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf, u = p->c_r * wc;
 	double pimax, mmax, ms, r, dev, tc;
 
-	o->pi_c = maxd(p_im / (1 - p->eps_ic) / p_af, 1);
-	o->n_corr = wc / p->c_wn;
+	o->pi_c = maxd(p_im * p->k_pic, 1);
+	o->n_corr = wc * p->inv_wn;
 	pimax = zero_flow_pr(p, 1 + p->kc_pimax * u * u);
 	mmax = maxd(p->c_a0 + o->n_corr * (p->c_a1 + o->n_corr * p->c_a2),
 	    1e-6);
 	r = o->pi_c / pimax;
 	ms = r < 1 ? mmax * sqrt(1 - r * r) : 0;
 	o->mu = ms / mmax;
-	o->w_c = ms * (p_af / p->c_pref) / p->sqrt_tref_taf;
+	o->w_c = ms * p->k_wc;
 	dev = o->n_corr - p->c_nopt;
 	o->eta_c = clampd(p->c_etamax - p->c_qmu * (o->mu - p->c_muopt) *
 	    (o->mu - p->c_muopt) - p->c_qn * dev * dev, 0.40, 0.90);
@@ -200,12 +208,11 @@ static void
 cylinder_air(const struct mvem_par *p, double p_im, double p_em,
     struct mvem_out *o)
 {
-	double nu = o->n_rpm / p->n_r_rpm;
-	double res = (p->rc - pow(p_em / p_im, 1 / p->g_a)) / (p->rc - 1);
+	double nu = o->n_rpm * p->inv_nr;
+	double res = (p->rc - pow(p_em / p_im, p->inv_ga)) * p->inv_rc1;
 
 	o->eta_v = (p->ve0 + nu * (p->ve1 + nu * p->ve2)) * maxd(res, 0);
-	o->w_e = o->eta_v * p_im * p->vd_m3 * o->n_rpm /
-	    (120 * p->r_a * o->t_im);
+	o->w_e = o->eta_v * p_im * p->k_we * o->n_rpm / o->t_im;
 }
 
 /*
@@ -218,8 +225,7 @@ fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
 {
 	double qmax = stats_interp(p->qmax->x, p->qmax->y, p->qmax->n,
 	    o->n_rpm);
-	double qsmoke = o->w_e * 120 / (p->z * maxd(o->n_rpm, 1)) /
-	    (p->lambda_min * p->afs) / p->q_r_kg;
+	double qsmoke = o->w_e * p->k_smoke / maxd(o->n_rpm, 1);
 	double qlim = mind(qmax, qsmoke), e, u = 0, q;
 
 	*dxi = 0;
@@ -267,7 +273,7 @@ static void
 exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
     struct mvem_out *o)
 {
-	double a = (1 - o->eta_i - p->xi_w) * p->hu_j_kg / p->cp_e, r, mf;
+	double a = (1 - o->eta_i - p->xi_w) * p->hu_cpe, r, mf;
 
 	o->t_em = o->t_im + a * o->mf_kg_s / (o->w_e + o->mf_kg_s + 1e-9);
 	if (p->t_em_lim > 0 && o->t_em > p->t_em_lim && a > 0) {

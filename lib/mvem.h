@@ -58,6 +58,8 @@ struct mvem_par {
 	/* derived constants */
 	double ka, ke, kc_pimax, sqrt_tref_taf;
 	int pimax_35;		/* gamma_air/(gamma_air - 1) is 3.5 */
+	double k_pic, k_wc, inv_wn, inv_nr, inv_ga, inv_rc1, k_we, k_smoke;
+	double hu_cpe;		/* products and reciprocals of the above */
 };
 
 /*

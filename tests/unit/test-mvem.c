@@ -144,27 +144,32 @@ test_zero_fuel(void)
 	CHECK(mono_tc, "zero fuel: turbocharger speed falls monotonically");
 }
 
-/* A 10 % generator load step is held within the speed band. */
+/*
+ * A 10 % generator load step is held within the speed band of IACS UR M3
+ * and ISO 8528-5: a momentary dip under 10 %, back within 1 % in 5 s.
+ */
 static void
 test_generator_step(void)
 {
 	struct mvem_sim s;
-	double n, nmin = 1e9, nmax = 0, p_el = 0.5 * 647 * 0.95;
+	double n, nmin = 1e9, nmax = 0, t_out = 0, p_el = 0.5 * 647 * 0.95;
 	int i;
 
 	free_start(&s, MVEM_LOAD_GENERATOR, p_el);
+	s.t_s = 0;
 	s.in.load_val = p_el + 0.1 * 647 * 0.95;
 	for (i = 0; i < 2000; i++) {	/* 10 s */
 		mvem_step(&s);
 		n = s.x[MVEM_WE] * 30 / NUM_PI;
 		nmin = fmin(nmin, n);
 		nmax = fmax(nmax, n);
+		if (fabs(n - 1500) > 0.01 * 1500)
+			t_out = s.t_s;
 	}
-	/* ISO 8528-5 G2 / IACS M3: transient within 10 %, settled 1 % */
 	CHECK(nmin > 0.9 * 1500 && nmax < 1.1 * 1500,
 	    "generator 10 % step: speed within +-10 %");
-	CHECK(fabs(n - 1500) < 0.01 * 1500,
-	    "generator 10 % step: back within 1 % after 10 s");
+	CHECK(t_out < 5, "generator 10 % step: back within 1 % in 5 s");
+	CHECK(fabs(n - 1500) < 0.5, "generator 10 % step: isochronous after 10 s");
 	CHECK(nmin < 1500 - 1, "generator 10 % step: the speed dips");
 }
 
