@@ -193,6 +193,8 @@ main(int argc, char **argv)
 		mvem_scenario(&o, r, stdout);
 	csv_close(r);
 	mvem_src_free(src);
+	if (e != NULL)
+		mvem_par_free(&par);
 	eng_free(e);
 	efclose(stdout, "<stdout>");
 	return 0;

@@ -1,6 +1,7 @@
 /* mvem: the mean value engine model: parameters, inputs and derivative. */
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "engine.h"
@@ -9,6 +10,7 @@
 #include "mvemsrc.h"
 #include "num.h"
 #include "stats.h"
+#include "table.h"
 
 #define RPM(w)	((w) * 30 / NUM_PI)
 #define LAMBDA_CAP 12.0		/* lambda without fuel (E7) */
@@ -84,6 +86,10 @@ clampd(double x, double lo, double hi)
 }
 
 static double zero_flow_pr(const struct mvem_par *p, double y);
+static void compressor_out(const struct mvem_par *p, struct mvem_out *o);
+static void tabulated_compressor(const struct mvem_par *p,
+    double n_corr_rpm, struct mvem_out *o);
+static void load_comp_maps(struct mvem_par *p, const struct eng *e);
 static void compressor(const struct mvem_par *p, double p_im, double w_tc,
     struct mvem_out *o);
 static void cylinder_air(const struct mvem_par *p, double p_im,
@@ -98,6 +104,48 @@ static void turbine(const struct mvem_par *p, double p_im, double p_em,
     double w_tc, struct mvem_out *o);
 static double load_torque(const struct mvem_par *p, const struct mvem_in *in,
     double w);
+
+/* A path named in the engine file, relative to the file's directory. */
+static char *
+engine_path(const struct eng *e, const char *v)
+{
+	const char *slash = strrchr(e->path, '/');
+	size_t d = slash != NULL && v[0] != '/' ?
+	    (size_t)(slash - e->path) + 1 : 0;
+	char *s = emalloc(d + strlen(v) + 1);
+
+	memcpy(s, e->path, d);
+	strcpy(s + d, v);
+	return s;
+}
+
+/* One tabulated compressor map: rows pi_c, columns corrected r/min. */
+static struct table *
+load_comp_table(const struct eng *e, enum eng_key k, double zmax)
+{
+	char *path = engine_path(e, e->str[k]);
+	struct table *t = table_load(path, 0, zmax);
+
+	if (strcmp(t->xname, "pi_c") != 0)
+		die_at(path, 1, "row axis must be 'pi_c', found '%s'",
+		    t->xname);
+	free(path);
+	return t;
+}
+
+/* The tabulated compressor (mvem-spec 3.4 E2, alternative), if given. */
+static void
+load_comp_maps(struct mvem_par *p, const struct eng *e)
+{
+	if (!e->set[ENG_K_comp_flow_map] && !e->set[ENG_K_comp_eta_map])
+		return;
+	if (!e->set[ENG_K_comp_flow_map] || !e->set[ENG_K_comp_eta_map])
+		die_at(e->path, e->line[e->set[ENG_K_comp_flow_map] ?
+		    ENG_K_comp_flow_map : ENG_K_comp_eta_map],
+		    "comp_flow_map and comp_eta_map go together");
+	p->c_flow = load_comp_table(e, ENG_K_comp_flow_map, 1e3);
+	p->c_eta = load_comp_table(e, ENG_K_comp_eta_map, 1);
+}
 
 void
 mvem_par_init(struct mvem_par *p, const struct eng *e)
@@ -155,6 +203,15 @@ mvem_par_init(struct mvem_par *p, const struct eng *e)
 	p->k_we = p->vd_m3 / (120 * p->r_a);
 	p->k_smoke = 120 / (p->z * p->lambda_min * p->afs * p->q_r_kg);
 	p->hu_cpe = p->hu_j_kg / p->cp_e;
+	load_comp_maps(p, e);
+}
+
+void
+mvem_par_free(struct mvem_par *p)
+{
+	table_free(p->c_flow);
+	table_free(p->c_eta);
+	p->c_flow = p->c_eta = NULL;
 }
 
 void
@@ -183,10 +240,14 @@ compressor(const struct mvem_par *p, double p_im, double w_tc,
     struct mvem_out *o)
 {
 	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf, u = p->c_r * wc;
-	double pimax, mmax, ms, r, dev, tc;
+	double pimax, mmax, ms, r, dev;
 
 	o->pi_c = maxd(p_im * p->k_pic, 1);
 	o->n_corr = wc * p->inv_wn;
+	if (p->c_flow != NULL) {
+		tabulated_compressor(p, wc * 30 / NUM_PI, o);
+		return;
+	}
 	pimax = zero_flow_pr(p, 1 + p->kc_pimax * u * u);
 	mmax = maxd(p->c_a0 + o->n_corr * (p->c_a1 + o->n_corr * p->c_a2),
 	    1e-6);
@@ -197,10 +258,37 @@ compressor(const struct mvem_par *p, double p_im, double w_tc,
 	dev = o->n_corr - p->c_nopt;
 	o->eta_c = clampd(p->c_etamax - p->c_qmu * (o->mu - p->c_muopt) *
 	    (o->mu - p->c_muopt) - p->c_qn * dev * dev, 0.40, 0.90);
-	tc = p->t_amb * (1 + (pow(o->pi_c, p->ka) - 1) / o->eta_c);
+	compressor_out(p, o);
+}
+
+/* Outlet temperature, power and the cooler (E2, E3) from W_c, eta_c. */
+static void
+compressor_out(const struct mvem_par *p, struct mvem_out *o)
+{
+	double tc = p->t_amb * (1 + (pow(o->pi_c, p->ka) - 1) / o->eta_c);
+
 	o->t_c = tc;
 	o->p_c_w = o->w_c * p->cp_a * (tc - p->t_amb);
 	o->t_im = tc - p->cool_eff * (tc - p->t_cool);
+}
+
+/*
+ * The supplier-map alternative: corrected flow and efficiency by
+ * bilinear interpolation over (pi_c, corrected speed), clamped; mu is the
+ * flow over the speed line's flow at the lowest pressure ratio.
+ */
+static void
+tabulated_compressor(const struct mvem_par *p, double n_corr_rpm,
+    struct mvem_out *o)
+{
+	double ms = table_lookup(p->c_flow, o->pi_c, n_corr_rpm);
+	double mmax = table_lookup(p->c_flow, p->c_flow->x[0], n_corr_rpm);
+
+	o->mu = mmax > 0 ? ms / mmax : 0;
+	o->w_c = ms * p->k_wc;
+	o->eta_c = clampd(table_lookup(p->c_eta, o->pi_c, n_corr_rpm), 0.40,
+	    0.90);
+	compressor_out(p, o);
 }
 
 /* (E4): speed-density cylinder air flow with residual-gas factor. */

@@ -5,6 +5,7 @@
 #include "engine.h"
 
 struct mvem_src;
+struct table;
 
 /* The states (mvem-spec 3.3), SI units. */
 enum {
@@ -48,6 +49,7 @@ struct mvem_par {
 	double v_im, v_em, j_e, j_tc;
 	double c_r, c_psi, c_a0, c_a1, c_a2, c_wn, c_tref, c_pref;
 	double c_etamax, c_muopt, c_nopt, c_qmu, c_qn;
+	struct table *c_flow, *c_eta;	/* tabulated compressor, or NULL */
 	double cool_eff, ve0, ve1, ve2, rc;
 	double t_area, t_pilin, t_r, t_etamax, t_bsropt, t_cm, xi_w;
 	double wg_area, wg_p_open, wg_p_full;
@@ -64,9 +66,12 @@ struct mvem_par {
 
 /*
  * Fill p from e; dies (naming the file) when a key mvem-sim needs is
- * missing.  The curve and the engine stay owned by e.
+ * missing or a compressor map is damaged.  The curve and the engine stay
+ * owned by e; free the maps with mvem_par_free.
  */
 void mvem_par_init(struct mvem_par *p, const struct eng *e);
+
+void mvem_par_free(struct mvem_par *p);
 
 /* Inputs held constant over one integration step. */
 struct mvem_in {

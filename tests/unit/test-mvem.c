@@ -229,6 +229,7 @@ main(void)
 	test_generator_step();
 	test_domain();
 	test_tem_limiter();
+	mvem_par_free(&par);
 	eng_free(eng);
 	return unit_done();
 }
