@@ -81,7 +81,13 @@ SYN      = Paper engine: SYNTHETIC stand-in data, not measured (the paper publis
 RFOPT    = -x n_rpm,pe_kw -y eta_i --holdout 0.2
 GRID     = --speed 800:1500:20 --power 20:660:20 --min-load 0.1
 FIGURES  = $(OUT)/fig3.svg $(OUT)/fig4.svg $(OUT)/fig5.svg $(OUT)/fig7.svg \
-           $(OUT)/fig8.svg $(OUT)/fig9.svg $(OUT)/fig10.svg $(OUT)/fig10-error.svg
+           $(OUT)/fig8.svg $(OUT)/fig9.svg $(OUT)/fig10.svg $(OUT)/fig10-error.svg \
+           $(TRANSIENT:%=$(OUT)/transient-%.svg)
+TRANSIENT = n_rpm p_im_bar lambda t_em_c
+TITLE_n_rpm    = engine speed
+TITLE_p_im_bar = boost (intake manifold pressure)
+TITLE_lambda   = excess-air ratio (smoke limit at lambda_min)
+TITLE_t_em_c   = exhaust temperature before the turbine
 
 figures: $(FIGURES) $(OUT)/report.md
 
@@ -206,6 +212,30 @@ $(OUT)/fig10-error.svg: $(OUT)/fig10.csv $(SVGPLOT)
 
 $(OUT)/fig10-summary.md: $(OUT)/loadchar-map.csv $(OUT)/loadchar-rf.csv $(MVEMSIM) data/report.sh
 	sh data/report.sh -s $(MVEMSIM) $(OUT) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+# Transients with the forest in the loop: a torque step sequence on the dyno
+# and a propeller-law acceleration from idle; one chart per quantity.
+SCN = $(PE)/scenarios
+$(OUT)/transient-load-step.csv: $(SCN)/load-step.csv $(OUT)/eta.rf $(PE)/engine.conf $(MVEMSIM)
+	$(MVEMSIM) -e $(PE)/engine.conf --eta rf:$(OUT)/eta.rf --interval 0.05 \
+	    $(SCN)/load-step.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/transient-prop-accel.csv: $(SCN)/prop-accel.csv $(OUT)/eta.rf $(PE)/engine.conf $(MVEMSIM)
+	$(MVEMSIM) -e $(PE)/engine.conf --eta rf:$(OUT)/eta.rf --load-mode propeller \
+	    --interval 0.05 $(SCN)/prop-accel.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+# Both runs in one table with a `scenario` column.
+$(OUT)/transient.csv: $(OUT)/transient-load-step.csv $(OUT)/transient-prop-accel.csv
+	awk -F, 'FNR == 1 { if (NR == 1) print $$0 ",scenario"; next } \
+	    { print $$0 "," (FILENAME ~ /load-step/ ? "dyno torque steps 50-75-100-0 % at 1500 r/min" : \
+	      "propeller law from 900 to 1500 r/min") }' \
+	    $(OUT)/transient-load-step.csv $(OUT)/transient-prop-accel.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/transient-%.svg: $(OUT)/transient.csv $(SVGPLOT)
+	$(SVGPLOT) line -x t_s -y $* -g scenario --height 420 \
+	    --title 'Transients with the forest in the loop: $(TITLE_$*)' \
+	    --caption '$(SYN). mvem-sim, RK4, scenarios in $(SCN).' \
+	    $(OUT)/transient.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 # The numbers: the paper's beside ours, for the paper engine and the TNO map.
 $(OUT)/report.md: data/report.sh $(OUT)/paper-train.csv $(OUT)/tno-train.csv $(OUT)/fig3.csv \
