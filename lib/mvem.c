@@ -1,6 +1,7 @@
 /* mvem: the mean value engine model: parameters, inputs and derivative. */
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "engine.h"
@@ -9,6 +10,7 @@
 #include "mvemsrc.h"
 #include "num.h"
 #include "stats.h"
+#include "table.h"
 
 #define RPM(w)	((w) * 30 / NUM_PI)
 #define LAMBDA_CAP 12.0		/* lambda without fuel (E7) */
@@ -84,6 +86,10 @@ clampd(double x, double lo, double hi)
 }
 
 static double zero_flow_pr(const struct mvem_par *p, double y);
+static void compressor_out(const struct mvem_par *p, struct mvem_out *o);
+static void tabulated_compressor(const struct mvem_par *p,
+    double n_corr_rpm, struct mvem_out *o);
+static void load_comp_maps(struct mvem_par *p, const struct eng *e);
 static void compressor(const struct mvem_par *p, double p_im, double w_tc,
     struct mvem_out *o);
 static void cylinder_air(const struct mvem_par *p, double p_im,
@@ -98,6 +104,48 @@ static void turbine(const struct mvem_par *p, double p_im, double p_em,
     double w_tc, struct mvem_out *o);
 static double load_torque(const struct mvem_par *p, const struct mvem_in *in,
     double w);
+
+/* A path named in the engine file, relative to the file's directory. */
+static char *
+engine_path(const struct eng *e, const char *v)
+{
+	const char *slash = strrchr(e->path, '/');
+	size_t d = slash != NULL && v[0] != '/' ?
+	    (size_t)(slash - e->path) + 1 : 0;
+	char *s = emalloc(d + strlen(v) + 1);
+
+	memcpy(s, e->path, d);
+	strcpy(s + d, v);
+	return s;
+}
+
+/* One tabulated compressor map: rows pi_c, columns corrected r/min. */
+static struct table *
+load_comp_table(const struct eng *e, enum eng_key k, double zmax)
+{
+	char *path = engine_path(e, e->str[k]);
+	struct table *t = table_load(path, 0, zmax);
+
+	if (strcmp(t->xname, "pi_c") != 0)
+		die_at(path, 1, "row axis must be 'pi_c', found '%s'",
+		    t->xname);
+	free(path);
+	return t;
+}
+
+/* The tabulated compressor (mvem-spec 3.4 E2, alternative), if given. */
+static void
+load_comp_maps(struct mvem_par *p, const struct eng *e)
+{
+	if (!e->set[ENG_K_comp_flow_map] && !e->set[ENG_K_comp_eta_map])
+		return;
+	if (!e->set[ENG_K_comp_flow_map] || !e->set[ENG_K_comp_eta_map])
+		die_at(e->path, e->line[e->set[ENG_K_comp_flow_map] ?
+		    ENG_K_comp_flow_map : ENG_K_comp_eta_map],
+		    "comp_flow_map and comp_eta_map go together");
+	p->c_flow = load_comp_table(e, ENG_K_comp_flow_map, 1e3);
+	p->c_eta = load_comp_table(e, ENG_K_comp_eta_map, 1);
+}
 
 void
 mvem_par_init(struct mvem_par *p, const struct eng *e)
@@ -146,6 +194,24 @@ mvem_par_init(struct mvem_par *p, const struct eng *e)
 	p->kc_pimax = p->c_psi / (2 * p->cp_a * p->c_tref);
 	p->pimax_35 = fabs(1 / p->ka - 3.5) < 1e-12;
 	p->sqrt_tref_taf = sqrt(p->c_tref / p->t_amb);
+	p->k_pic = 1 / ((1 - p->eps_ic) * p->p_amb * (1 - p->eps_af));
+	p->k_wc = p->p_amb * (1 - p->eps_af) / p->c_pref / p->sqrt_tref_taf;
+	p->inv_wn = 1 / p->c_wn;
+	p->inv_nr = 1 / p->n_r_rpm;
+	p->inv_ga = 1 / p->g_a;
+	p->inv_rc1 = 1 / (p->rc - 1);
+	p->k_we = p->vd_m3 / (120 * p->r_a);
+	p->k_smoke = 120 / (p->z * p->lambda_min * p->afs * p->q_r_kg);
+	p->hu_cpe = p->hu_j_kg / p->cp_e;
+	load_comp_maps(p, e);
+}
+
+void
+mvem_par_free(struct mvem_par *p)
+{
+	table_free(p->c_flow);
+	table_free(p->c_eta);
+	p->c_flow = p->c_eta = NULL;
 }
 
 void
@@ -173,26 +239,56 @@ static void
 compressor(const struct mvem_par *p, double p_im, double w_tc,
     struct mvem_out *o)
 {
-	double p_af = p->p_amb * (1 - p->eps_af);
 	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf, u = p->c_r * wc;
-	double pimax, mmax, ms, r, dev, tc;
+	double pimax, mmax, ms, r, dev;
 
-	o->pi_c = maxd(p_im / (1 - p->eps_ic) / p_af, 1);
-	o->n_corr = wc / p->c_wn;
+	o->pi_c = maxd(p_im * p->k_pic, 1);
+	o->n_corr = wc * p->inv_wn;
+	if (p->c_flow != NULL) {
+		tabulated_compressor(p, wc * 30 / NUM_PI, o);
+		return;
+	}
 	pimax = zero_flow_pr(p, 1 + p->kc_pimax * u * u);
 	mmax = maxd(p->c_a0 + o->n_corr * (p->c_a1 + o->n_corr * p->c_a2),
 	    1e-6);
 	r = o->pi_c / pimax;
 	ms = r < 1 ? mmax * sqrt(1 - r * r) : 0;
 	o->mu = ms / mmax;
-	o->w_c = ms * (p_af / p->c_pref) / p->sqrt_tref_taf;
+	o->w_c = ms * p->k_wc;
 	dev = o->n_corr - p->c_nopt;
 	o->eta_c = clampd(p->c_etamax - p->c_qmu * (o->mu - p->c_muopt) *
 	    (o->mu - p->c_muopt) - p->c_qn * dev * dev, 0.40, 0.90);
-	tc = p->t_amb * (1 + (pow(o->pi_c, p->ka) - 1) / o->eta_c);
+	compressor_out(p, o);
+}
+
+/* Outlet temperature, power and the cooler (E2, E3) from W_c, eta_c. */
+static void
+compressor_out(const struct mvem_par *p, struct mvem_out *o)
+{
+	double tc = p->t_amb * (1 + (pow(o->pi_c, p->ka) - 1) / o->eta_c);
+
 	o->t_c = tc;
 	o->p_c_w = o->w_c * p->cp_a * (tc - p->t_amb);
 	o->t_im = tc - p->cool_eff * (tc - p->t_cool);
+}
+
+/*
+ * The supplier-map alternative: corrected flow and efficiency by
+ * bilinear interpolation over (pi_c, corrected speed), clamped; mu is the
+ * flow over the speed line's flow at the lowest pressure ratio.
+ */
+static void
+tabulated_compressor(const struct mvem_par *p, double n_corr_rpm,
+    struct mvem_out *o)
+{
+	double ms = table_lookup(p->c_flow, o->pi_c, n_corr_rpm);
+	double mmax = table_lookup(p->c_flow, p->c_flow->x[0], n_corr_rpm);
+
+	o->mu = mmax > 0 ? ms / mmax : 0;
+	o->w_c = ms * p->k_wc;
+	o->eta_c = clampd(table_lookup(p->c_eta, o->pi_c, n_corr_rpm), 0.40,
+	    0.90);
+	compressor_out(p, o);
 }
 
 /* (E4): speed-density cylinder air flow with residual-gas factor. */
@@ -200,12 +296,11 @@ static void
 cylinder_air(const struct mvem_par *p, double p_im, double p_em,
     struct mvem_out *o)
 {
-	double nu = o->n_rpm / p->n_r_rpm;
-	double res = (p->rc - pow(p_em / p_im, 1 / p->g_a)) / (p->rc - 1);
+	double nu = o->n_rpm * p->inv_nr;
+	double res = (p->rc - pow(p_em / p_im, p->inv_ga)) * p->inv_rc1;
 
 	o->eta_v = (p->ve0 + nu * (p->ve1 + nu * p->ve2)) * maxd(res, 0);
-	o->w_e = o->eta_v * p_im * p->vd_m3 * o->n_rpm /
-	    (120 * p->r_a * o->t_im);
+	o->w_e = o->eta_v * p_im * p->k_we * o->n_rpm / o->t_im;
 }
 
 /*
@@ -218,8 +313,7 @@ fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
 {
 	double qmax = stats_interp(p->qmax->x, p->qmax->y, p->qmax->n,
 	    o->n_rpm);
-	double qsmoke = o->w_e * 120 / (p->z * maxd(o->n_rpm, 1)) /
-	    (p->lambda_min * p->afs) / p->q_r_kg;
+	double qsmoke = o->w_e * p->k_smoke / maxd(o->n_rpm, 1);
 	double qlim = mind(qmax, qsmoke), e, u = 0, q;
 
 	*dxi = 0;
@@ -267,7 +361,7 @@ static void
 exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
     struct mvem_out *o)
 {
-	double a = (1 - o->eta_i - p->xi_w) * p->hu_j_kg / p->cp_e, r, mf;
+	double a = (1 - o->eta_i - p->xi_w) * p->hu_cpe, r, mf;
 
 	o->t_em = o->t_im + a * o->mf_kg_s / (o->w_e + o->mf_kg_s + 1e-9);
 	if (p->t_em_lim > 0 && o->t_em > p->t_em_lim && a > 0) {

@@ -1,0 +1,157 @@
+/* rfbench: time rf_train (with OOB) and prediction in-process, for tests/bench/rf.sh. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "csv.h"
+#include "err.h"
+#include "rf.h"
+#include "stats.h"
+
+/*
+ * usage: rfbench train.csv test.csv query.csv trees threads reps mtry
+ *            model.rf [compile]
+ * Inputs: every column but the last; target: the last (the query file
+ * needs only the inputs).  Prints one line of key=value: train_s,
+ * train_cpu_s (medians over reps), predict_s, predict_cpu_s (query rows),
+ * oob_mse, test_mse, nodes, model_bytes.  With "compile" the forest is
+ * compiled before predicting.
+ */
+
+struct tab {
+	size_t n, p;
+	double *x, *y;
+	char **names;
+};
+
+static void load(const char *path, struct tab *t, size_t p);
+static double now(void);
+static double cpu(void);
+static int dbl_cmp(const void *a, const void *b);
+static double median(double *v, int n);
+
+static void
+load(const char *path, struct tab *t, size_t p)
+{
+	struct csv_reader *r = csv_open(path, ',', 1);
+	size_t cap = 0, j;
+
+	memset(t, 0, sizeof(*t));
+	t->p = p > 0 ? p : csv_ncols(r) - 1;
+	t->names = ereallocarray(NULL, t->p, sizeof(*t->names));
+	for (j = 0; j < t->p; j++)
+		t->names[j] = estrdup(csv_colname(r, j));
+	while (csv_read(r)) {
+		if (t->n == cap) {
+			cap = cap * 2 + 1024;
+			t->x = ereallocarray(t->x, cap, t->p * sizeof(double));
+			t->y = ereallocarray(t->y, cap, sizeof(double));
+		}
+		for (j = 0; j < t->p; j++)
+			t->x[t->n * t->p + j] = csv_num(r, j);
+		t->y[t->n++] = csv_ncols(r) > t->p ? csv_num(r, t->p) : 0;
+	}
+	csv_close(r);
+}
+
+static double
+now(void)
+{
+	struct timespec ts;
+
+	timespec_get(&ts, TIME_UTC);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static double
+cpu(void)
+{
+	return (double)clock() / CLOCKS_PER_SEC;
+}
+
+static int
+dbl_cmp(const void *a, const void *b)
+{
+	double u = *(const double *)a, v = *(const double *)b;
+
+	return (u > v) - (u < v);
+}
+
+static double
+median(double *v, int n)
+{
+	qsort(v, (size_t)n, sizeof(*v), dbl_cmp);
+	return v[n / 2];
+}
+
+int
+main(int argc, char **argv)
+{
+	struct tab tr, ts, q;
+	struct rf_data d;
+	struct rf_params prm;
+	struct rf_fit fit;
+	struct rf_model *m = NULL;
+	struct stats_metrics s;
+	double tw[16], tc[16], pw[16], pc[16], *h;
+	int k, reps;
+	FILE *fp;
+	long bytes;
+
+	err_init("rfbench");
+	if (argc < 9)
+		die("usage: rfbench train test query trees threads reps mtry "
+		    "model [compile]");
+	load(argv[1], &tr, 0);
+	load(argv[2], &ts, tr.p);
+	load(argv[3], &q, tr.p);
+	rf_params_default(&prm);
+	prm.ntrees = (size_t)atol(argv[4]);
+	prm.nthreads = atoi(argv[5]);
+	reps = atoi(argv[6]);
+	reps = reps < 1 ? 1 : reps > 16 ? 16 : reps;
+	prm.mtry = (size_t)atol(argv[7]);
+	prm.importance = 0;
+	d.n = tr.n;
+	d.p = tr.p;
+	d.x = tr.x;
+	d.y = tr.y;
+	d.names = tr.names;
+	d.target = "y";
+	for (k = 0; k < reps; k++) {
+		double t0, c0;
+
+		if (m != NULL) {
+			rf_free(m);
+			rf_fit_free(&fit);
+		}
+		t0 = now();
+		c0 = cpu();
+		m = rf_train(&d, &prm, &fit);
+		tw[k] = now() - t0;
+		tc[k] = cpu() - c0;
+	}
+	rf_save(m, argv[8]);
+	fp = fopen(argv[8], "rb");
+	fseek(fp, 0, SEEK_END);
+	bytes = ftell(fp);
+	fclose(fp);
+	rf_compile(m, argc > 9 ? RF_COMPILE_BYTES : 0);
+	h = ereallocarray(NULL, ts.n + q.n + 1, sizeof(*h));
+	for (k = 0; k < reps; k++) {
+		double t0 = now(), c0 = cpu();
+
+		rf_predict_rows(m, q.x, q.n, h);
+		pw[k] = now() - t0;
+		pc[k] = cpu() - c0;
+	}
+	rf_predict_rows(m, ts.x, ts.n, h);
+	stats_metrics(h, ts.y, ts.n, &s);
+	printf("train_s=%.4f train_cpu_s=%.4f predict_s=%.4f "
+	    "predict_cpu_s=%.4f oob_mse=%.6g test_mse=%.6g nodes=%zu "
+	    "model_bytes=%ld compiled=%zu\n", median(tw, reps), median(tc, reps),
+	    median(pw, reps), median(pc, reps), fit.oob_mse, s.mse,
+	    rf_nnodes(m), bytes, rf_compiled_bytes(m));
+	return 0;
+}
