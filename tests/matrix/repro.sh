@@ -22,7 +22,25 @@ mvem-sim --build-map -e $PE/engine.conf $PE/universal.csv'
 svg-plot) runs='svg-plot line -x n_rpm -y pe_kw,bsfc_g_kwh $PE/universal.csv
 svg-plot contour $PE/universal.csv'
 	threads= ;;
+rf-train) runs='rf-train -x n_rpm,pe_kw -y eta_i -n 20 $J -o model.rf $tr
+rf-train -x n_rpm,pe_kw -y eta_i -n 10 $J --holdout 0.2 --cv 3 $tr
+rf-train -x n_rpm,pe_kw -y eta_i $J --sweep minleaf=1:4 -n 10 $tr'
+	threads="-j1 -j2 -j3 -j8" ;;
+rf-predict) runs='rf-predict -m $mod $J --spread --quantiles 0.1,0.9 $tr
+rf-predict -m $mod $J --eval $tr'
+	threads="-j1 -j2 -j8" ;;
+bsfc-grid) runs='bsfc-grid -e $PE/engine.conf -m $mod
+bsfc-grid -e $PE/engine.conf -m $mod --optimum
+bsfc-grid -e $PE/engine.conf --measured $PE/universal.csv --matrix'
+	threads= ;;
 *) echo "repro: unknown tool '$tool'" >&2; exit 2 ;;
+esac
+
+# a training table (eta-calc's output) and a model for the tools using one
+tr=$PWD/train.csv mod=$PWD/eta.rf
+case $tool in rf-*|bsfc-grid)
+	LC_ALL=C eta-calc -e "$PE/engine.conf" "$PE/universal.csv" >"$tr"
+	LC_ALL=C rf-train -x n_rpm,pe_kw -y eta_i -n 10 -o "$mod" "$tr" >/dev/null ;;
 esac
 
 # run ENV... : every run of the tool, its stdout and files into dir $out
@@ -31,13 +49,17 @@ go() {
 		cd "$out" && k=0
 		echo "$runs" | while IFS= read -r cmd; do
 			k=$((k + 1))
-			env "$@" sh -c "PE=$PE pts=$pts J='$J'; $cmd" >"stdout-$k" 2>"stderr-$k"
+			env "$@" sh -c "PE=$PE pts=$pts tr=$tr mod=$mod J='$J'; $cmd" >"stdout-$k" 2>"stderr-$k"
 			echo "exit $?" >>"stdout-$k"
 		done)
 }
 
 J=${threads%% *}
 out=ref go LC_ALL=C TZ=UTC
+for f in ref/stdout-*; do
+	[ "$(tail -n 1 "$f")" = "exit 0" ] ||
+	    echo "not ok $tool: run ${f#ref/stdout-} failed: $(head -n 1 "ref/stderr-${f#ref/stdout-}")"
+done
 out=again go LC_ALL=C TZ=UTC
 if diff -r ref again >/dev/null; then echo "ok $tool: two runs identical"
 else echo "not ok $tool: two runs differ"; fi
