@@ -581,7 +581,7 @@ rf_parse(unsigned char *buf, size_t len, const char *name)
 	unsigned long long sum;
 	uint32_t *seen;
 	int32_t *pending;
-	char magic[sizeof(RF_MAGIC) + 8], *s;
+	char magic[sizeof(RF_MAGIC) + 8], hex[17], *s;
 	long ver;
 
 	snprintf(magic, sizeof(magic), "%s ", RF_MAGIC);
@@ -590,7 +590,10 @@ rf_parse(unsigned char *buf, size_t len, const char *name)
 	if (len < ENDLEN || memcmp(buf + len - ENDLEN, "end ", 4) != 0 ||
 	    buf[len - 1] != '\n')
 		bad(&r, "truncated model file (no end line)");
-	if (sscanf((const char *)buf + len - ENDLEN + 4, "%16llx", &sum) != 1
+	/* the buffer is not a string: sscanf would read past its end */
+	memcpy(hex, buf + len - ENDLEN + 4, 16);
+	hex[16] = '\0';
+	if (sscanf(hex, "%16llx", &sum) != 1
 	    || sum != rf_checksum(buf, len - ENDLEN))
 		bad(&r, "damaged model file (checksum mismatch)");
 	r.end = len - ENDLEN;
