@@ -70,6 +70,31 @@ vg 1 $N eta-calc -e "$work/unknown.conf" $PE/universal.csv
 vg 1 $N eta-calc -e $PE/engine.conf --speed nope $PE/universal.csv
 vg 2 $N eta-calc --bogus
 
+# the other tools, on a small training table and model made here
+eta="$work/eta.csv" m="$work/m.rf"
+"$B/bin/eta-calc" -e $PE/engine.conf $PE/universal.csv | head -n 61 >"$eta"
+[ -x "$B/bin/rf-train" ] && "$B/bin/rf-train" -x n_rpm,pe_kw -y eta_i -n 5 \
+    -o "$m" "$eta" >/dev/null
+printf 'mvem-rf-model 1\ninputs 2\n' >"$work/trunc.rf"
+printf 't_s,n_set_rpm,load_nm\n0,1500,1000\n0.5,1500,1500\n' >"$work/scn.csv"
+printf 't_s,n_set_rpm,load_nm\n1,1500,1000\n0,1500,1000\n' >"$work/back.csv"
+vg 0 $N rf-train -x n_rpm,pe_kw -y eta_i -n 4 -j 2 -o "$work/out.rf" "$eta"
+vg 0 $N rf-train -x n_rpm,pe_kw -y eta_i -n 4 --holdout 0.2 --cv 2 "$eta"
+vg 1 $N rf-train -x n_rpm,nope -y eta_i -o "$work/no.rf" "$eta"
+vg 0 $N rf-predict -m "$m" --spread --quantiles 0.1,0.9 -j 2 "$eta"
+vg 0 $N rf-predict -m "$m" --eval "$eta"
+vg 1 $N rf-predict -m "$work/trunc.rf" "$eta"
+vg 1 $N rf-predict -m "$m" "$work/nonnum.csv"
+vg 0 $N bsfc-grid -e $PE/engine.conf -m "$m" --speed 800:1500:100 --power 50:650:100
+vg 0 $N bsfc-grid -e $PE/engine.conf --measured $PE/universal.csv --optimum
+vg 1 $N bsfc-grid -e "$work/unknown.conf" -m "$m"
+vg 0 "$work/scn.csv" mvem-sim -e $PE/engine.conf --eta const:0.45 --interval 0.25
+vg 0 "$work/scn.csv" mvem-sim -e $PE/engine.conf --eta rf:"$m" --interval 0.25
+vg 1 "$work/back.csv" mvem-sim -e $PE/engine.conf --eta const:0.45
+vg 0 $N svg-plot line -x n_rpm -y pe_kw,bsfc_g_kwh $PE/universal.csv
+vg 0 $N svg-plot contour $PE/universal.csv
+vg 1 $N svg-plot line -x n_rpm -y pe_kw "$work/ragged.csv"
+
 [ -n "$skipped" ] && echo "valgrind: SKIP: not built:$skipped"
 echo "valgrind: $n runs, $fail failed"
 [ $fail -eq 0 ]

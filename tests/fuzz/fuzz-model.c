@@ -100,7 +100,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	struct job j;
 	char hex[17];
 
-	j.buf = malloc(size + 1);
+	j.buf = malloc(size ? size : 1);	/* exactly: no slack past the end */
 	memcpy(j.buf, data, size);
 	j.len = size;
 	j.m = NULL;
