@@ -51,6 +51,7 @@ static void try_label(struct cont *c, const double *px, const double *py,
     size_t n);
 static int label_fits(const struct cont *c, double x, double y, double w);
 static void draw_labels(const struct cont *c);
+static void draw_sets(struct cont *c);
 static void draw_legend(struct cont *c);
 static long legend_hits(const struct cont *c, double lx, double ly,
     double lw, double lh);
@@ -302,6 +303,29 @@ draw_legend(struct cont *c)
 	svg_legend_draw(c->out, it, c->nm, lx, ly);
 }
 
+/* Outlines and iso-lines of every data set (clipped), then the labels. */
+static void
+draw_sets(struct cont *c)
+{
+	size_t i, k;
+
+	fputs("<clipPath id=\"plot\">", c->out);
+	svg_rect(c->out, c->x0, c->y0, c->x1 - c->x0, c->y1 - c->y0, NULL);
+	fputs("</clipPath>\n<g clip-path=\"url(#plot)\">\n", c->out);
+	for (k = 0; k < c->nm; k++) {
+		c->set = (int)k;
+		svg_mesh_outline(&c->m[k], draw_edge, c);
+	}
+	for (k = 0; k < c->nm; k++)
+		for (i = 0; i < c->nlev; i++) {
+			c->set = (int)k;
+			svg_tick_label(c->text, &c->az, c->lev[i]);
+			svg_mesh_contour(&c->m[k], c->lev[i], draw_line, c);
+		}
+	fputs("</g>\n", c->out);
+	draw_labels(c);
+}
+
 void
 svgp_contour(const struct svgp_opts *o, struct csv_reader *r,
     struct csv_reader *ov, FILE *out)
@@ -313,7 +337,7 @@ svgp_contour(const struct svgp_opts *o, struct csv_reader *r,
 	double w = o->width_px > 0 ? o->width_px : 720, top, bottom;
 	double h = o->height_px > 0 ? o->height_px : 540;
 	char buf[300];
-	size_t i, k;
+	size_t k;
 
 	c->o = o;
 	c->out = out;
@@ -339,28 +363,11 @@ svgp_contour(const struct svgp_opts *o, struct csv_reader *r,
 	    svgp_axis_title(buf, sizeof buf, o->xlabel, xcol));
 	svg_axis_draw(out, &c->ay, 'y', c->x0, c->y0, c->x1, c->y1, 1,
 	    svgp_axis_title(buf, sizeof buf, o->ylabel, ycol));
-	fputs("<clipPath id=\"plot\">", out);
-	svg_rect(out, c->x0, c->y0, c->x1 - c->x0, c->y1 - c->y0, NULL);
-	fputs("</clipPath>\n<g clip-path=\"url(#plot)\">\n", out);
-	for (k = 0; k < c->nm; k++) {
-		c->set = (int)k;
-		svg_mesh_outline(&c->m[k], draw_edge, c);
-	}
-	for (k = 0; k < c->nm; k++)
-		for (i = 0; i < c->nlev; i++) {
-			c->set = (int)k;
-			svg_tick_label(c->text, &c->az, c->lev[i]);
-			svg_mesh_contour(&c->m[k], c->lev[i], draw_line, c);
-		}
-	fputs("</g>\n", out);
-	draw_labels(c);
+	draw_sets(c);
 	svg_rect(out, c->x0, c->y0, c->x1 - c->x0, c->y1 - c->y0,
 	    "fill=\"none\" stroke=\"#222222\" stroke-width=\"1\"");
-	if (o->zlabel != NULL || c->nm > 0) {
-		svgp_axis_title(buf, sizeof buf, o->zlabel, zcol);
-		svg_text(out, c->x1, c->y0 - 6, 'e', 12, 0, "fill=\"#444444\"",
-		    1, buf);
-	}
+	svg_text(out, c->x1, c->y0 - 6, 'e', 12, 0, "fill=\"#444444\"", 1,
+	    svgp_axis_title(buf, sizeof buf, o->zlabel, zcol));
 	draw_legend(c);
 	svg_end(out);
 	for (k = 0; k < c->nm; k++)

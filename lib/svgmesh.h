@@ -6,7 +6,9 @@
 
 #include "csv.h"
 
-#define SVGM_NOVERT ((size_t)-1)
+#include "svgtri.h"
+
+#define SVGM_NOVERT SVG_NOVERT
 
 /*
  * Vertices (x, y, z) with z NaN where there is no value (outside the
@@ -35,15 +37,6 @@ struct svg_mesh {
 void svg_mesh_read(struct csv_reader *r, const char *xcol,
     const char *ycol, const char *zcol, const char *inside,
     struct svg_mesh *m);
-
-/*
- * Delaunay triangulation (Bowyer-Watson) of the n points (u[i], v[i]),
- * which should be scaled to about [0, 1]; duplicate points are used
- * once.  Returns the number of triangles and sets *tri to a malloc'ed
- * array of vertex index triples.
- */
-size_t svg_delaunay(const double *u, const double *v, size_t n,
-    size_t (**tri)[3]);
 
 /* Free the arrays of m. */
 void svg_mesh_free(struct svg_mesh *m);
