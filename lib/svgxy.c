@@ -423,12 +423,16 @@ set_ranges(struct xy *p)
 		e[0] = e[2] = fmin(e[0], e[2]);
 		e[1] = e[3] = fmax(e[1], e[3]);
 	}
+	if (o->ref_yx)
+		nx = ny = nx > ny ? nx : ny;
 	if (!isnan(o->xlo))
 		svg_axis_fixed(&p->ax, o->xlo, o->xhi, nx);
 	else
 		svg_axis_auto(&p->ax, e[0], e[1], nx);
 	if (!isnan(o->ylo))
 		svg_axis_fixed(&p->ay, o->ylo, o->yhi, ny);
+	else if (o->ref_yx)
+		p->ay = p->ax;	/* y = x needs equal scales */
 	else
 		svg_axis_auto(&p->ay, e[2], e[3], ny);
 	for (i = 0; i < p->facets.n; i++) {
