@@ -89,7 +89,7 @@ rf_leaf_value(const struct rf_leafrow *e, size_t k, const double *y)
  */
 void
 rf_walk_block(const struct rf_node *tree, const double *x, size_t stride,
-    size_t n, double *v)
+    size_t n, double *v, uint32_t *leaf)
 {
 	uint32_t ix[GROUP];
 	size_t i, k;
@@ -117,11 +117,21 @@ rf_walk_block(const struct rf_node *tree, const double *x, size_t stride,
 				    ((uint32_t)a->right & ~msk);
 			}
 		} while (busy);
-		for (k = 0; k < GROUP; k++)
-			v[i + k] = tree[ix[k]].v;
+		for (k = 0; k < GROUP; k++) {
+			if (v != NULL)
+				v[i + k] = tree[ix[k]].v;
+			if (leaf != NULL)
+				leaf[i + k] = ix[k];
+		}
 	}
-	for (; i < n; i++)
-		v[i] = rf_walk(tree, x + i * stride)->v;
+	for (; i < n; i++) {
+		const struct rf_node *nd = rf_walk(tree, x + i * stride);
+
+		if (v != NULL)
+			v[i] = nd->v;
+		if (leaf != NULL)
+			leaf[i] = (uint32_t)(nd - tree);
+	}
 }
 
 const struct rf_node *
@@ -270,7 +280,7 @@ predict_block(const struct rf_model *m, const double *x,
 	for (t = 0; t < m->ntrees; t++) {
 		double inv = m->inv[t];
 
-		rf_walk_block(m->tree[t].node, xb, p, n, v);
+		rf_walk_block(m->tree[t].node, xb, p, n, v, NULL);
 		for (i = 0; i < n; i++)
 			mean[i] += (v[i] - mean[i]) * inv;
 	}
@@ -401,7 +411,13 @@ rf_free(struct rf_model *m)
 	for (i = 0; m->tree != NULL && i < m->ntrees; i++) {
 		free(m->tree[i].node);
 		free(m->tree[i].leaf);
+		free(m->tree[i].enc);
 	}
+	for (i = 0; m->vals != NULL && i < m->p; i++)
+		free(m->vals[i]);
+	free(m->vals);
+	free(m->nvals);
+	free(m->rank);
 	free(m->tree);
 	free(m->inv);
 	rf_table_free(m->table);

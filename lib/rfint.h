@@ -6,6 +6,7 @@
 #include <stdint.h>
 
 #include "rf.h"
+#include "rng.h"
 
 /*
  * One node, 16 bytes.  Trees are stored depth-first in pre-order, so a
@@ -33,7 +34,18 @@ struct rf_tree {
 	size_t nnodes;
 	struct rf_leafrow *leaf;
 	size_t nleaf;
+	unsigned char *enc;	/* the tree as stored in the file */
+	size_t nenc;
 };
+
+/* A growable byte string (the encoded trees). */
+struct rf_bytes {
+	unsigned char *b;
+	size_t n, cap;
+};
+
+/* Append v as an unsigned LEB128 varint. */
+void rf_bytes_varint(struct rf_bytes *s, uint64_t v);
 
 /* The convex hull of the training rows on the inputs (i, j), in
  * normalised coordinates, counter-clockwise. */
@@ -64,6 +76,10 @@ struct rf_model {
 	double oob_mse;		/* target units^2; NaN when unknown */
 	size_t nrows;		/* training rows */
 	double *y;		/* their targets, nrows */
+	size_t *nvals;		/* p: distinct training values per input */
+	double **vals;		/* p sorted lists of them */
+	uint32_t *rank;		/* nrows * p: row r's input f is
+				   vals[f][rank[r * p + f]] */
 	size_t ntrees;
 	struct rf_tree *tree;	/* ntrees */
 	size_t maxleaf_sum;	/* sum over trees of the largest leaf */
@@ -75,7 +91,20 @@ struct rf_model {
 
 /* Format identification (man/rf-model.5). */
 #define RF_MAGIC "mvem-rf-model"
-#define RF_VERSION 1
+#define RF_VERSION 2
+
+/* The tree's sample as counts over the n rows: draws with replacement
+ * from r, or without (perm: n scratch entries); shared by training and
+ * loading, which regenerates each tree's sample from the seed. */
+void rf_bootstrap(uint32_t *cnt, uint32_t *perm, size_t n, size_t draws,
+    int replace, struct rng *r);
+
+/* The number of draws per tree for n rows. */
+size_t rf_draws(const struct rf_params *prm, size_t n);
+
+/* The split threshold between adjacent distinct values a < b: their
+ * midpoint, or a when the midpoint rounds to b (so a <= t < b). */
+double rf_midpoint(double a, double b);
 
 /* Leaf value: the count-weighted mean of y over the k rows, or y itself
  * when all are equal (so that pure leaves are exact). */
@@ -84,9 +113,10 @@ double rf_leaf_value(const struct rf_leafrow *e, size_t k, const double *y);
 /* Walk one tree (its first node) to its leaf. */
 const struct rf_node *rf_walk(const struct rf_node *tree, const double *x);
 
-/* The leaf values of one tree for n rows (row i at x + i * stride). */
+/* The leaf values (v, unless NULL) and leaf node indices (leaf, unless
+ * NULL) of one tree for n rows (row i at x + i * stride). */
 void rf_walk_block(const struct rf_node *tree, const double *x,
-    size_t stride, size_t n, double *v);
+    size_t stride, size_t n, double *v, uint32_t *leaf);
 
 /* The rows x[0..n) in Z-order of their inputs in m's ranges (n < 2^32;
  * allocated). */

@@ -55,10 +55,14 @@ static void r_header(struct rin *r, struct rf_model *m, size_t *nodes,
     size_t *leaves, size_t *nbin);
 static void r_params(struct rin *r, struct rf_model *m);
 static void r_hulls(struct rin *r, struct rf_model *m);
+struct regrow;
 static void r_tree(struct rin *r, struct rf_model *m, struct rf_tree *t,
-    uint32_t *seen, uint32_t stamp, int32_t *pending);
-static void r_leaf(struct rin *r, struct rf_model *m, struct rf_tree *t,
-    struct rf_node *nd, uint32_t *seen, uint32_t stamp);
+    int32_t *pending);
+static void r_leaves(struct rin *r, struct rf_model *m, size_t t,
+    struct regrow *g);
+static void r_data(struct rin *r, struct rf_model *m);
+static uint32_t *order0(const struct rf_model *m);
+static void r_trees(struct rin *r, struct rf_model *m);
 
 uint64_t
 rf_checksum(const unsigned char *buf, size_t len)
@@ -215,36 +219,26 @@ w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 	w_key(w, "data", (double)nbin);
 }
 
-/* The binary part: training targets, then every tree in pre-order. */
+/* The binary part: the inputs' distinct values and each row's ranks
+ * among them, the training targets, then every tree's encoding. */
 static void
 w_binary(struct wout *w, const struct rf_model *m)
 {
-	size_t i, t;
+	size_t i, f, t;
 
+	for (f = 0; f < m->p; f++) {
+		w_varint(w, m->nvals[f]);
+		for (i = 0; i < m->nvals[f]; i++)
+			w_double(w, m->vals[f][i]);
+	}
+	for (i = 0; i < m->nrows * m->p; i++)
+		w_varint(w, m->rank[i]);
 	for (i = 0; i < m->nrows; i++)
 		w_double(w, m->y[i]);
 	for (t = 0; t < m->ntrees; t++) {
-		const struct rf_tree *tr = m->tree + t;
-
-		w_varint(w, tr->nnodes);
-		w_varint(w, tr->nleaf);
-		for (i = 0; i < tr->nnodes; i++) {
-			const struct rf_node *nd = tr->node + i;
-			size_t k, len;
-
-			if (nd->feat >= 0) {
-				w_varint(w, (uint64_t)nd->feat + 1);
-				w_double(w, nd->v);
-				continue;
-			}
-			len = (size_t)-nd->feat;
-			w_varint(w, 0);
-			w_varint(w, len);
-			for (k = 0; k < len; k++) {
-				w_varint(w, tr->leaf[nd->right + k].row);
-				w_varint(w, tr->leaf[nd->right + k].count);
-			}
-		}
+		w_varint(w, m->tree[t].nnodes);
+		w_varint(w, m->tree[t].nenc);
+		w_bytes(w, m->tree[t].enc, m->tree[t].nenc);
 	}
 }
 
@@ -503,72 +497,220 @@ r_double(struct rin *r)
 	return x;
 }
 
-static void
-r_leaf(struct rin *r, struct rf_model *m, struct rf_tree *t,
-    struct rf_node *nd, uint32_t *seen, uint32_t stamp)
-{
-	size_t k, len = (size_t)r_varint(r, t->nleaf, "leaf size out of range");
-	struct rf_leafrow *lr = t->leaf + nd->right;
-
-	if (len < 1 || (size_t)nd->right + len > t->nleaf)
-		bad(r, "damaged model file (leaf rows out of range)");
-	for (k = 0; k < len; k++) {
-		lr[k].row = (uint32_t)r_varint(r, m->nrows - 1,
-		    "leaf row out of range");
-		lr[k].count = (uint32_t)r_varint(r, 0xffffffffu,
-		    "bad leaf count");
-		if (lr[k].count < 1 || seen[lr[k].row] == stamp)
-			bad(r, "damaged model file (bad leaf rows)");
-		seen[lr[k].row] = stamp;
-	}
-	nd->feat = -(int32_t)len;
-	nd->v = rf_leaf_value(lr, len, m->y);
-}
-
 /*
- * One tree in pre-order.  A split's left child is the next node; its
- * right child follows the leaf that ends the left subtree, so a stack
- * of splits waiting for their right child rebuilds every index, and the
- * tree must end exactly at its last node.
+ * One tree's encoding, in pre-order.  A split's left child is the next
+ * node; its right child follows the leaf that ends the left subtree, so
+ * a stack of splits waiting for their right child rebuilds every index,
+ * and the tree must end exactly at its last node.
  */
 static void
 r_tree(struct rin *r, struct rf_model *m, struct rf_tree *t,
-    uint32_t *seen, uint32_t stamp, int32_t *pending)
+    int32_t *pending)
 {
-	size_t i, sp = 0, np = 0;
+	size_t i, sp = 0, start;
+	struct rin e;
 
-	t->nnodes = (size_t)r_varint(r, 0x7fffffff, "bad tree size");
-	t->nleaf = (size_t)r_varint(r, m->nrows, "bad tree size");
-	if (t->nnodes < 1 || t->nleaf < 1 || t->nnodes > 2 * t->nleaf - 1)
+	t->nnodes = (size_t)r_varint(r, 2 * m->nrows - 1, "bad tree size");
+	t->nenc = (size_t)r_varint(r, r->end - r->pos, "bad tree size");
+	if (t->nnodes < 1)
 		bad(r, "damaged model file (bad tree size)");
+	start = r->pos;
+	e = *r;
+	e.end = start + t->nenc;
 	t->node = ereallocarray(NULL, t->nnodes, sizeof(*t->node));
-	t->leaf = ereallocarray(NULL, t->nleaf, sizeof(*t->leaf));
 	for (i = 0; i < t->nnodes; i++) {
 		struct rf_node *nd = t->node + i;
-		uint64_t tag = r_varint(r, m->p,
-		    "split feature out of range");
+		uint64_t tag = r_varint(&e, m->p, "split feature out of range");
+		size_t f, ra, d;
 
 		if (tag > 0) {
-			nd->feat = (int32_t)(tag - 1);
-			nd->v = r_double(r);
+			f = (size_t)tag - 1;
+			ra = (size_t)r_varint(&e, m->nvals[f] - 1,
+			    "threshold out of range");
+			d = (size_t)r_varint(&e, m->nvals[f] - 1 - ra,
+			    "threshold out of range");
+			if (d == 0)
+				bad(r, "damaged model file (threshold out of "
+				    "range)");
+			nd->feat = (int32_t)f;
+			nd->v = rf_midpoint(m->vals[f][ra], m->vals[f][ra + d]);
 			nd->right = -1;
 			pending[sp++] = (int32_t)i;
 			continue;
 		}
-		nd->right = (int32_t)np;
-		r_leaf(r, m, t, nd, seen, stamp);
-		np += (size_t)-nd->feat;
+		nd->feat = -1;
+		nd->right = 0;
 		if (sp > 0)
 			t->node[pending[--sp]].right = (int32_t)(i + 1);
 		else if (i + 1 != t->nnodes)
 			bad(r, "damaged model file (a tree ends early)");
 	}
-	if (sp != 0 || np != t->nleaf)
+	if (sp != 0)
 		bad(r, "damaged model file (a tree is incomplete)");
-	for (i = 0; i < t->nnodes; i++)
-		if (t->node[i].feat >= 0 && (t->node[i].right <= (int32_t)i ||
-		    (size_t)t->node[i].right >= t->nnodes))
-			bad(r, "damaged model file (child index out of range)");
+	if (e.pos != e.end)
+		bad(r, "damaged model file (bad tree data)");
+	t->enc = emalloc(t->nenc + 1);
+	memcpy(t->enc, r->b + start, t->nenc);
+	r->pos = e.end;
+}
+
+/* Scratch for regrowing the leaves of every tree. */
+struct regrow {
+	double *x;		/* nrows * p training inputs */
+	uint32_t *order;	/* rows by (input 0, row) */
+	uint32_t *zorder;	/* rows in Z-order */
+	uint32_t *cnt, *perm, *leafof, *k;
+	double *xb;
+	uint32_t *rows;
+};
+
+/*
+ * The leaves' rows are not stored: tree t's sample is drawn again from
+ * the seed (rf_bootstrap, as in training), each in-bag row is dropped
+ * down the tree, and the rows are listed in each leaf in the order of
+ * input 0, as training lists them, so that the leaf values come out
+ * bit-identical.
+ */
+static void
+r_leaves(struct rin *r, struct rf_model *m, size_t t, struct regrow *g)
+{
+	struct rf_tree *tr = m->tree + t;
+	size_t i, j, n = m->nrows, nb = 0, np = 0, p = m->p;
+	struct rng rg;
+
+	rng_seed(&rg, m->prm.seed, t);
+	rf_bootstrap(g->cnt, g->perm, n, rf_draws(&m->prm, n), m->prm.replace,
+	    &rg);
+	for (i = 0; i < n; i++) {
+		uint32_t row = g->zorder[i];
+
+		if (g->cnt[row] == 0)
+			continue;
+		for (j = 0; j < p; j++)
+			g->xb[nb * p + j] = g->x[row * p + j];
+		g->rows[nb++] = row;
+	}
+	rf_walk_block(tr->node, g->xb, p, nb, NULL, g->k);
+	for (i = 0; i < n; i++)
+		g->leafof[i] = UINT32_MAX;
+	for (i = 0; i < nb; i++)
+		g->leafof[g->rows[i]] = g->k[i];
+	memset(g->k, 0, tr->nnodes * sizeof(*g->k));
+	for (i = 0; i < nb; i++)
+		g->k[g->leafof[g->rows[i]]]++;
+	for (i = 0; i < tr->nnodes; i++)
+		if (tr->node[i].feat < 0) {
+			if (g->k[i] == 0)
+				bad(r, "damaged model file (a leaf holds no "
+				    "training row)");
+			tr->node[i].right = (int32_t)np;
+			tr->node[i].feat = -(int32_t)g->k[i];
+			np += g->k[i];
+			g->k[i] = 0;
+		}
+	tr->nleaf = np;
+	tr->leaf = ereallocarray(NULL, np + 1, sizeof(*tr->leaf));
+	for (i = 0; i < n; i++) {
+		uint32_t row = g->order[i], l = g->leafof[row];
+		struct rf_leafrow *lr;
+
+		if (l == UINT32_MAX)
+			continue;
+		lr = tr->leaf + tr->node[l].right + g->k[l]++;
+		lr->row = row;
+		lr->count = g->cnt[row];
+	}
+	for (i = 0; i < tr->nnodes; i++)
+		if (tr->node[i].feat < 0)
+			tr->node[i].v = rf_leaf_value(tr->leaf +
+			    tr->node[i].right, (size_t)-tr->node[i].feat, m->y);
+}
+
+/* Inputs, ranks and targets of the training rows. */
+static void
+r_data(struct rin *r, struct rf_model *m)
+{
+	size_t f, i, n = m->nrows;
+
+	m->nvals = ecalloc(m->p, sizeof(*m->nvals));
+	m->vals = ecalloc(m->p, sizeof(*m->vals));
+	for (f = 0; f < m->p; f++) {
+		m->nvals[f] = (size_t)r_varint(r, n, "bad value count");
+		if (m->nvals[f] < 1)
+			bad(r, "damaged model file (bad value count)");
+		m->vals[f] = ereallocarray(NULL, m->nvals[f], sizeof(double));
+		for (i = 0; i < m->nvals[f]; i++) {
+			m->vals[f][i] = r_double(r);
+			if (i > 0 && !(m->vals[f][i] > m->vals[f][i - 1]))
+				bad(r, "damaged model file (values out of "
+				    "order)");
+		}
+	}
+	m->rank = ereallocarray(NULL, n, m->p * sizeof(*m->rank));
+	for (i = 0; i < n * m->p; i++)
+		m->rank[i] = (uint32_t)r_varint(r, m->nvals[i % m->p] - 1,
+		    "input rank out of range");
+	m->y = ereallocarray(NULL, n, sizeof(*m->y));
+	for (i = 0; i < n; i++)
+		m->y[i] = r_double(r);
+}
+
+/* Counting sort of the rows by their rank on input 0, then row. */
+static uint32_t *
+order0(const struct rf_model *m)
+{
+	size_t i, n = m->nrows, nv = m->nvals[0];
+	size_t *start = ecalloc(nv + 1, sizeof(*start));
+	uint32_t *o = ereallocarray(NULL, n + 1, sizeof(*o));
+
+	for (i = 0; i < n; i++)
+		start[m->rank[i * m->p] + 1]++;
+	for (i = 0; i < nv; i++)
+		start[i + 1] += start[i];
+	for (i = 0; i < n; i++)
+		o[start[m->rank[i * m->p]]++] = (uint32_t)i;
+	free(start);
+	return o;
+}
+
+static void
+r_trees(struct rin *r, struct rf_model *m)
+{
+	struct regrow g;
+	size_t i, j, n = m->nrows, p = m->p, big = 0;
+	int32_t *pending = ereallocarray(NULL, 2 * n + 1, sizeof(*pending));
+
+	m->tree = ecalloc(m->ntrees, sizeof(*m->tree));
+	for (i = 0; i < m->ntrees; i++) {
+		r_tree(r, m, m->tree + i, pending);
+		big = big > m->tree[i].nnodes ? big : m->tree[i].nnodes;
+	}
+	free(pending);
+	if (r->pos != r->end)
+		bad(r, "damaged model file (wrong data size)");
+	g.x = ereallocarray(NULL, n, p * sizeof(*g.x));
+	for (i = 0; i < n; i++)
+		for (j = 0; j < p; j++)
+			g.x[i * p + j] = m->vals[j][m->rank[i * p + j]];
+	g.order = order0(m);
+	g.zorder = rf_zorder(m, g.x, n);
+	g.cnt = ereallocarray(NULL, n, sizeof(*g.cnt));
+	g.perm = ereallocarray(NULL, n, sizeof(*g.perm));
+	g.leafof = ereallocarray(NULL, n, sizeof(*g.leafof));
+	g.rows = ereallocarray(NULL, n, sizeof(*g.rows));
+	g.k = ereallocarray(NULL, (big > n ? big : n) + 1, sizeof(*g.k));
+	g.xb = ereallocarray(NULL, n, p * sizeof(*g.xb));
+	for (i = 0; i < m->ntrees; i++)
+		r_leaves(r, m, i, &g);
+	free(g.x);
+	free(g.order);
+	free(g.zorder);
+	free(g.cnt);
+	free(g.perm);
+	free(g.leafof);
+	free(g.rows);
+	free(g.k);
+	free(g.xb);
 }
 
 struct rf_model *
@@ -576,10 +718,8 @@ rf_parse(unsigned char *buf, size_t len, const char *name)
 {
 	struct rin r = { buf, 0, len, name };
 	struct rf_model *m;
-	size_t i, nodes, leaves, nbin, sn = 0, sl = 0, big = 0;
+	size_t i, nodes, leaves, nbin, sn = 0, sl = 0;
 	unsigned long long sum;
-	uint32_t *seen;
-	int32_t *pending;
 	char magic[sizeof(RF_MAGIC) + 8], *s;
 	long ver;
 
@@ -598,21 +738,13 @@ rf_parse(unsigned char *buf, size_t len, const char *name)
 		die_at(name, 0, "unsupported model version '%s'", s);
 	m = ecalloc(1, sizeof(*m));
 	r_header(&r, m, &nodes, &leaves, &nbin);
-	m->y = ereallocarray(NULL, m->nrows, sizeof(*m->y));
-	for (i = 0; i < m->nrows; i++)
-		m->y[i] = r_double(&r);
-	m->tree = ecalloc(m->ntrees, sizeof(*m->tree));
-	seen = ecalloc(m->nrows, sizeof(*seen));
-	pending = ereallocarray(NULL, 2 * m->nrows + 1, sizeof(*pending));
+	r_data(&r, m);
+	r_trees(&r, m);
 	for (i = 0; i < m->ntrees; i++) {
-		r_tree(&r, m, m->tree + i, seen, (uint32_t)i + 1, pending);
 		sn += m->tree[i].nnodes;
 		sl += m->tree[i].nleaf;
-		big = big > m->tree[i].nnodes ? big : m->tree[i].nnodes;
 	}
-	free(seen);
-	free(pending);
-	if (r.pos != r.end || sn != nodes || sl != leaves)
+	if (sn != nodes || sl != leaves)
 		bad(&r, "damaged model file (counts do not match the trees)");
 	rf_finish(m);
 	return m;

@@ -87,15 +87,16 @@ struct work {
 /* The best split found in a node. */
 struct split {
 	double num, den, thr;	/* gain num / den, see scan() */
+	uint32_t ra, rb;	/* ranks of the values on either side */
 	long feat;
 	size_t nl;
 };
 
 static void presort(struct ctx *c);
 static int xsort_cmp(const void *a, const void *b);
+static void ranks(struct ctx *c, size_t f, const struct xsort *s);
 static void work_init(struct work *w, struct ctx *c);
 static void work_free(struct work *w);
-static void bootstrap(struct work *w);
 static size_t fill(struct work *w);
 static void grow(struct work *w, struct rf_tree *tree);
 static int grow_node(struct work *w, const struct item *it,
@@ -108,7 +109,6 @@ static void partition(struct work *w, const struct split *s, uint64_t mask,
     size_t lo, size_t hi);
 static double make_leaf(struct work *w, uint64_t mask, size_t lo, size_t hi,
     size_t npool);
-static double midpoint(double a, double b);
 static void tree_oob(struct work *w, const struct rf_tree *tree,
     struct tout *o);
 static void tree_importance(struct work *w, const struct rf_tree *tree,
@@ -148,7 +148,26 @@ presort(struct ctx *c)
 		}
 		qsort(s, c->n, sizeof(*s), xsort_cmp);
 		c->sorted[f] = s;
+		ranks(c, f, s);
 	}
+}
+
+/* Input f's distinct values and each row's rank among them, which the
+ * model file stores instead of thresholds and inputs. */
+static void
+ranks(struct ctx *c, size_t f, const struct xsort *s)
+{
+	struct rf_model *m = c->m;
+	size_t i, k = 0;
+
+	m->vals[f] = ereallocarray(NULL, c->n, sizeof(double));
+	for (i = 0; i < c->n; i++) {
+		if (i == 0 || s[i].x != s[i - 1].x)
+			m->vals[f][k++] = s[i].x;
+		m->rank[s[i].row * c->p + f] = (uint32_t)(k - 1);
+	}
+	m->nvals[f] = k;
+	m->vals[f] = ereallocarray(m->vals[f], k, sizeof(double));
 }
 
 static void
@@ -196,29 +215,36 @@ work_free(struct work *w)
 	free(w->vo);
 }
 
-/* The tree's sample as counts over the rows: draws with replacement,
- * or without (a partial Fisher-Yates shuffle). */
-static void
-bootstrap(struct work *w)
+void
+rf_bootstrap(uint32_t *cnt, uint32_t *perm, size_t n, size_t draws,
+    int replace, struct rng *r)
 {
-	size_t i, n = w->c->n, k = w->c->draws;
+	size_t i;
 
-	memset(w->cnt, 0, n * sizeof(*w->cnt));
-	if (w->perm == NULL) {
-		for (i = 0; i < k; i++)
-			w->cnt[rng_below(&w->r, n)]++;
+	memset(cnt, 0, n * sizeof(*cnt));
+	if (replace) {
+		for (i = 0; i < draws; i++)
+			cnt[rng_below(r, n)]++;
 		return;
 	}
 	for (i = 0; i < n; i++)
-		w->perm[i] = (uint32_t)i;
-	for (i = 0; i < k; i++) {
-		size_t j = i + (size_t)rng_below(&w->r, n - i);
-		uint32_t tmp = w->perm[i];
+		perm[i] = (uint32_t)i;
+	for (i = 0; i < draws; i++) {
+		size_t j = i + (size_t)rng_below(r, n - i);
+		uint32_t tmp = perm[i];
 
-		w->perm[i] = w->perm[j];
-		w->perm[j] = tmp;
-		w->cnt[w->perm[i]] = 1;
+		perm[i] = perm[j];
+		perm[j] = tmp;
+		cnt[perm[i]] = 1;
 	}
+}
+
+size_t
+rf_draws(const struct rf_params *prm, size_t n)
+{
+	size_t k = (size_t)floor(prm->sample_fraction * (double)n + 0.5);
+
+	return k < 1 ? 1 : k;
 }
 
 /* Build each feature's sorted list of the distinct in-bag rows. */
@@ -248,10 +274,8 @@ fill(struct work *w)
 	return m;
 }
 
-/* The threshold between two adjacent distinct values a < b: their
- * midpoint, or a when the midpoint rounds to b (so a <= t < b). */
-static double
-midpoint(double a, double b)
+double
+rf_midpoint(double a, double b)
 {
 	double t = a / 2 + b / 2;
 
@@ -360,7 +384,9 @@ grow_node(struct work *w, const struct item *it, struct split *best)
 	if (best->feat < 0)
 		return 0;
 	e = list(w, it->mask, (size_t)best->feat) + lo + best->nl;
-	best->thr = midpoint(e[-1].x, e[0].x);
+	best->thr = rf_midpoint(e[-1].x, e[0].x);
+	best->ra = c->m->rank[e[-1].row * c->p + (size_t)best->feat];
+	best->rb = c->m->rank[e[0].row * c->p + (size_t)best->feat];
 	return 1;
 }
 
@@ -450,6 +476,7 @@ static void
 grow(struct work *w, struct rf_tree *tree)
 {
 	size_t m = fill(w), nn = 0, np = 0, sp = 0;
+	struct rf_bytes enc = { NULL, 0, 0 };
 
 	/* The tree is grown in its own arrays, which the model keeps. */
 	w->node = ereallocarray(NULL, 2 * m + 1, sizeof(*w->node));
@@ -467,6 +494,9 @@ grow(struct work *w, struct rf_tree *tree)
 		if (grow_node(w, &it, &s)) {
 			uint64_t cm = child_mask(w, it.mask, (size_t)s.feat);
 
+			rf_bytes_varint(&enc, (uint64_t)s.feat + 1);
+			rf_bytes_varint(&enc, s.ra);
+			rf_bytes_varint(&enc, s.rb - s.ra);
 			partition(w, &s, it.mask, it.lo, it.hi);
 			nd->v = s.thr;
 			nd->feat = (int32_t)s.feat;
@@ -477,6 +507,7 @@ grow(struct work *w, struct rf_tree *tree)
 			w->stack[sp++] = (struct item){ it.lo, mid,
 			    it.depth + 1, -1, cm };
 		} else {
+			rf_bytes_varint(&enc, 0);
 			nd->right = (int32_t)np;
 			nd->feat = -(int32_t)(it.hi - it.lo);
 			nd->v = make_leaf(w, it.mask, it.lo, it.hi, np);
@@ -490,6 +521,24 @@ grow(struct work *w, struct rf_tree *tree)
 	tree->leaf = ereallocarray(w->leaf, np, sizeof(*tree->leaf));
 	w->node = NULL;
 	w->leaf = NULL;
+	tree->enc = erealloc(enc.b, enc.n);
+	tree->nenc = enc.n;
+}
+
+void
+rf_bytes_varint(struct rf_bytes *s, uint64_t v)
+{
+	if (s->cap - s->n < 10) {
+		s->cap = s->cap * 2 + 256;
+		s->b = erealloc(s->b, s->cap);
+	}
+	do {
+		s->b[s->n] = (unsigned char)(v & 0x7f);
+		v >>= 7;
+		if (v != 0)
+			s->b[s->n] |= 0x80;
+		s->n++;
+	} while (v != 0);
 }
 
 /* The tree's predictions for its out-of-bag rows, whose inputs are
@@ -515,7 +564,7 @@ tree_oob(struct work *w, const struct rf_tree *tree, struct tout *o)
 			k++;
 		}
 	}
-	rf_walk_block(tree->node, w->xo, p, k, o->oob_pred);
+	rf_walk_block(tree->node, w->xo, p, k, o->oob_pred, NULL);
 }
 
 /* Breiman's permutation importance on this tree's OOB rows: the
@@ -547,7 +596,7 @@ tree_importance(struct work *w, const struct rf_tree *tree, struct tout *o)
 			w->xo[i * p + f] = w->xo[r * p + f];
 			w->xo[r * p + f] = t;
 		}
-		rf_walk_block(tree->node, w->xo, p, k, v);
+		rf_walk_block(tree->node, w->xo, p, k, v, NULL);
 		for (i = 0; i < k; i++) {
 			double d = v[i] - c->d->y[o->oob_row[i]];
 
@@ -566,7 +615,7 @@ one_tree(struct work *w, size_t t)
 
 	memset(&o, 0, sizeof(o));
 	rng_seed(&w->r, c->prm->seed, t);
-	bootstrap(w);
+	rf_bootstrap(w->cnt, w->perm, c->n, c->draws, c->prm->replace, &w->r);
 	grow(w, &o.tree);
 	if (c->fit != NULL && c->prm->keep_inbag) {
 		o.inbag = ereallocarray(NULL, c->n, sizeof(*o.inbag));
@@ -727,6 +776,9 @@ model_new(const struct rf_data *d, const struct rf_params *prm)
 	}
 	m->ntrees = prm->ntrees;
 	m->tree = ecalloc(prm->ntrees, sizeof(*m->tree));
+	m->nvals = ecalloc(d->p, sizeof(*m->nvals));
+	m->vals = ecalloc(d->p, sizeof(*m->vals));
+	m->rank = ereallocarray(NULL, d->n, d->p * sizeof(*m->rank));
 	rf_env_build(m, d->x, d->n);
 	return m;
 }
@@ -754,9 +806,7 @@ rf_train(const struct rf_data *d, const struct rf_params *prm,
 	c.n = d->n;
 	c.p = d->p;
 	c.mtry = rf_mtry(prm, d->p);
-	c.draws = (size_t)floor(prm->sample_fraction * (double)d->n + 0.5);
-	if (c.draws < 1)
-		c.draws = 1;
+	c.draws = rf_draws(prm, d->n);
 	c.m = model_new(d, prm);
 	c.fit = fit;
 	range = c.m->ymax - c.m->ymin;

@@ -33,6 +33,8 @@ static void test_quantiles(void);
 static void test_envelope(void);
 static void test_leaf_rules(void);
 static unsigned char *slurp(const char *path, size_t *len);
+static size_t skip_varint(const unsigned char *b, size_t pos,
+    unsigned long *v);
 static int damage(int argc, char **argv);
 
 static void
@@ -470,19 +472,36 @@ test_leaf_rules(void)
 	free_ds(&s);
 }
 
+/* Skip one varint at b[pos]; return the position after it and its value
+ * in *v. */
+static size_t
+skip_varint(const unsigned char *b, size_t pos, unsigned long *v)
+{
+	int shift = 0;
+
+	*v = 0;
+	do
+		*v |= (unsigned long)(b[pos] & 0x7f) << shift, shift += 7;
+	while (b[pos++] & 0x80);
+	return pos;
+}
+
 /*
  * test-rf damage KIND IN OUT: write IN with one kind of damage to the
  * first tree and a valid checksum, for the loader tests: more-nodes and
  * fewer-nodes (the node count no longer matches the structure: a tree
- * ending early, or a right child past the tree's end), feature (a split
- * names an input that does not exist), row (a leaf names a row past the
- * end), resum (no damage, checksum recomputed).  Node counts and rows
- * are assumed below 128 (one-byte varints).
+ * ending early, or a right child past the tree's end), feature (the root
+ * splits on an input that does not exist), threshold (the root's
+ * threshold names a value past the end), empty-leaf (the root's
+ * threshold moves to the top, leaving leaves without rows), resum (no
+ * damage, checksum recomputed).  Node counts and ranks are assumed below
+ * 128 (one-byte varints).
  */
 static int
 damage(int argc, char **argv)
 {
-	size_t len, pos, rows, hl;
+	size_t len, pos, rows, hl, p, i;
+	unsigned long v, nv = 0;
 	unsigned char *b;
 	const char *d;
 	FILE *fp;
@@ -493,19 +512,31 @@ damage(int argc, char **argv)
 	b = slurp(argv[3], &len);
 	d = strstr((char *)b, "\ndata ");
 	rows = (size_t)atol(strstr((char *)b, "\nrows ") + 6);
-	hl = (size_t)(strchr(d + 1, '\n') - (char *)b) + 1;
-	pos = hl + 8 * rows;	/* first tree: nnodes, nleaf, nodes */
-	if (strcmp(argv[2], "more-nodes") == 0) {
+	p = (size_t)atol(strstr((char *)b, "inputs ") + 7);
+	pos = (size_t)(strchr(d + 1, '\n') - (char *)b) + 1;
+	hl = pos;
+	for (i = 0; i < p; i++) {
+		pos = skip_varint(b, pos, &v);
+		if (i == 0)
+			nv = v;
+		pos += 8 * v;
+	}
+	for (i = 0; i < rows * p; i++)
+		pos = skip_varint(b, pos, &v);
+	pos += 8 * rows;	/* first tree: nnodes, nenc, nodes */
+	(void)hl;
+	if (strcmp(argv[2], "more-nodes") == 0)
 		b[pos] += 2;
-		b[pos + 1]++;
-	} else if (strcmp(argv[2], "fewer-nodes") == 0)
+	else if (strcmp(argv[2], "fewer-nodes") == 0)
 		b[pos]--;
 	else if (strcmp(argv[2], "feature") == 0)
 		b[pos + 2] = 9;
-	else if (strcmp(argv[2], "row") == 0) {
-		for (pos += 2; b[pos] != 0; pos += 9)
-			;	/* splits: tag and 8 bytes */
-		b[pos + 2] = 0x7f;	/* the first leaf's first row */
+	else if (strcmp(argv[2], "threshold") == 0)
+		b[pos + 3] = 0x7f;
+	else if (strcmp(argv[2], "empty-leaf") == 0) {
+		b[pos + 2] = 1;	/* root on input 0, at its top value */
+		b[pos + 3] = (unsigned char)(nv - 2);
+		b[pos + 4] = 1;
 	} else if (strcmp(argv[2], "resum") != 0)
 		return 2;
 	snprintf(end, sizeof(end), "end %016llx\n", (unsigned long long)
