@@ -41,7 +41,8 @@ help(void)
 "  -j, --threads N       operating points in parallel (default 1)\n"
 "  -p, --precision N     print N significant digits (default round-trip)\n"
 "  -d, --delimiter C     field delimiter (default ','); -t for TAB\n"
-"      --step S          RK4 step in seconds (default 0.005)\n"
+"      --step S          RK4 step in seconds (default 0.005; 0.02 for\n"
+"                        --load-char and --build-map)\n"
 "      --interval S      output interval of a scenario (default 0.1)\n"
 "      --load-mode M     dyno (default), propeller or generator\n"
 "      --speeds LIST     speed lines kept (default 800,1000,1200,1400,1500)\n"
@@ -120,7 +121,7 @@ main(int argc, char **argv)
 	err_init("mvem-sim");
 	opt_set_usage(synopsis);
 	memset(&o, 0, sizeof(o));
-	o.h_s = MVEM_H_DEFAULT;
+	o.h_s = 0;
 	o.threads = 1;
 	o.speeds = speeds;
 	o.nspeeds = 5;
@@ -167,6 +168,8 @@ main(int argc, char **argv)
 		opt_fail("--markdown needs --summary");
 	if (st.ind < argc)
 		input = argv[st.ind];
+	if (o.h_s == 0)
+		o.h_s = run == RUN_SCENARIO ? MVEM_H_DEFAULT : MVEM_H_STEADY;
 	if (run != RUN_SUMMARY && engine == NULL)
 		opt_fail("an engine definition is required (-e file)");
 	if ((run == RUN_SCENARIO || run == RUN_LOADCHAR) && eta == NULL)

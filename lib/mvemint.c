@@ -180,3 +180,23 @@ mvem_run_steady(struct mvem_sim *s, const struct mvem_steady *c)
 	}
 	return 0;
 }
+
+void
+mvem_warm_start(double a, const double *xa, double b, const double *xb,
+    double c, double *x)
+{
+	static const double lo[MVEM_NX] = { 0, 0.5e5, 0.5e5, 100, 0 };
+	double f;
+	int k;
+
+	if (!(b > a))
+		return;
+	f = (c - b) / (b - a);
+	if (f > 2)
+		f = 2;
+	for (k = 1; k < MVEM_NX; k++) {
+		x[k] = xb[k] + f * (xb[k] - xa[k]);
+		if (x[k] < lo[k])
+			x[k] = lo[k];
+	}
+}

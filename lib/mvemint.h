@@ -4,8 +4,13 @@
 
 #include "mvem.h"
 
-/* Default step [s], chosen by accuracy (mvem-sim(1), CAVEATS). */
+/*
+ * Default steps [s], chosen by accuracy (mvem-sim(1), CAVEATS): for
+ * transients, and for steady-state sweeps, whose results are the model's
+ * fixed point and within 2e-7 of a 0.5 ms run at this step.
+ */
 #define MVEM_H_DEFAULT 0.005
+#define MVEM_H_STEADY 0.02
 
 /* An integration in progress. */
 struct mvem_sim {
@@ -61,5 +66,14 @@ void mvem_steady_default(struct mvem_steady *c);
  * solution leaves the domain.
  */
 int mvem_run_steady(struct mvem_sim *s, const struct mvem_steady *c);
+
+/*
+ * Warm start for a sweep: x = the state on the line through the steady
+ * states xa at load a and xb at load b (a < b), at load c (at most 2
+ * intervals beyond b), pressures and speeds kept physical; x[MVEM_WE] is
+ * left alone.  Only the settling time depends on the start.
+ */
+void mvem_warm_start(double a, const double *xa, double b,
+    const double *xb, double c, double *x);
 
 #endif

@@ -42,7 +42,6 @@ static size_t read_points(const struct mvem_run_opts *o,
 static int cmp_point(const void *a, const void *b);
 static void run_line(const struct mvem_run_opts *o, struct lc_point *pt,
     size_t npt);
-static void warm_start(const struct lc_point *p, double *x);
 static int worker(void *arg);
 static void run_all(const struct mvem_run_opts *o, struct lc_point *pt,
     size_t npt);
@@ -126,8 +125,9 @@ run_line(const struct mvem_run_opts *o, struct lc_point *pt, size_t npt)
 	for (i = 0; i < npt; i++) {
 		in.n_set_rpm = pt[i].n_rpm;
 		in.p_dem_kw = pt[i].pe_kw;
-		if (i >= 2)
-			warm_start(pt + i, x);
+		if (i >= 2 && pt[i - 2].converged && pt[i - 1].converged)
+			mvem_warm_start(pt[i - 2].pe_kw, pt[i - 2].x,
+			    pt[i - 1].pe_kw, pt[i - 1].x, pt[i].pe_kw, x);
 		x[MVEM_WE] = pt[i].n_rpm * NUM_PI / 30;
 		mvem_sim_init(&s, o->par, &in, x, o->h_s, pt[i].pe_kw);
 		pt[i].converged = mvem_run_steady(&s, &o->steady);
@@ -135,30 +135,6 @@ run_line(const struct mvem_run_opts *o, struct lc_point *pt, size_t npt)
 		pt[i].settle_s = s.t_s;
 		memcpy(x, s.x, sizeof(x));
 		memcpy(pt[i].x, s.x, sizeof(x));
-	}
-}
-
-/*
- * Start point p from the line through the two converged points before it
- * (in power), which cuts the settling time; the steady state does not
- * depend on the start.  Pressures and speeds stay physical.
- */
-static void
-warm_start(const struct lc_point *p, double *x)
-{
-	const struct lc_point *a = p - 2, *b = p - 1;
-	double f, lo[MVEM_NX] = { 0, 0.5e5, 0.5e5, 100, 0 };
-	int k;
-
-	if (!(b->pe_kw > a->pe_kw) || !a->converged || !b->converged)
-		return;
-	f = (p->pe_kw - b->pe_kw) / (b->pe_kw - a->pe_kw);
-	if (f > 2)
-		f = 2;
-	for (k = 1; k < MVEM_NX; k++) {
-		x[k] = b->x[k] + f * (b->x[k] - a->x[k]);
-		if (x[k] < lo[k])
-			x[k] = lo[k];
 	}
 }
 

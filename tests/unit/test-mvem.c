@@ -59,7 +59,7 @@ test_balances(void)
 	int conv = 1;
 
 	for (i = 0; i < sizeof(pts) / sizeof(pts[0]); i++) {
-		conv &= steady_point(pts[i][0], pts[i][1], MVEM_H_DEFAULT, &s);
+		conv &= steady_point(pts[i][0], pts[i][1], MVEM_H_STEADY, &s);
 		worst_m = fmax(worst_m, fabs(o->w_c - o->w_e) / o->w_e);
 		worst_t = fmax(worst_t, fabs(o->w_e + o->mf_kg_s - o->w_t -
 		    o->w_wg) / (o->w_t + o->w_wg));
@@ -80,7 +80,7 @@ test_balances(void)
 	    "steady: BSFC = eng_bsfc(eta_i) with a constant eta_i");
 }
 
-/* Halving the step changes steady values by < 1e-5. */
+/* Halving the steady-sweep step changes steady values by < 1e-5. */
 static void
 test_step_halving(void)
 {
@@ -88,8 +88,8 @@ test_step_halving(void)
 	double d = 0;
 	int i;
 
-	steady_point(1200, 300, MVEM_H_DEFAULT, &a);
-	steady_point(1200, 300, MVEM_H_DEFAULT / 2, &b);
+	steady_point(1200, 300, MVEM_H_STEADY, &a);
+	steady_point(1200, 300, MVEM_H_STEADY / 2, &b);
 	for (i = 1; i < MVEM_NX; i++)
 		d = fmax(d, fabs(a.x[i] - b.x[i]) / fabs(b.x[i]));
 	d = fmax(d, fabs(a.out.bsfc_g_kwh - b.out.bsfc_g_kwh) /
