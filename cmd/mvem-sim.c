@@ -46,7 +46,7 @@ help(void)
 "      --interval S      output interval of a scenario (default 0.1)\n"
 "      --load-mode M     dyno (default), propeller or generator\n"
 "      --speeds LIST     speed lines kept (default 800,1000,1200,1400,1500)\n"
-"      --speed-tol R     a point belongs to a line within R r/min (default 10)\n"
+"      --speed-tol R     a point is on a line within R r/min (default 10)\n"
 "      --markdown        --summary: a markdown table instead of CSV\n"
 "      --window S; --tol-dx X; --tol-rate X; --timeout S\n"
 "                        steady-state criterion (default 3, 2e-5, 1e-5, 200)\n"
@@ -98,7 +98,8 @@ main(int argc, char **argv)
 		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
 		{ "precision", OPT_ARG, 'p' }, { "engine", OPT_ARG, 'e' },
 		{ "threads", OPT_ARG, 'j' }, { "eta", OPT_ARG, 'E' },
-		{ "load-char", OPT_NOARG, 'L' }, { "build-map", OPT_NOARG, 'B' },
+		{ "load-char", OPT_NOARG, 'L' },
+		{ "build-map", OPT_NOARG, 'B' },
 		{ "summary", OPT_NOARG, 'S' }, { "step", OPT_ARG, 1 },
 		{ "interval", OPT_ARG, 2 }, { "load-mode", OPT_ARG, 3 },
 		{ "speeds", OPT_ARG, 4 }, { "speed-tol", OPT_ARG, 5 },

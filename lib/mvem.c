@@ -67,6 +67,10 @@ static const struct {
 };
 
 /* Inline min, max and clamp: the hot path calls no libm for these. */
+static inline double maxd(double a, double b);
+static inline double mind(double a, double b);
+static inline double clampd(double x, double lo, double hi);
+
 static inline double
 maxd(double a, double b)
 {
@@ -85,6 +89,9 @@ clampd(double x, double lo, double hi)
 	return x < lo ? lo : x > hi ? hi : x;
 }
 
+static char *engine_path(const struct eng *e, const char *v);
+static struct table *load_comp_table(const struct eng *e, enum eng_key k,
+    double zmax);
 static double zero_flow_pr(const struct mvem_par *p, double y);
 static void compressor_out(const struct mvem_par *p, struct mvem_out *o);
 static void tabulated_compressor(const struct mvem_par *p,

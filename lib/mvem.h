@@ -28,7 +28,7 @@ enum mvem_mode {
 enum mvem_load {
 	MVEM_LOAD_TORQUE,	/* dyno: load = torque [N m] */
 	MVEM_LOAD_POWER,	/* dyno: load = shaft power [kW] */
-	MVEM_LOAD_PROPELLER,	/* T = prop_k n^2, times load (1 = nominal) */
+	MVEM_LOAD_PROPELLER,	/* T = prop_k n^2 times load_val */
 	MVEM_LOAD_GENERATOR	/* load = electrical power [kW] */
 };
 
@@ -61,7 +61,7 @@ struct mvem_par {
 	double ka, ke, kc_pimax, sqrt_tref_taf;
 	int pimax_35;		/* gamma_air/(gamma_air - 1) is 3.5 */
 	double k_pic, k_wc, inv_wn, inv_nr, inv_ga, inv_rc1, k_we, k_smoke;
-	double hu_cpe;		/* products and reciprocals of the above */
+	double hu_cpe;		/* products, reciprocals of the above */
 };
 
 /*

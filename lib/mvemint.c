@@ -11,6 +11,8 @@
 /* Normalising scales of the states (mvem-spec 3.10). */
 static const double scale[MVEM_NX] = { 157, 3e5, 3e5, 6500, 1 };
 
+static int is_steady(const struct mvem_sim *s, const double *x_old,
+    const struct mvem_steady *c);
 static void hold_eta(struct mvem_sim *s);
 static const char *domain(const struct mvem_sim *s);
 static int same_in(const struct mvem_in *a, const struct mvem_in *b);

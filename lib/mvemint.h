@@ -21,7 +21,7 @@ struct mvem_sim {
 	double pe_prev_kw;	/* brake power after the last step (ZOH) */
 	double eta_n_rpm, eta_pe_kw;	/* inputs of the held eta_hold */
 	struct mvem_out out;	/* algebraic variables at (t_s, x) */
-	double dx[MVEM_NX];	/* derivative at (t_s, x) with inputs in_dx */
+	double dx[MVEM_NX];	/* derivative at (t_s, x), inputs in_dx */
 	struct mvem_in in_dx;
 };
 

@@ -10,7 +10,7 @@
 #include "stats.h"
 #include "table.h"
 
-#define LINE_GAP_RPM 20		/* rows closer than this share a speed line */
+#define LINE_GAP_RPM 20		/* closer rows share a speed line */
 #define PHI_LO100 15.0	/* phi grid of mvem-spec 3.7, in hundredths */
 #define PHI_STEP100 5.0
 #define PHI_N 13
@@ -19,6 +19,10 @@ struct mp_point {
 	double n_rpm, pe_kw, eta_i, q_pu, phi;
 };
 
+static int cmp_speed(const void *a, const void *b);
+static int cmp_phi(const void *a, const void *b);
+static void pchip_slopes(const double *x, const double *y, size_t n,
+    double *d);
 static size_t read_training(const struct mvem_run_opts *o,
     struct csv_reader *r, struct mp_point **pts);
 static void air_path_lambda(const struct mvem_run_opts *o,
@@ -234,6 +238,13 @@ struct sm_group {
 	double sum_abs, max_abs, worst;
 };
 
+static struct sm_group *sm_find(struct sm_group **g, size_t *ng,
+    double n_rpm, const char *set);
+static void sm_add(struct sm_group *g, double err);
+static int cmp_group(const void *a, const void *b);
+static void sm_row(struct csv_writer *w, int markdown,
+    const char *const *cell, int n);
+
 static struct sm_group *
 sm_find(struct sm_group **g, size_t *ng, double n_rpm, const char *set)
 {
@@ -326,7 +337,8 @@ mvem_summary(struct csv_reader *r, FILE *out, int digits, int markdown)
 		    num_format(b[0], g[i].n_rpm, 0);
 		cell[1] = g[i].set;
 		cell[2] = num_format(b[2], (double)g[i].n, 0);
-		cell[3] = num_format(b[3], g[i].sum_abs / (double)g[i].n, digits);
+		cell[3] = num_format(b[3], g[i].sum_abs / (double)g[i].n,
+		    digits);
 		cell[4] = num_format(b[4], g[i].max_abs, digits);
 		cell[5] = num_format(b[5], g[i].worst, digits);
 		sm_row(&w, markdown, cell, 6);

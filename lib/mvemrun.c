@@ -24,7 +24,7 @@ struct lc_job {
 	const struct mvem_run_opts *o;
 	struct lc_point *pt;
 	size_t npt;
-	size_t first_line;	/* this worker does lines first, first + nthr, ... */
+	size_t first_line;	/* lines first, first + nthr, ... */
 	size_t nthr;
 };
 
@@ -37,6 +37,7 @@ static const char *const lc_cols[] = {
 	"settle_s", NULL
 };
 
+static size_t find_line(const struct mvem_run_opts *o, double n_rpm);
 static size_t read_points(const struct mvem_run_opts *o,
     struct csv_reader *r, struct lc_point **pts);
 static int cmp_point(const void *a, const void *b);

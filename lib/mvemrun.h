@@ -20,10 +20,10 @@ struct mvem_run_opts {
 	/* load characteristics */
 	const double *speeds;		/* speed lines kept [r/min] */
 	size_t nspeeds;
-	double speed_tol_rpm;		/* a point belongs to a line within */
+	double speed_tol_rpm;		/* a point is on a line within */
 	/* scenarios */
-	enum mvem_load load;		/* dyno (torque/power), propeller, generator */
-	int load_dyno;			/* load mode dyno: column decides */
+	enum mvem_load load;		/* propeller, generator (not dyno) */
+	int load_dyno;			/* dyno: the column decides */
 	double interval_s;		/* output interval */
 };
 

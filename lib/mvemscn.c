@@ -13,7 +13,7 @@ struct scn {
 	double *t, *n, *load;
 	size_t n_rows;
 	int load_nm;		/* the load column is load_nm (else kW) */
-	size_t cur;		/* row of the last lookup (times only grow) */
+	size_t cur;		/* row of the last lookup */
 };
 
 static const char *const ts_cols[] = {
@@ -26,6 +26,9 @@ static void read_scenario(const struct mvem_run_opts *o,
     struct csv_reader *r, struct scn *sc);
 static void inputs_at(struct scn *sc, double t, struct mvem_in *in);
 static void write_sample(struct csv_writer *w, const struct mvem_sim *s);
+static double settle(const struct mvem_run_opts *o, struct mvem_in *in,
+    double *x);
+static const char *check_run(const struct mvem_sim *s);
 
 static void
 read_scenario(const struct mvem_run_opts *o, struct csv_reader *r,
@@ -99,7 +102,8 @@ write_sample(struct csv_writer *w, const struct mvem_sim *s)
 {
 	const struct mvem_out *o = &s->out;
 	double v[] = {
-		round(s->t_s * 1e9) / 1e9, s->in.n_set_rpm, s->x[MVEM_WE] * 30 / NUM_PI,
+		round(s->t_s * 1e9) / 1e9, s->in.n_set_rpm,
+		s->x[MVEM_WE] * 30 / NUM_PI,
 		o->t_load_nm, o->pe_w / 1e3, o->q_pu * s->p->q_r_kg * 1e6,
 		o->mf_kg_s * 3600, o->lambda, o->eta_i, s->x[MVEM_PIM] / 1e5,
 		s->x[MVEM_PEM] / 1e5, o->t_em - 273.15,
@@ -113,8 +117,9 @@ write_sample(struct csv_writer *w, const struct mvem_sim *s)
 	csv_end_row(w);
 }
 
-/* The state after settling at the first row's inputs. */
-static void
+/* The state after settling at the first row's inputs; returns its brake
+ * power [kW], the first power a forest is held at. */
+static double
 settle(const struct mvem_run_opts *o, struct mvem_in *in, double *x)
 {
 	struct mvem_sim s;
@@ -125,6 +130,7 @@ settle(const struct mvem_run_opts *o, struct mvem_in *in, double *x)
 		warnx("no steady state at the scenario's first row after "
 		    "%g s; starting anyway", o->steady.t_max_s);
 	memcpy(x, s.x, sizeof(s.x));
+	return s.out.pe_w / 1e3;
 }
 
 /* NULL while running normally, else why the run ends. */
@@ -148,7 +154,7 @@ mvem_scenario(const struct mvem_run_opts *o, struct csv_reader *r,
 	struct mvem_in in;
 	struct mvem_sim s;
 	struct csv_writer w;
-	double x[MVEM_NX], t0;
+	double x[MVEM_NX], t0, pe_kw;
 	long k, every = lround(o->interval_s / o->h_s);
 	const char *bad;
 	char msg[400];
@@ -162,8 +168,8 @@ mvem_scenario(const struct mvem_run_opts *o, struct csv_reader *r,
 	    MVEM_LOAD_POWER) : o->load;
 	t0 = sc.t[0];
 	inputs_at(&sc, t0, &in);
-	settle(o, &in, x);
-	mvem_sim_init(&s, o->par, &in, x, o->h_s, 0);
+	pe_kw = settle(o, &in, x);
+	mvem_sim_init(&s, o->par, &in, x, o->h_s, pe_kw);
 	s.t_s = t0;
 	csv_writer_init(&w, out, csv_delim(r), o->digits);
 	for (i = 0; ts_cols[i] != NULL; i++)

@@ -15,7 +15,7 @@ struct mvem_src {
 	enum mvem_src_kind kind;
 	double c;		/* MVEM_SRC_CONST */
 	struct table *map;	/* MVEM_SRC_MAP */
-	int map_phi;		/* map rows are phi = 1/lambda, not lambda */
+	int map_phi;		/* rows are phi = 1/lambda, not lambda */
 	struct rf_model *rf;	/* MVEM_SRC_RF */
 };
 

@@ -169,7 +169,8 @@ test_generator_step(void)
 	CHECK(nmin > 0.9 * 1500 && nmax < 1.1 * 1500,
 	    "generator 10 % step: speed within +-10 %");
 	CHECK(t_out < 5, "generator 10 % step: back within 1 % in 5 s");
-	CHECK(fabs(n - 1500) < 0.5, "generator 10 % step: isochronous after 10 s");
+	CHECK(fabs(n - 1500) < 0.5,
+	    "generator 10 % step: isochronous after 10 s");
 	CHECK(nmin < 1500 - 1, "generator 10 % step: the speed dips");
 }
 
