@@ -263,7 +263,7 @@ uninstall:
 	for m in $(MAN5); do rm -f $(DESTDIR)$(MANDIR)/man5/$${m#man/}; done
 
 clean:
-	rm -rf build build-san out
+	rm -rf build build-san build-fuzz out
 
 help:
 	@echo "make              build the tools into $(B)/bin"
