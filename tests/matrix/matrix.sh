@@ -109,7 +109,7 @@ make_input() {
 	time-backwards) printf '%s\n%s\n%s\n' "$hdr" "$(subst "$row2" 1 1)" \
 	    "$(subst "$row3" 1 0)" >in.csv ;;
 	model-other-version) good
-		sed '1s/^mvem-rf-model 1$/mvem-rf-model 2/' "$work/m.rf" >m.rf ;;
+		sed '1s/^\(mvem-rf-model\) [0-9]*$/\1 999/' "$work/m.rf" >m.rf ;;
 	model-truncated) good ;;	# see truncations()
 	esac
 }
@@ -209,7 +209,7 @@ truncations() {
 	done
 	cd "$work"
 	if [ -z "$bad" ]; then
-		echo "ok $tool model-truncated: every tenth byte ($n files) refused"
+		echo "ok $tool model-truncated: every tenth byte refused"
 	else
 		echo "not ok $tool model-truncated: $bad"
 	fi
