@@ -369,7 +369,9 @@ r_name_line(struct rin *r, const char *key, double *min, double *max)
 		die_at(r->name, 0, "damaged model file (expected '%s')", key);
 	*min = r_num(r, &s, 0);
 	*max = r_num(r, &s, 0);
-	if (s == NULL || *s == '\0' || !(*min <= *max))
+	/* a CR in a name is refused as the writer refuses it (w_name) */
+	if (s == NULL || *s == '\0' || strchr(s, '\r') != NULL ||
+	    !(*min <= *max))
 		bad(r, "damaged model file (bad range or name)");
 	return estrdup(s);
 }
