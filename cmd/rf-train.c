@@ -42,7 +42,7 @@ help(void)
 "      --sample-fraction F draws per tree as a fraction of the rows (1)\n"
 "      --no-replace        sample without replacement\n"
 "      --leaf-rule R       minleaf counts bootstrap 'draws' (default) or 'rows'\n"
-"      --no-normalize      split on the raw target, not Eq. 5's\n"
+"      --no-normalize      --mse-stop in target units, not Eq. 5's\n"
 "      --no-importance     skip the OOB permutation importance\n"
 "      --skip-missing      drop rows with a missing value\n"
 "      --progress          show progress on stderr\n"

@@ -107,7 +107,7 @@ struct rf_params {
 	double mse_stop;	/* a node whose MSE < mse_stop is a leaf (0) */
 	double sample_fraction;	/* draws per tree / rows, in (0, 1] (1) */
 	int replace;		/* 1: bootstrap; 0: without replacement */
-	int normalize;		/* 1: split on the normalised target (Eq. 5) */
+	int normalize;		/* 1: mse_stop in Eq. 5's normalised units */
 	uint64_t seed;		/* RNG_DEFAULT_SEED */
 	int nthreads;		/* >= 1 */
 	int importance;		/* compute OOB permutation importance */

@@ -1,7 +1,8 @@
 #!/bin/sh
 # rf.sh: the forest against scikit-learn and ranger, side by side in one run.
 # usage: make bench BENCH=rf   (or sh tests/bench/rf.sh with B and TOP set)
-# Environment: RF_BENCH_REPS (3) repetitions, medians reported;
+# Environment: RF_BENCH_REPS (3) repetitions with seeds 1, 2, ...: times
+# are medians, errors are means over the seeds;
 # RF_BENCH_SETS (paper surf friedman big) data sets; RF_BENCH_BIG=1 runs
 # the references on the 1,000,000-row set too (minutes, gigabytes);
 # RF_BENCH_THREADS ("1 2").  Installs nothing: see the message printed
@@ -87,9 +88,11 @@ split_set() {	# name rows inputs: first 80 % train, rest test
 }
 
 # run TOOL NAME THREADS MTRY [compile]: one line "key=value ..." plus peak_kb.
+# The paper's small set gets 10 seeds at least: its errors vary by seed.
 run() {
-	tool=$1 name=$2 th=$3 mtry=$4
-	args="$work/$name.train.csv $work/$name.test.csv $work/$name.query.csv 100 $th $REPS $mtry"
+	tool=$1 name=$2 th=$3 mtry=$4 reps=$REPS
+	[ "$name" = paper ] && [ "$reps" -lt 10 ] && reps=10
+	args="$work/$name.train.csv $work/$name.test.csv $work/$name.query.csv 100 $th $reps $mtry"
 	case $tool in
 	ours|compiled) cmd="$work/rfbench $args $work/m.rf ${5:-}" ;;
 	sklearn) cmd="$PY $D/sk.py $args $work/m.pkl" ;;

@@ -9,6 +9,7 @@ reps <- as.integer(a[6]); mtry <- as.integer(a[7])
 p <- ncol(tr) - 1
 names(tr)[p + 1] <- "target"; names(ts)[p + 1] <- "target"
 tw <- tc <- pw <- pc <- numeric(0)
+oob <- test <- 0
 for (k in seq_len(reps)) {
 	t0 <- proc.time()
 	rf <- ranger(target ~ ., data = tr, num.trees = trees, mtry = mtry,
@@ -16,17 +17,19 @@ for (k in seq_len(reps)) {
 	    seed = k, oob.error = TRUE)
 	d <- proc.time() - t0
 	tw <- c(tw, d[["elapsed"]]); tc <- c(tc, d[["user.self"]] + d[["sys.self"]])
+	oob <- oob + rf$prediction.error / reps
+	test <- test + mean((predict(rf, ts, num.threads = threads)$predictions -
+	    ts$target)^2) / reps
 }
-for (k in seq_len(reps)) {
+for (k in seq_len(min(reps, 3))) {
 	t0 <- proc.time()
 	pr <- predict(rf, q[, 1:p, drop = FALSE], num.threads = threads)
 	d <- proc.time() - t0
 	pw <- c(pw, d[["elapsed"]]); pc <- c(pc, d[["user.self"]] + d[["sys.self"]])
 }
-test <- mean((predict(rf, ts, num.threads = threads)$predictions - ts$target)^2)
 saveRDS(rf, a[8])
 med <- function(v) sort(v)[length(v) %/% 2 + 1]
 nodes <- sum(sapply(rf$forest$child.nodeIDs, function(t) length(t[[1]])))
 cat(sprintf("train_s=%.4f train_cpu_s=%.4f predict_s=%.4f predict_cpu_s=%.4f oob_mse=%.6g test_mse=%.6g nodes=%d model_bytes=%d\n",
-    med(tw), med(tc), med(pw), med(pc), rf$prediction.error, test, nodes,
+    med(tw), med(tc), med(pw), med(pc), oob, test, nodes,
     file.size(a[8])))

@@ -14,8 +14,9 @@
  *            model.rf [compile]
  * Inputs: every column but the last; target: the last (the query file
  * needs only the inputs).  Prints one line of key=value: train_s,
- * train_cpu_s (medians over reps), predict_s, predict_cpu_s (query rows),
- * oob_mse, test_mse, nodes, model_bytes.  With "compile" the forest is
+ * train_cpu_s (medians over reps), predict_s, predict_cpu_s (query rows,
+ * medians of at most 3), oob_mse, test_mse (means over the reps, whose
+ * seeds are 1, 2, ...), nodes, model_bytes.  With "compile" the forest is
  * compiled before predicting.
  */
 
@@ -95,7 +96,8 @@ main(int argc, char **argv)
 	struct rf_model *m = NULL;
 	struct stats_metrics s;
 	double tw[16], tc[16], pw[16], pc[16], *h;
-	int k, reps;
+	double oob = 0, test = 0;
+	int k, reps, preps;
 	FILE *fp;
 	long bytes;
 
@@ -111,6 +113,7 @@ main(int argc, char **argv)
 	prm.nthreads = atoi(argv[5]);
 	reps = atoi(argv[6]);
 	reps = reps < 1 ? 1 : reps > 16 ? 16 : reps;
+	preps = reps < 3 ? reps : 3;
 	prm.mtry = (size_t)atol(argv[7]);
 	prm.importance = 0;
 	d.n = tr.n;
@@ -119,6 +122,7 @@ main(int argc, char **argv)
 	d.y = tr.y;
 	d.names = tr.names;
 	d.target = "y";
+	h = ereallocarray(NULL, ts.n + q.n + 1, sizeof(*h));
 	for (k = 0; k < reps; k++) {
 		double t0, c0;
 
@@ -126,11 +130,17 @@ main(int argc, char **argv)
 			rf_free(m);
 			rf_fit_free(&fit);
 		}
+		prm.seed = (uint64_t)k + 1;
 		t0 = now();
 		c0 = cpu();
 		m = rf_train(&d, &prm, &fit);
 		tw[k] = now() - t0;
 		tc[k] = cpu() - c0;
+		/* Accuracy is averaged over the seeds of the repetitions. */
+		rf_predict_rows(m, ts.x, ts.n, h);
+		stats_metrics(h, ts.y, ts.n, &s);
+		oob += fit.oob_mse / reps;
+		test += s.mse / reps;
 	}
 	rf_save(m, argv[8]);
 	fp = fopen(argv[8], "rb");
@@ -138,20 +148,17 @@ main(int argc, char **argv)
 	bytes = ftell(fp);
 	fclose(fp);
 	rf_compile(m, argc > 9 ? RF_COMPILE_BYTES : 0);
-	h = ereallocarray(NULL, ts.n + q.n + 1, sizeof(*h));
-	for (k = 0; k < reps; k++) {
+	for (k = 0; k < preps; k++) {
 		double t0 = now(), c0 = cpu();
 
 		rf_predict_rows(m, q.x, q.n, h);
 		pw[k] = now() - t0;
 		pc[k] = cpu() - c0;
 	}
-	rf_predict_rows(m, ts.x, ts.n, h);
-	stats_metrics(h, ts.y, ts.n, &s);
 	printf("train_s=%.4f train_cpu_s=%.4f predict_s=%.4f "
 	    "predict_cpu_s=%.4f oob_mse=%.6g test_mse=%.6g nodes=%zu "
 	    "model_bytes=%ld compiled=%zu\n", median(tw, reps), median(tc, reps),
-	    median(pw, reps), median(pc, reps), fit.oob_mse, s.mse,
+	    median(pw, preps), median(pc, preps), oob, test,
 	    rf_nnodes(m), bytes, rf_compiled_bytes(m));
 	return 0;
 }

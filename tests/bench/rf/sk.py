@@ -13,19 +13,20 @@ trees, threads, reps, mtry = (int(v) for v in sys.argv[4:8])
 p = tr.shape[1] - 1
 X, y = tr[:, :p], tr[:, p]
 tw, tc, pw, pc = [], [], [], []
+oob = test = 0.0
 for k in range(reps):
     rf = RandomForestRegressor(n_estimators=trees, min_samples_leaf=1,
         max_features=mtry, bootstrap=True, oob_score=True, n_jobs=threads,
-        random_state=k)
+        random_state=k + 1)
     t0, c0 = time.perf_counter(), time.process_time()
     rf.fit(X, y)
     tw.append(time.perf_counter() - t0); tc.append(time.process_time() - c0)
-for k in range(reps):
+    oob += float(np.mean((rf.oob_prediction_ - y) ** 2)) / reps
+    test += float(np.mean((rf.predict(ts[:, :p]) - ts[:, p]) ** 2)) / reps
+for k in range(min(reps, 3)):
     t0, c0 = time.perf_counter(), time.process_time()
     rf.predict(q[:, :p])
     pw.append(time.perf_counter() - t0); pc.append(time.process_time() - c0)
-oob = float(np.mean((rf.oob_prediction_ - y) ** 2))
-test = float(np.mean((rf.predict(ts[:, :p]) - ts[:, p]) ** 2))
 with open(sys.argv[8], "wb") as f:
     pickle.dump(rf, f, protocol=pickle.HIGHEST_PROTOCOL)
 nodes = sum(e.tree_.node_count for e in rf.estimators_)
