@@ -100,7 +100,7 @@ main(int argc, char **argv)
 		case 's': o.prm.seed = (uint64_t)opt_long_arg(st.name, st.arg,
 			    0, 0x7fffffffffffffffL); break;
 		case 'j': o.prm.nthreads = (int)opt_long_arg(st.name, st.arg,
-			    1, 256); break;
+			    1, 64); break;
 		case 'o': o.model_out = st.arg; break;
 		case 1: o.prm.mtry = (size_t)opt_long_arg(st.name, st.arg, 1,
 			    65535); break;

@@ -2,6 +2,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <threads.h>
 
 #include "err.h"
 #include "rf.h"
@@ -32,6 +33,7 @@ static struct rowkey *zorder(const struct rf_model *m, const double *x,
     size_t n);
 static void predict_block(const struct rf_model *m, const double *x,
     const struct rowkey *idx, size_t n, double *xb, double *out);
+static int share_run(void *arg);
 
 void
 rf_params_default(struct rf_params *p)
@@ -289,13 +291,58 @@ predict_block(const struct rf_model *m, const double *x,
 		    mean[i];
 }
 
+/* A thread's share of rf_predict_rows_mt: blocks [lo, hi). */
+struct share {
+	const struct rf_model *m;
+	const double *x;
+	const struct rowkey *idx;
+	size_t n, lo, hi;
+	double *out;
+};
+
+static int
+share_run(void *arg)
+{
+	struct share *s = arg;
+	double *xb = ereallocarray(NULL, BLOCK, s->m->p * sizeof(*xb));
+	size_t b;
+
+	for (b = s->lo; b < s->hi; b += BLOCK)
+		predict_block(s->m, s->x, s->idx + b, b + BLOCK < s->hi ?
+		    BLOCK : s->hi - b, xb, s->out);
+	free(xb);
+	return 0;
+}
+
+void
+rf_parallel(int (*fn)(void *), void *args, size_t size, size_t n)
+{
+	thrd_t th[RF_MAXTHREADS];
+	size_t k;
+
+	for (k = 1; k < n; k++)
+		if (thrd_create(th + k, fn, (char *)args + k * size) !=
+		    thrd_success)
+			die("cannot create a thread");
+	fn(args);
+	for (k = 1; k < n; k++)
+		thrd_join(th[k], NULL);
+}
+
 void
 rf_predict_rows(const struct rf_model *m, const double *x, size_t n,
     double *out)
 {
+	rf_predict_rows_mt(m, x, n, out, 1);
+}
+
+void
+rf_predict_rows_mt(const struct rf_model *m, const double *x, size_t n,
+    double *out, int nthreads)
+{
+	struct share sh[RF_MAXTHREADS];
 	struct rowkey *idx;
-	double *xb;
-	size_t b, i;
+	size_t i, k, nb = (n + BLOCK - 1) / BLOCK, nt;
 
 	if (m->table != NULL || m->ntrees == 0) {
 		for (i = 0; i < n; i++)
@@ -303,14 +350,26 @@ rf_predict_rows(const struct rf_model *m, const double *x, size_t n,
 		return;
 	}
 	/* Visit the rows in Z-order, so that a block's walks share their
-	 * paths through each tree and its nodes stay in cache. */
+	 * paths through each tree and its nodes stay in cache; threads
+	 * take contiguous runs of blocks, and every row's result is
+	 * computed alone, so the split changes nothing. */
 	idx = zorder(m, x, n);
-	xb = ereallocarray(NULL, BLOCK, m->p * sizeof(*xb));
-	for (b = 0; b < n; b += BLOCK)
-		predict_block(m, x, idx + b, b + BLOCK < n ? BLOCK : n - b, xb,
-		    out);
+	nt = nthreads < 1 ? 1 : nthreads > RF_MAXTHREADS ? RF_MAXTHREADS :
+	    (size_t)nthreads;
+	if (nt > nb)
+		nt = nb > 0 ? nb : 1;
+	for (k = 0; k < nt; k++) {
+		sh[k].m = m;
+		sh[k].x = x;
+		sh[k].idx = idx;
+		sh[k].out = out;
+		sh[k].lo = nb * k / nt * BLOCK;
+		sh[k].hi = nb * (k + 1) / nt * BLOCK;
+		if (sh[k].hi > n)
+			sh[k].hi = n;
+	}
+	rf_parallel(share_run, sh, sizeof(*sh), nt);
 	free(idx);
-	free(xb);
 }
 
 double

@@ -60,6 +60,10 @@ int rf_outside(const struct rf_model *m, const double *x);
 void rf_predict_rows(const struct rf_model *m, const double *x, size_t n,
     double *out);
 
+/* rf_predict_rows on nthreads threads; the results are the same. */
+void rf_predict_rows_mt(const struct rf_model *m, const double *x, size_t n,
+    double *out, int nthreads);
+
 /*
  * The trees' predictions at x: the standard deviation across the trees
  * (population form, divisor T) in *sd, and the mean in the return value

@@ -89,6 +89,13 @@ struct rf_model {
 	struct rf_table *table;
 };
 
+/* Most threads any rf function uses. */
+#define RF_MAXTHREADS 64
+
+/* Run fn on args[0..n) (each size bytes), args[0] on the calling thread
+ * and the others on their own threads; return when all are done. */
+void rf_parallel(int (*fn)(void *), void *args, size_t size, size_t n);
+
 /* Format identification (man/rf-model.5). */
 #define RF_MAGIC "mvem-rf-model"
 #define RF_VERSION 2

@@ -2,7 +2,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <threads.h>
 
 #include "csv.h"
 #include "err.h"
@@ -10,6 +9,7 @@
 #include "opt.h"
 #include "rf.h"
 #include "rfcli.h"
+#include "rfint.h"
 #include "stats.h"
 
 /* Rows read, predicted and written at a time. */
@@ -124,12 +124,11 @@ compute_thread(void *arg)
 static void
 run_block(struct blk *b, int nthreads)
 {
-	struct part pt[64];
-	thrd_t th[64];
+	struct part pt[RF_MAXTHREADS];
 	size_t k, nt = (size_t)nthreads;
 
-	if (nt > 64)
-		nt = 64;
+	if (nt > RF_MAXTHREADS)
+		nt = RF_MAXTHREADS;
 	if (nt <= 1 || b->n < 64) {
 		compute(b, 0, b->n, 0);
 		return;
@@ -140,12 +139,7 @@ run_block(struct blk *b, int nthreads)
 		pt[k].hi = b->n * (k + 1) / nt;
 		pt[k].id = k;
 	}
-	for (k = 1; k < nt; k++)
-		if (thrd_create(th + k, compute_thread, pt + k) != thrd_success)
-			die("cannot create a thread");
-	compute_thread(pt);
-	for (k = 1; k < nt; k++)
-		thrd_join(th[k], NULL);
+	rf_parallel(compute_thread, pt, sizeof(*pt), nt);
 }
 
 static void

@@ -789,7 +789,6 @@ rf_train(const struct rf_data *d, const struct rf_params *prm,
 {
 	struct ctx c;
 	struct work *w;
-	thrd_t *th;
 	size_t i, nth;
 	double range;
 
@@ -833,20 +832,15 @@ rf_train(const struct rf_data *d, const struct rf_params *prm,
 		die("cannot create a mutex");
 	nth = (size_t)prm->nthreads < prm->ntrees ? (size_t)prm->nthreads :
 	    prm->ntrees;
+	if (nth > RF_MAXTHREADS)
+		nth = RF_MAXTHREADS;
 	w = ereallocarray(NULL, nth, sizeof(*w));
-	th = ereallocarray(NULL, nth, sizeof(*th));
 	for (i = 0; i < nth; i++)
 		work_init(w + i, &c);
-	for (i = 1; i < nth; i++)
-		if (thrd_create(th + i, worker, w + i) != thrd_success)
-			die("cannot create a thread");
-	worker(w);
-	for (i = 1; i < nth; i++)
-		thrd_join(th[i], NULL);
+	rf_parallel(worker, w, sizeof(*w), nth);
 	for (i = 0; i < nth; i++)
 		work_free(w + i);
 	free(w);
-	free(th);
 	mtx_destroy(&c.mu);
 	c.m->oob_mse = oob_mse_now(&c);
 	if (fit != NULL) {

@@ -60,9 +60,10 @@ gen_surface() {	# name rows
 	awk -v n="$2" 'BEGIN { srand(42); print "x1,x2,y"
 	    for (i = 0; i < n; i++) { a = rand(); b = rand()
 		z = sqrt(-2 * log(rand() + 1e-300)) * cos(6.283185307 * rand())
-		printf "%.6f,%.6f,%.8f\n", 600 + 900 * a, 20 + 780 * b,
-		    0.45 - 0.05 * (a - 0.6)^2 - 0.08 * (b - 0.7)^2 + 0.02 * a * b +
-		    0.005 * z } }' >"$work/$1.all.csv"
+		y = 0.45 - 0.05 * (a - 0.6)^2 - 0.08 * (b - 0.7)^2
+		y += 0.02 * a * b + 0.005 * z
+		printf "%.6f,%.6f,%.8f\n", 600 + 900 * a, 20 + 780 * b, y } }' \
+	    >"$work/$1.all.csv"
 	split_set "$1" "$2" 2
 }
 
@@ -73,8 +74,9 @@ gen_friedman() {
 	    for (i = 0; i < 100000; i++) { for (j = 1; j <= 10; j++) x[j] = rand()
 		z = sqrt(-2 * log(rand() + 1e-300)) * cos(6.283185307 * rand())
 		for (j = 1; j <= 10; j++) printf "%.6f,", x[j]
-		printf "%.6f\n", 10 * sin(3.141592653589793 * x[1] * x[2]) +
-		    20 * (x[3] - 0.5)^2 + 10 * x[4] + 5 * x[5] + z } }' \
+		y = 10 * sin(3.141592653589793 * x[1] * x[2])
+		y += 20 * (x[3] - 0.5)^2 + 10 * x[4] + 5 * x[5] + z
+		printf "%.6f\n", y } }' \
 	    >"$work/friedman.all.csv"
 	split_set friedman 100000 10
 }

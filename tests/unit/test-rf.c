@@ -270,6 +270,26 @@ test_threads(void)
 	b2 = slurp(p2, &l2);
 	CHECK(l1 == l2 && memcmp(b1, b2, l1) == 0,
 	    "model file identical with 1 and 3 threads");
+	{
+		size_t n = 9000, i;
+		double *x = malloc(n * 3 * sizeof(*x)), *h1, *h2;
+		struct rng r;
+
+		rng_seed(&r, 3, 3);
+		for (i = 0; i < 3 * n; i++)
+			x[i] = rng_uniform(&r) * 12 - 1;
+		h1 = malloc(n * sizeof(*h1));
+		h2 = malloc(n * sizeof(*h2));
+		rf_predict_rows(a, x, n, h1);
+		rf_predict_rows_mt(a, x, n, h2, 3);
+		for (i = 0; i < n && h1[i] == rf_predict(a, x + 3 * i); i++)
+			;
+		CHECK(i == n && memcmp(h1, h2, n * sizeof(*h1)) == 0,
+		    "batch prediction = rf_predict, on 1 and 3 threads");
+		free(x);
+		free(h1);
+		free(h2);
+	}
 	CHECK(memcmp(f1.oob_curve, f2.oob_curve, 16 * sizeof(double)) == 0 &&
 	    memcmp(f1.importance, f2.importance, 3 * sizeof(double)) == 0,
 	    "OOB curve and importance identical with 1 and 3 threads");

@@ -151,7 +151,7 @@ main(int argc, char **argv)
 	for (k = 0; k < preps; k++) {
 		double t0 = now(), c0 = cpu();
 
-		rf_predict_rows(m, q.x, q.n, h);
+		rf_predict_rows_mt(m, q.x, q.n, h, prm.nthreads);
 		pw[k] = now() - t0;
 		pc[k] = cpu() - c0;
 	}
