@@ -41,11 +41,12 @@ help(void)
 "  -j, --threads N       operating points in parallel (default 1)\n"
 "  -p, --precision N     print N significant digits (default round-trip)\n"
 "  -d, --delimiter C     field delimiter (default ','); -t for TAB\n"
-"      --step S          RK4 step in seconds (default 0.005)\n"
+"      --step S          RK4 step in seconds (default 0.005; 0.02 for\n"
+"                        --load-char and --build-map)\n"
 "      --interval S      output interval of a scenario (default 0.1)\n"
 "      --load-mode M     dyno (default), propeller or generator\n"
 "      --speeds LIST     speed lines kept (default 800,1000,1200,1400,1500)\n"
-"      --speed-tol R     a point belongs to a line within R r/min (default 10)\n"
+"      --speed-tol R     a point is on a line within R r/min (default 10)\n"
 "      --markdown        --summary: a markdown table instead of CSV\n"
 "      --window S; --tol-dx X; --tol-rate X; --timeout S\n"
 "                        steady-state criterion (default 3, 2e-5, 1e-5, 200)\n"
@@ -97,7 +98,8 @@ main(int argc, char **argv)
 		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
 		{ "precision", OPT_ARG, 'p' }, { "engine", OPT_ARG, 'e' },
 		{ "threads", OPT_ARG, 'j' }, { "eta", OPT_ARG, 'E' },
-		{ "load-char", OPT_NOARG, 'L' }, { "build-map", OPT_NOARG, 'B' },
+		{ "load-char", OPT_NOARG, 'L' },
+		{ "build-map", OPT_NOARG, 'B' },
 		{ "summary", OPT_NOARG, 'S' }, { "step", OPT_ARG, 1 },
 		{ "interval", OPT_ARG, 2 }, { "load-mode", OPT_ARG, 3 },
 		{ "speeds", OPT_ARG, 4 }, { "speed-tol", OPT_ARG, 5 },
@@ -120,7 +122,7 @@ main(int argc, char **argv)
 	err_init("mvem-sim");
 	opt_set_usage(synopsis);
 	memset(&o, 0, sizeof(o));
-	o.h_s = MVEM_H_DEFAULT;
+	o.h_s = 0;
 	o.threads = 1;
 	o.speeds = speeds;
 	o.nspeeds = 5;
@@ -167,6 +169,8 @@ main(int argc, char **argv)
 		opt_fail("--markdown needs --summary");
 	if (st.ind < argc)
 		input = argv[st.ind];
+	if (o.h_s == 0)
+		o.h_s = run == RUN_SCENARIO ? MVEM_H_DEFAULT : MVEM_H_STEADY;
 	if (run != RUN_SUMMARY && engine == NULL)
 		opt_fail("an engine definition is required (-e file)");
 	if ((run == RUN_SCENARIO || run == RUN_LOADCHAR) && eta == NULL)

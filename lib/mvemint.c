@@ -11,6 +11,8 @@
 /* Normalising scales of the states (mvem-spec 3.10). */
 static const double scale[MVEM_NX] = { 157, 3e5, 3e5, 6500, 1 };
 
+static int is_steady(const struct mvem_sim *s, const double *x_old,
+    const struct mvem_steady *c);
 static void hold_eta(struct mvem_sim *s);
 static const char *domain(const struct mvem_sim *s);
 static int same_in(const struct mvem_in *a, const struct mvem_in *b);
@@ -179,4 +181,24 @@ mvem_run_steady(struct mvem_sim *s, const struct mvem_steady *c)
 		}
 	}
 	return 0;
+}
+
+void
+mvem_warm_start(double a, const double *xa, double b, const double *xb,
+    double c, double *x)
+{
+	static const double lo[MVEM_NX] = { 0, 0.5e5, 0.5e5, 100, 0 };
+	double f;
+	int k;
+
+	if (!(b > a))
+		return;
+	f = (c - b) / (b - a);
+	if (f > 2)
+		f = 2;
+	for (k = 1; k < MVEM_NX; k++) {
+		x[k] = xb[k] + f * (xb[k] - xa[k]);
+		if (x[k] < lo[k])
+			x[k] = lo[k];
+	}
 }

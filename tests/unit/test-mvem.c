@@ -59,7 +59,7 @@ test_balances(void)
 	int conv = 1;
 
 	for (i = 0; i < sizeof(pts) / sizeof(pts[0]); i++) {
-		conv &= steady_point(pts[i][0], pts[i][1], MVEM_H_DEFAULT, &s);
+		conv &= steady_point(pts[i][0], pts[i][1], MVEM_H_STEADY, &s);
 		worst_m = fmax(worst_m, fabs(o->w_c - o->w_e) / o->w_e);
 		worst_t = fmax(worst_t, fabs(o->w_e + o->mf_kg_s - o->w_t -
 		    o->w_wg) / (o->w_t + o->w_wg));
@@ -80,7 +80,7 @@ test_balances(void)
 	    "steady: BSFC = eng_bsfc(eta_i) with a constant eta_i");
 }
 
-/* Halving the step changes steady values by < 1e-5. */
+/* Halving the steady-sweep step changes steady values by < 1e-5. */
 static void
 test_step_halving(void)
 {
@@ -88,8 +88,8 @@ test_step_halving(void)
 	double d = 0;
 	int i;
 
-	steady_point(1200, 300, MVEM_H_DEFAULT, &a);
-	steady_point(1200, 300, MVEM_H_DEFAULT / 2, &b);
+	steady_point(1200, 300, MVEM_H_STEADY, &a);
+	steady_point(1200, 300, MVEM_H_STEADY / 2, &b);
 	for (i = 1; i < MVEM_NX; i++)
 		d = fmax(d, fabs(a.x[i] - b.x[i]) / fabs(b.x[i]));
 	d = fmax(d, fabs(a.out.bsfc_g_kwh - b.out.bsfc_g_kwh) /
@@ -169,7 +169,8 @@ test_generator_step(void)
 	CHECK(nmin > 0.9 * 1500 && nmax < 1.1 * 1500,
 	    "generator 10 % step: speed within +-10 %");
 	CHECK(t_out < 5, "generator 10 % step: back within 1 % in 5 s");
-	CHECK(fabs(n - 1500) < 0.5, "generator 10 % step: isochronous after 10 s");
+	CHECK(fabs(n - 1500) < 0.5,
+	    "generator 10 % step: isochronous after 10 s");
 	CHECK(nmin < 1500 - 1, "generator 10 % step: the speed dips");
 }
 
