@@ -57,10 +57,13 @@ mvem_sim_init(struct mvem_sim *s, const struct mvem_par *p,
     const struct mvem_in *in, const double *x0, double h_s,
     double pe_hint_kw)
 {
+	double x[MVEM_NX];
+
+	memcpy(x, x0, sizeof(x));	/* x0 may point into s */
 	memset(s, 0, sizeof(*s));
 	s->p = p;
 	s->in = *in;
-	memcpy(s->x, x0, sizeof(s->x));
+	memcpy(s->x, x, sizeof(s->x));
 	s->h_s = h_s;
 	s->pe_prev_kw = pe_hint_kw;
 	s->eta_n_rpm = s->eta_pe_kw = NAN;

@@ -174,6 +174,45 @@ test_generator_step(void)
 	CHECK(nmin < 1500 - 1, "generator 10 % step: the speed dips");
 }
 
+/*
+ * The default transient step against a 0.5 ms reference on a propeller
+ * run-up from idle through the smoke limiter: the same curve to 2e-3.
+ */
+static void
+test_transient_step(void)
+{
+	struct mvem_sim a, b;
+	struct mvem_in in;
+	struct mvem_steady c;
+	double x[MVEM_NX], d = 0;
+	int i, k, m = (int)(MVEM_H_DEFAULT / 0.0005 + 0.5);
+
+	memset(&in, 0, sizeof(in));
+	in.mode = MVEM_FREE;
+	in.n_set_rpm = 900;
+	in.load = MVEM_LOAD_PROPELLER;
+	in.load_val = 1;
+	in.src = &cs;
+	mvem_cold_state(&par, 900, 0.3, x);
+	mvem_steady_default(&c);
+	mvem_sim_init(&a, &par, &in, x, MVEM_H_DEFAULT, 0);
+	mvem_run_steady(&a, &c);
+	in.n_set_rpm = 1500;
+	memcpy(x, a.x, sizeof(x));
+	mvem_sim_init(&b, &par, &in, x, 0.0005, 0);
+	mvem_sim_init(&a, &par, &in, x, MVEM_H_DEFAULT, 0);
+	for (i = 0; i < 1600; i++) {	/* 8 s */
+		mvem_step(&a);
+		for (k = 0; k < m; k++)
+			mvem_step(&b);
+		for (k = 0; k < MVEM_XI; k++)
+			d = fmax(d, fabs(a.x[k] - b.x[k]) / fabs(b.x[k]));
+	}
+	CHECK(a.x[MVEM_WE] * 30 / NUM_PI > 1490,
+	    "transient step: the run-up reaches 1500 r/min");
+	CHECK(d < 2e-3, "transient step: default step within 2e-3 of 0.5 ms");
+}
+
 /* A state outside the domain is reported with the time and the state. */
 static void
 test_domain(void)
@@ -228,6 +267,7 @@ main(void)
 	test_step_halving();
 	test_zero_fuel();
 	test_generator_step();
+	test_transient_step();
 	test_domain();
 	test_tem_limiter();
 	mvem_par_free(&par);
