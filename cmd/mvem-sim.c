@@ -15,14 +15,14 @@
 #include "opt.h"
 
 static const char synopsis[] =
-    "[-ht] [-d delim] -e engine --eta src [-j threads] [-p digits]\n"
+    "[-Hht] [-d delim] -e engine --eta src [-j threads] [-p digits]\n"
     "                 [--step s] [--interval s] [--load-mode mode] [file]\n"
-    "       mvem-sim --load-char [-ht] [-d delim] -e engine --eta src\n"
+    "       mvem-sim --load-char [-Hht] [-d delim] -e engine --eta src\n"
     "                 [-j threads] [-p digits] [--speeds list] [--speed-tol r/min]\n"
     "                 [--step s] [--window s] [--tol-dx x] [--tol-rate x]\n"
     "                 [--timeout s] [file]\n"
-    "       mvem-sim --build-map [-ht] [-d delim] -e engine [-p digits] [file]\n"
-    "       mvem-sim --summary [-ht] [-d delim] [-p digits] [--markdown] [file]";
+    "       mvem-sim --build-map [-Hht] [-d delim] -e engine [-p digits] [file]\n"
+    "       mvem-sim --summary [-Hht] [-d delim] [-p digits] [--markdown] [file]";
 
 enum { RUN_SCENARIO, RUN_LOADCHAR, RUN_MAP, RUN_SUMMARY };
 
@@ -41,6 +41,7 @@ help(void)
 "  -j, --threads N       operating points in parallel (default 1)\n"
 "  -p, --precision N     print N significant digits (default round-trip)\n"
 "  -d, --delimiter C     field delimiter (default ','); -t for TAB\n"
+"  -H, --no-header       no header in and out: columns by position\n"
 "      --step S          RK4 step in seconds (default 0.005; 0.02 for\n"
 "                        --load-char and --build-map)\n"
 "      --interval S      output interval of a scenario (default 0.1)\n"
@@ -96,6 +97,7 @@ main(int argc, char **argv)
 	static const struct opt_long longopts[] = {
 		{ "help", OPT_NOARG, 'h' }, { "version", OPT_NOARG, 'V' },
 		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
+		{ "no-header", OPT_NOARG, 'H' },
 		{ "precision", OPT_ARG, 'p' }, { "engine", OPT_ARG, 'e' },
 		{ "threads", OPT_ARG, 'j' }, { "eta", OPT_ARG, 'E' },
 		{ "load-char", OPT_NOARG, 'L' },
@@ -124,14 +126,16 @@ main(int argc, char **argv)
 	memset(&o, 0, sizeof(o));
 	o.h_s = 0;
 	o.threads = 1;
+	o.header = 1;
 	o.speeds = speeds;
 	o.nspeeds = 5;
 	o.speed_tol_rpm = 10;
 	o.interval_s = 0.1;
 	o.load_dyno = 1;
 	mvem_steady_default(&o.steady);
-	while ((c = opt_next(&st, argc, argv, "htd:e:j:p:", longopts)) != -1) {
+	while ((c = opt_next(&st, argc, argv, "Hhtd:e:j:p:", longopts)) != -1) {
 		switch (c) {
+		case 'H': o.header = 0; break;
 		case 'h': help(); efclose(stdout, "<stdout>"); return 0;
 		case 'V': opt_version();
 		case 't': delim = '\t'; break;
@@ -186,13 +190,13 @@ main(int argc, char **argv)
 		o.par = &par;
 	}
 	o.src = src;
-	r = csv_open(input, delim, 1);
+	r = csv_open(input, delim, o.header);
 	if (run == RUN_LOADCHAR)
 		mvem_load_char(&o, r, stdout);
 	else if (run == RUN_MAP)
 		mvem_build_map(&o, r, stdout);
 	else if (run == RUN_SUMMARY)
-		mvem_summary(r, stdout, o.digits, markdown);
+		mvem_summary(r, stdout, o.digits, markdown, o.header);
 	else
 		mvem_scenario(&o, r, stdout);
 	csv_close(r);

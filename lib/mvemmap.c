@@ -34,9 +34,11 @@ read_training(const struct mvem_run_opts *o, struct csv_reader *r,
     struct mp_point **pts)
 {
 	const struct mvem_par *p = o->par;
-	size_t cn = csv_col(r, "n_rpm"), cp = csv_col(r, "pe_kw");
-	size_t cb = csv_col(r, "bsfc_g_kwh"), n = 0, cap = 0;
-	long cs = csv_find(r, "set");
+	size_t cn = csv_col(r, MVEM_COL(o, "n_rpm", "1"));
+	size_t cp = csv_col(r, MVEM_COL(o, "pe_kw", "2"));
+	size_t cb = csv_col(r, MVEM_COL(o, "bsfc_g_kwh", "3"));
+	size_t n = 0, cap = 0;
+	long cs = csv_find(r, MVEM_COL(o, "set", "4"));
 	struct mp_point *pt = NULL, *q;
 	double bsfc;
 
@@ -301,14 +303,16 @@ sm_row(struct csv_writer *w, int markdown, const char *const *cell, int n)
 }
 
 void
-mvem_summary(struct csv_reader *r, FILE *out, int digits, int markdown)
+mvem_summary(struct csv_reader *r, FILE *out, int digits, int markdown,
+    int header)
 {
 	static const char *const head[6] = { "n_rpm", "set", "points",
 		"mean_abs_err_pct", "max_abs_err_pct", "worst_err_pct" };
 	static const char *const rule[6] = { "---:", "---", "---:", "---:",
 		"---:", "---:" };
-	size_t cl = csv_col(r, "n_line_rpm"), ce = csv_col(r, "err_pct"), i;
-	long cs = csv_find(r, "set");
+	size_t cl = csv_col(r, header ? "n_line_rpm" : "17");
+	size_t ce = csv_col(r, header ? "err_pct" : "5"), i;
+	long cs = csv_find(r, header ? "set" : "16");
 	struct sm_group *g = NULL;
 	size_t ng = 0;
 	struct csv_writer w;
@@ -329,7 +333,8 @@ mvem_summary(struct csv_reader *r, FILE *out, int digits, int markdown)
 	}
 	qsort(g, ng, sizeof(*g), cmp_group);
 	csv_writer_init(&w, out, csv_delim(r), digits);
-	sm_row(&w, markdown, head, 6);
+	if (header || markdown)
+		sm_row(&w, markdown, head, 6);
 	if (markdown)
 		sm_row(&w, markdown, rule, 6);
 	for (i = 0; i < ng; i++) {

@@ -65,9 +65,11 @@ static size_t
 read_points(const struct mvem_run_opts *o, struct csv_reader *r,
     struct lc_point **pts)
 {
-	size_t cn = csv_col(r, "n_rpm"), cp = csv_col(r, "pe_kw");
-	size_t cb = csv_col(r, "bsfc_g_kwh"), n = 0, cap = 0, line;
-	long cs = csv_find(r, "set");
+	size_t cn = csv_col(r, MVEM_COL(o, "n_rpm", "1"));
+	size_t cp = csv_col(r, MVEM_COL(o, "pe_kw", "2"));
+	size_t cb = csv_col(r, MVEM_COL(o, "bsfc_g_kwh", "3"));
+	size_t n = 0, cap = 0, line;
+	long cs = csv_find(r, MVEM_COL(o, "set", "4"));
 	struct lc_point *p = NULL;
 	double n_rpm, pe_kw;
 
@@ -224,9 +226,10 @@ mvem_load_char(const struct mvem_run_opts *o, struct csv_reader *r,
 	qsort(pt, npt, sizeof(*pt), cmp_point);
 	run_all(o, pt, npt);
 	csv_writer_init(&w, out, csv_delim(r), o->digits);
-	for (i = 0; lc_cols[i] != NULL; i++)
+	for (i = 0; o->header && lc_cols[i] != NULL; i++)
 		csv_put_str(&w, lc_cols[i]);
-	csv_end_row(&w);
+	if (o->header)
+		csv_end_row(&w);
 	for (i = 0; i < npt; i++) {
 		write_point(&w, o, &pt[i]);
 		bad += !pt[i].converged;

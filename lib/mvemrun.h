@@ -16,6 +16,7 @@ struct mvem_run_opts {
 	double h_s;			/* RK4 step */
 	struct mvem_steady steady;	/* steady-state criterion */
 	int digits;			/* output digits, 0 round-trip */
+	int header;			/* 0 (-H): columns by position */
 	int threads;			/* -j */
 	/* load characteristics */
 	const double *speeds;		/* speed lines kept [r/min] */
@@ -26,6 +27,12 @@ struct mvem_run_opts {
 	int load_dyno;			/* dyno: the column decides */
 	double interval_s;		/* output interval */
 };
+
+/*
+ * A column of the input: by name, or without a header (-H) by its
+ * 1-based position pos.
+ */
+#define MVEM_COL(o, name, pos)	((o)->header ? (name) : (pos))
 
 /*
  * Load characteristics (paper Fig. 10) with the speed imposed: read
@@ -42,7 +49,8 @@ void mvem_load_char(const struct mvem_run_opts *o, struct csv_reader *r,
 
 /*
  * Transient scenario from r (columns t_s, n_set_rpm, and load_kw or
- * load_nm unless the load is the propeller law), piecewise linear
+ * load_nm unless the load is the propeller law; without a header the
+ * first three columns, the load in kW), piecewise linear
  * between rows, rows with equal times making steps.  Settles at the
  * first row's inputs, then writes the time series every interval_s.  A
  * stall (n < n_set / 2) or an overspeed trip writes the rows so far and
@@ -70,6 +78,6 @@ void mvem_build_map(const struct mvem_run_opts *o, struct csv_reader *r,
  * left out.
  */
 void mvem_summary(struct csv_reader *r, FILE *out, int digits,
-    int markdown);
+    int markdown, int header);
 
 #endif

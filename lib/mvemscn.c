@@ -34,8 +34,10 @@ static void
 read_scenario(const struct mvem_run_opts *o, struct csv_reader *r,
     struct scn *sc)
 {
-	size_t ct = csv_col(r, "t_s"), cn = csv_col(r, "n_set_rpm"), cap = 0;
-	long kw = csv_find(r, "load_kw"), nm = csv_find(r, "load_nm"), cl;
+	size_t ct = csv_col(r, MVEM_COL(o, "t_s", "1"));
+	size_t cn = csv_col(r, MVEM_COL(o, "n_set_rpm", "2")), cap = 0;
+	long kw = csv_find(r, MVEM_COL(o, "load_kw", "3"));
+	long nm = o->header ? csv_find(r, "load_nm") : -1, cl;
 	double t, n, l;
 
 	memset(sc, 0, sizeof(*sc));
@@ -172,9 +174,10 @@ mvem_scenario(const struct mvem_run_opts *o, struct csv_reader *r,
 	mvem_sim_init(&s, o->par, &in, x, o->h_s, pe_kw);
 	s.t_s = t0;
 	csv_writer_init(&w, out, csv_delim(r), o->digits);
-	for (i = 0; ts_cols[i] != NULL; i++)
+	for (i = 0; o->header && ts_cols[i] != NULL; i++)
 		csv_put_str(&w, ts_cols[i]);
-	csv_end_row(&w);
+	if (o->header)
+		csv_end_row(&w);
 	write_sample(&w, &s);
 	for (k = 1; s.t_s < sc.t[sc.n_rows - 1] - o->h_s / 2; k++) {
 		inputs_at(&sc, s.t_s, &s.in);
