@@ -336,7 +336,7 @@ svgp_contour(const struct svgp_opts *o, struct csv_reader *r,
 	const char *zcol = o->zcol ? o->zcol : "bsfc_g_kwh";
 	double w = o->width_px > 0 ? o->width_px : 720, top, bottom;
 	double h = o->height_px > 0 ? o->height_px : 540;
-	char buf[300];
+	char buf[300], lab[320];
 	size_t k;
 
 	c->o = o;
@@ -366,8 +366,11 @@ svgp_contour(const struct svgp_opts *o, struct csv_reader *r,
 	draw_sets(c);
 	svg_rect(out, c->x0, c->y0, c->x1 - c->x0, c->y1 - c->y0,
 	    "fill=\"none\" stroke=\"#222222\" stroke-width=\"1\"");
-	svg_text(out, c->x1, c->y0 - 6, 'e', 12, 0, "fill=\"#444444\"", 1,
+	/* what the lines are of, under the plot at the right (no title there) */
+	snprintf(lab, sizeof lab, "iso-lines: %s",
 	    svgp_axis_title(buf, sizeof buf, o->zlabel, zcol));
+	svg_text(out, c->x1, c->y1 + 42, 'e', 12, 0, "fill=\"#444444\"", 1,
+	    lab);
 	draw_legend(c);
 	svg_end(out);
 	for (k = 0; k < c->nm; k++)
