@@ -7,7 +7,9 @@
 #include "err.h"
 #include "num.h"
 
-#define IBUFSZ 65536
+#ifndef IBUFSZ
+#define IBUFSZ 65536	/* the fuzz build makes it tiny to test refills */
+#endif
 
 struct csv_reader {
 	FILE *fp;
@@ -186,7 +188,14 @@ read_comments(struct csv_reader *r)
 {
 	int c;
 
-	while (peekch(r) == '#') {
+	for (;;) {
+		/* empty lines may separate comment blocks (a CR there is
+		 * dropped, so no look-ahead across a refill is needed) */
+		while ((c = peekch(r)) == '\n' || c == '\r')
+			if (getch(r) == '\n')
+				r->line++;
+		if (c != '#')
+			break;
 		r->reclen = 0;
 		while ((c = getch(r)) != EOF && c != '\n') {
 			if (c == '\0')
@@ -421,7 +430,8 @@ csv_put_str(struct csv_writer *w, const char *s)
 	for (p = s; *p != '\0'; p++)
 		if (*p == w->delim || *p == '"' || *p == '\r' || *p == '\n')
 			break;
-	if (*p == '\0') {
+	/* a row starting with '#' would read back as a comment */
+	if (*p == '\0' && !(w->nfield == 1 && s[0] == '#')) {
 		fputs(s, w->fp);
 		return;
 	}

@@ -652,7 +652,9 @@ r_data(struct rin *r, struct rf_model *m)
 		    "input rank out of range");
 	m->y = ereallocarray(NULL, n, sizeof(*m->y));
 	for (i = 0; i < n; i++)
-		m->y[i] = r_double(r);
+		if (!((m->y[i] = r_double(r)) >= m->ymin && m->y[i] <= m->ymax))
+			bad(r, "damaged model file (a target outside its "
+			    "range)");
 }
 
 /* Counting sort of the rows by their rank on input 0, then row. */
@@ -720,7 +722,7 @@ rf_parse(unsigned char *buf, size_t len, const char *name)
 	struct rf_model *m;
 	size_t i, nodes, leaves, nbin, sn = 0, sl = 0;
 	unsigned long long sum;
-	char magic[sizeof(RF_MAGIC) + 8], *s;
+	char magic[sizeof(RF_MAGIC) + 8], hex[17], *s;
 	long ver;
 
 	snprintf(magic, sizeof(magic), "%s ", RF_MAGIC);
@@ -729,7 +731,10 @@ rf_parse(unsigned char *buf, size_t len, const char *name)
 	if (len < ENDLEN || memcmp(buf + len - ENDLEN, "end ", 4) != 0 ||
 	    buf[len - 1] != '\n')
 		bad(&r, "truncated model file (no end line)");
-	if (sscanf((const char *)buf + len - ENDLEN + 4, "%16llx", &sum) != 1
+	/* the buffer is not a string: sscanf would read past its end */
+	memcpy(hex, buf + len - ENDLEN + 4, 16);
+	hex[16] = '\0';
+	if (sscanf(hex, "%16llx", &sum) != 1
 	    || sum != rf_checksum(buf, len - ENDLEN))
 		bad(&r, "damaged model file (checksum mismatch)");
 	r.end = len - ENDLEN;
@@ -738,6 +743,10 @@ rf_parse(unsigned char *buf, size_t len, const char *name)
 		die_at(name, 0, "unsupported model version '%s'", s);
 	m = ecalloc(1, sizeof(*m));
 	r_header(&r, m, &nodes, &leaves, &nbin);
+	/* refuse counts the data cannot hold before allocating for them: a
+	 * row's target takes 8 bytes, a tree at least 2 */
+	if (m->nrows > nbin / 8 || m->ntrees > nbin / 2)
+		bad(&r, "damaged model file (counts larger than the data)");
 	r_data(&r, m);
 	r_trees(&r, m);
 	for (i = 0; i < m->ntrees; i++) {
