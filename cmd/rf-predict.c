@@ -51,7 +51,7 @@ main(int argc, char **argv)
 	const char *model = NULL;
 	double *q = NULL;
 	size_t outside;
-	int c, compile = 1;
+	int c;
 
 	err_init("rf-predict");
 	opt_set_usage(synopsis);
@@ -59,6 +59,7 @@ main(int argc, char **argv)
 	o.delim = ',';
 	o.header = 1;
 	o.outside_col = 1;
+	o.compile = 1;
 	while ((c = opt_next(&st, argc, argv, "Hhtd:p:m:j:y:", longopts))
 	    != -1) {
 		switch (c) {
@@ -78,7 +79,7 @@ main(int argc, char **argv)
 		case 3: free(q); q = rf_parse_levels(st.name, st.arg, &o.nq);
 			o.q = q; break;
 		case 4: o.outside_col = 0; break;
-		case 5: compile = 0; break;
+		case 5: o.compile = 0; break;
 		}
 	}
 	if (argc - st.ind > 1)
@@ -88,7 +89,7 @@ main(int argc, char **argv)
 	if (model == NULL)
 		opt_fail("a model is required (-m file)");
 	m = rf_load(model);
-	if (!compile)
+	if (!o.compile)
 		rf_compile(m, 0);
 	outside = rf_predict_run(m, &o, stdout);
 	if (outside > 0)

@@ -21,7 +21,9 @@ struct rf_model;
  * the byte count and the checksum.  Any damage, truncation or foreign
  * file ends the program with "PATH: message" (exit 1).  A compiled
  * lookup table is built when the forest has at most RF_COMPILE_MAXDIM
- * inputs and the table fits RF_COMPILE_BYTES (see rf_compile).
+ * inputs, the table fits RF_COMPILE_BYTES and building it is cheap
+ * (RF_COMPILE_WORK); call rf_compile to build a larger one when many
+ * predictions will follow.
  */
 struct rf_model *rf_load(const char *path);
 
@@ -97,6 +99,13 @@ void rf_quantiles(const struct rf_model *m, const double *x,
  * when m now has a table.  Not thread-safe against concurrent queries.
  */
 int rf_compile(struct rf_model *m, size_t max_bytes);
+
+/* As rf_compile, but only when building the table costs at most
+ * max_work cell updates (cells times trees; 2^24 take some 20 ms). */
+int rf_compile_work(struct rf_model *m, size_t max_bytes, size_t max_work);
+
+/* What rf_load allows the automatic compilation. */
+#define RF_COMPILE_WORK ((size_t)1 << 24)
 
 /* Whether m has a compiled table, and its size in bytes. */
 size_t rf_compiled_bytes(const struct rf_model *m);

@@ -60,12 +60,14 @@ struct rf_pred_opts {
 	const double *q;	/* quantile levels, nq of them */
 	size_t nq;
 	int outside_col;	/* append <target>_outside */
+	int compile;		/* compile the forest once the input is long */
 	int nthreads;
 };
 
 /* Run rf-predict on m; return the number of rows outside the training
- * envelope (the caller reports it). */
-size_t rf_predict_run(const struct rf_model *m, const struct rf_pred_opts *o,
+ * envelope (the caller reports it).  With o->compile, m gets a compiled
+ * table (rf_compile) when the input runs past its first block. */
+size_t rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o,
     FILE *out);
 
 /* Parse a comma list of quantile levels in [0, 1]; opt_fail on error. */

@@ -1,4 +1,5 @@
 /* rfcomp: the compiled form: a lookup table over the grid of split thresholds. */
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -90,24 +91,22 @@ lower_bound(const double *t, size_t n, double x)
 }
 
 /* Add a leaf's value to the running mean of every cell in its box, in
- * the same arithmetic as rf_predict. */
+ * the same arithmetic as rf_predict; the last input's cells are
+ * contiguous, so the inner loop is a plain run. */
 static void
 fill_leaf(struct rf_table *tb, const struct box *b, double v, double inv)
 {
-	size_t i0, i1, i2, d = tb->dim;
-	size_t lo1 = d > 1 ? b->lo[1] : 0, hi1 = d > 1 ? b->hi[1] : 0;
-	size_t lo2 = d > 2 ? b->lo[2] : 0, hi2 = d > 2 ? b->hi[2] : 0;
+	size_t i0, i1, d = tb->dim, last = d - 1, k;
+	size_t lo1 = d > 2 ? b->lo[1] : 0, hi1 = d > 2 ? b->hi[1] : 0;
 
-	for (i0 = b->lo[0]; i0 <= b->hi[0]; i0++)
+	for (i0 = d > 1 ? b->lo[0] : 0; i0 <= (d > 1 ? b->hi[0] : 0); i0++)
 		for (i1 = lo1; i1 <= hi1; i1++) {
-			double *row = tb->val + i0 * tb->stride[0] +
-			    (d > 1 ? i1 * tb->stride[1] : 0);
+			double *c = tb->val + (d > 1 ? i0 * tb->stride[0] : 0) +
+			    (d > 2 ? i1 * tb->stride[1] : 0) + b->lo[last];
+			size_t n = b->hi[last] - b->lo[last] + 1;
 
-			for (i2 = lo2; i2 <= hi2; i2++) {
-				double *c = row + (d > 2 ? i2 : 0);
-
-				*c += (v - *c) * inv;
-			}
+			for (k = 0; k < n; k++)
+				c[k] += (v - c[k]) * inv;
 		}
 }
 
@@ -154,6 +153,12 @@ fill_tree(struct rf_table *tb, const struct rf_tree *tree, double inv,
 int
 rf_compile(struct rf_model *m, size_t max_bytes)
 {
+	return rf_compile_work(m, max_bytes, SIZE_MAX);
+}
+
+int
+rf_compile_work(struct rf_model *m, size_t max_bytes, size_t max_work)
+{
 	struct rf_table *tb;
 	struct box *stack;
 	size_t t, big = 0;
@@ -164,7 +169,8 @@ rf_compile(struct rf_model *m, size_t max_bytes)
 		return 0;
 	tb = ecalloc(1, sizeof(*tb));
 	tb->dim = m->p;
-	if (!thresholds(m, tb, max_bytes)) {
+	if (!thresholds(m, tb, max_bytes) ||
+	    tb->cells > max_work / (m->ntrees > 0 ? m->ntrees : 1)) {
 		rf_table_free(tb);
 		return 0;
 	}

@@ -772,6 +772,6 @@ rf_load(const char *path)
 		fclose(fp);
 	m = rf_parse(buf, len, err_name(path));
 	free(buf);
-	rf_compile(m, RF_COMPILE_BYTES);
+	rf_compile_work(m, RF_COMPILE_BYTES, RF_COMPILE_WORK);
 	return m;
 }

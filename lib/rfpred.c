@@ -174,8 +174,7 @@ eval_report(const struct rf_model *m, const struct rf_pred_opts *o,
 }
 
 size_t
-rf_predict_run(const struct rf_model *m, const struct rf_pred_opts *o,
-    FILE *out)
+rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o, FILE *out)
 {
 	struct csv_reader *r = csv_open(o->input, o->delim, o->header);
 	struct csv_writer w;
@@ -216,6 +215,9 @@ rf_predict_run(const struct rf_model *m, const struct rf_pred_opts *o,
 			else
 				rf_recs_add(&recs, r);
 		}
+		/* A long input pays for the compiled table (bit-identical). */
+		if (more && o->compile && rf_compiled_bytes(m) == 0)
+			rf_compile(m, RF_COMPILE_BYTES);
 		run_block(&b, nth);
 		for (i = 0; i < b.n; i++)
 			outside += b.out[i];
