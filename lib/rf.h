@@ -21,7 +21,9 @@ struct rf_model;
  * the byte count and the checksum.  Any damage, truncation or foreign
  * file ends the program with "PATH: message" (exit 1).  A compiled
  * lookup table is built when the forest has at most RF_COMPILE_MAXDIM
- * inputs and the table fits RF_COMPILE_BYTES (see rf_compile).
+ * inputs, the table fits RF_COMPILE_BYTES and building it is cheap
+ * (RF_COMPILE_WORK); call rf_compile to build a larger one when many
+ * predictions will follow.
  */
 struct rf_model *rf_load(const char *path);
 
@@ -60,6 +62,10 @@ int rf_outside(const struct rf_model *m, const double *x);
 void rf_predict_rows(const struct rf_model *m, const double *x, size_t n,
     double *out);
 
+/* rf_predict_rows on nthreads threads; the results are the same. */
+void rf_predict_rows_mt(const struct rf_model *m, const double *x, size_t n,
+    double *out, int nthreads);
+
 /*
  * The trees' predictions at x: the standard deviation across the trees
  * (population form, divisor T) in *sd, and the mean in the return value
@@ -94,6 +100,13 @@ void rf_quantiles(const struct rf_model *m, const double *x,
  */
 int rf_compile(struct rf_model *m, size_t max_bytes);
 
+/* As rf_compile, but only when building the table costs at most
+ * max_work cell updates (cells times trees; 2^24 take some 20 ms). */
+int rf_compile_work(struct rf_model *m, size_t max_bytes, size_t max_work);
+
+/* What rf_load allows the automatic compilation. */
+#define RF_COMPILE_WORK ((size_t)1 << 24)
+
 /* Whether m has a compiled table, and its size in bytes. */
 size_t rf_compiled_bytes(const struct rf_model *m);
 
@@ -107,7 +120,7 @@ struct rf_params {
 	double mse_stop;	/* a node whose MSE < mse_stop is a leaf (0) */
 	double sample_fraction;	/* draws per tree / rows, in (0, 1] (1) */
 	int replace;		/* 1: bootstrap; 0: without replacement */
-	int normalize;		/* 1: split on the normalised target (Eq. 5) */
+	int normalize;		/* 1: mse_stop in Eq. 5's normalised units */
 	uint64_t seed;		/* RNG_DEFAULT_SEED */
 	int nthreads;		/* >= 1 */
 	int importance;		/* compute OOB permutation importance */
