@@ -150,6 +150,9 @@ cell() {	# class expected
 	if [ $st -ge 128 ]; then
 		why="$why, killed by a signal"
 	elif [ $st -ne 0 ]; then
+		# under make sanitize, LeakSanitizer may report what a die()
+		# leaves behind as the process exits: not a message of the tool
+		sed '/^==*$/,$d; /^$/d' "$work/err" >"$work/err1" && mv "$work/err1" "$work/err"
 		nl=$(wc -l <"$work/err")
 		first=$(head -n 1 "$work/err")
 		case $first in
