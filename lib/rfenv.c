@@ -16,25 +16,12 @@ struct pt {
 	double u, v;
 };
 
-static int pt_cmp(const void *a, const void *b);
 static double cross(const struct pt *o, const struct pt *a,
     const struct pt *b);
 static size_t chain(struct pt *s, size_t n, struct pt *h);
 static void build_hull(struct rf_model *m, struct rf_hull *h,
     const double *x, size_t n, struct pt *s, struct pt *tmp);
 static double unit(const struct rf_model *m, size_t i, double x);
-
-static int
-pt_cmp(const void *a, const void *b)
-{
-	const struct pt *p = a, *q = b;
-
-	if (p->u != q->u)
-		return p->u < q->u ? -1 : 1;
-	if (p->v != q->v)
-		return p->v < q->v ? -1 : 1;
-	return 0;
-}
 
 static double
 cross(const struct pt *o, const struct pt *a, const struct pt *b)
@@ -71,18 +58,43 @@ unit(const struct rf_model *m, size_t i, double x)
 	return r > 0 ? (x - m->xmin[i]) / r : 0;
 }
 
+/*
+ * Only the lowest and highest point of each distinct value of input i
+ * can be on the hull, and walking input i's values in order gives them
+ * sorted by (u, v) without a sort: O(rows) per pair.
+ */
 static void
 build_hull(struct rf_model *m, struct rf_hull *h, const double *x,
     size_t n, struct pt *s, struct pt *tmp)
 {
-	size_t r, k;
+	size_t r, k, nv = m->nvals[h->i];
+	double *lo = ereallocarray(NULL, nv, sizeof(*lo));
+	double *hi = ereallocarray(NULL, nv, sizeof(*hi));
 
-	for (r = 0; r < n; r++) {
-		s[r].u = unit(m, h->i, x[r * m->p + h->i]);
-		s[r].v = unit(m, h->j, x[r * m->p + h->j]);
+	for (k = 0; k < nv; k++) {
+		lo[k] = INFINITY;
+		hi[k] = -INFINITY;
 	}
-	qsort(s, n, sizeof(*s), pt_cmp);
-	k = chain(s, n, tmp);
+	for (r = 0; r < n; r++) {
+		double v = x[r * m->p + h->j];
+
+		k = m->rank[r * m->p + h->i];
+		lo[k] = v < lo[k] ? v : lo[k];
+		hi[k] = v > hi[k] ? v : hi[k];
+	}
+	for (k = 0, r = 0; k < nv; k++) {
+		double u = unit(m, h->i, m->vals[h->i][k]);
+
+		s[r].u = u;
+		s[r++].v = unit(m, h->j, lo[k]);
+		if (hi[k] > lo[k]) {
+			s[r].u = u;
+			s[r++].v = unit(m, h->j, hi[k]);
+		}
+	}
+	free(lo);
+	free(hi);
+	k = chain(s, r, tmp);
 	h->n = k;
 	h->pt = ereallocarray(NULL, 2 * k + 1, sizeof(*h->pt));
 	for (r = 0; r < k; r++) {

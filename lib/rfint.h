@@ -133,7 +133,8 @@ uint32_t *rf_zorder(const struct rf_model *m, const double *x, size_t n);
  * and compute maxleaf_sum. */
 void rf_finish(struct rf_model *m);
 
-/* Build the envelope hulls of m from the training inputs (rfenv.c). */
+/* Build the envelope of m from the training inputs (rfenv.c); needs
+ * m's ranges, values and ranks. */
 void rf_env_build(struct rf_model *m, const double *x, size_t n);
 
 /* Drop m's compiled table (rfcomp.c). */

@@ -779,7 +779,6 @@ model_new(const struct rf_data *d, const struct rf_params *prm)
 	m->nvals = ecalloc(d->p, sizeof(*m->nvals));
 	m->vals = ecalloc(d->p, sizeof(*m->vals));
 	m->rank = ereallocarray(NULL, d->n, d->p * sizeof(*m->rank));
-	rf_env_build(m, d->x, d->n);
 	return m;
 }
 
@@ -827,6 +826,7 @@ rf_train(const struct rf_data *d, const struct rf_params *prm,
 	c.imp_sum = ecalloc(d->p, sizeof(*c.imp_sum));
 	timespec_get(&c.start, TIME_UTC);
 	presort(&c);
+	rf_env_build(c.m, d->x, d->n);
 	c.zorder = rf_zorder(c.m, d->x, d->n);
 	if (mtx_init(&c.mu, mtx_plain) != thrd_success)
 		die("cannot create a mutex");
