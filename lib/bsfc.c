@@ -95,9 +95,11 @@ read_points(const char *path, size_t *n)
 		q.b = csv_num(r, ib);
 		if (isnan(q.n) || isnan(q.p) || isnan(q.b))
 			continue;
-		if (q.n <= 0 || q.p <= 0 || q.b <= 0)
+		if (q.n <= 0 || q.p <= 0 || q.b <= 0) {
+			free(pt);
 			die_at(csv_name(r), csv_line(r), "physically impossible "
 			    "row: speed, power and BSFC must be positive");
+		}
 		if (*n == cap) {
 			cap = cap ? 2 * cap : 256;
 			pt = ereallocarray(pt, cap, sizeof *pt);
@@ -129,9 +131,14 @@ bsfc_read_lines(const char *path, double gap_rpm)
 		sum = pt[j0].n;
 		for (i = j0 + 1; i < n && pt[i].n - pt[i - 1].n <= gap_rpm; i++)
 			sum += pt[i].n;
-		if (i - j0 < 2)
+		if (i - j0 < 2) {
+			double at = pt[j0].n;
+
+			free(pt);
+			bsfc_free_lines(l);
 			die("%s: the speed line at %g r/min has one point", path,
-			    pt[j0].n);
+			    at);
+		}
 		qsort(pt + j0, i - j0, sizeof *pt, by_power);
 		k = l->nlines++;
 		l->speed[k] = sum / (double)(i - j0);
