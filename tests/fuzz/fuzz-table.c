@@ -47,6 +47,18 @@ check_lookup(const struct table *t)
 		}
 }
 
+/* Equal values (-0 is written as 0, and equals it). */
+static int
+same(const double *a, const double *b, size_t n)
+{
+	size_t i;
+
+	for (i = 0; i < n; i++)
+		if (a[i] != b[i])
+			return 0;
+	return 1;
+}
+
 /* A table written back reads as the same table. */
 static void
 check_roundtrip(const struct table *t)
@@ -66,9 +78,8 @@ check_roundtrip(const struct table *t)
 		fz_fail("a written table does not load again");
 	if (j2.t->nx != t->nx || j2.t->ny != t->ny ||
 	    strcmp(j2.t->xname, t->xname) != 0 ||
-	    memcmp(j2.t->x, t->x, t->nx * sizeof(double)) != 0 ||
-	    memcmp(j2.t->y, t->y, t->ny * sizeof(double)) != 0 ||
-	    memcmp(j2.t->z, t->z, t->nx * t->ny * sizeof(double)) != 0)
+	    !same(j2.t->x, t->x, t->nx) || !same(j2.t->y, t->y, t->ny) ||
+	    !same(j2.t->z, t->z, t->nx * t->ny))
 		fz_fail("write and load changed the table");
 	table_free(j2.t);
 	free(buf);
