@@ -9,16 +9,6 @@
 #include "num.h"
 #include "unit.h"
 
-static char *
-datafile(const char *rel)
-{
-	const char *top = getenv("TOP");
-	static char buf[4096];
-
-	snprintf(buf, sizeof buf, "%s/data/%s", top ? top : ".", rel);
-	return buf;
-}
-
 /* Crank-angle mean of |Eq. 12| over one revolution, midpoint rule. */
 static double
 eq12_mean(double force, double radius, double ratio)
@@ -36,7 +26,7 @@ eq12_mean(double force, double radius, double ratio)
 static void
 test_paper_engine(void)
 {
-	struct eng *e = eng_load(datafile("paper-engine/engine.conf"));
+	struct eng *e = eng_load(unit_datafile("paper-engine/engine.conf"));
 	double vd = 8 * NUM_PI / 4 * 0.17 * 0.17 * 0.185, pf, eta, area;
 	struct eta_row row;
 
@@ -93,7 +83,7 @@ test_paper_engine(void)
 static void
 test_drag_engine(void)
 {
-	struct eng *e = eng_load(datafile("tno-40t/engine.conf"));
+	struct eng *e = eng_load(unit_datafile("tno-40t/engine.conf"));
 
 	CHECK(e->friction == ENG_FRICTION_DRAG, "friction = drag");
 	CHECK_NEAR(eng_friction_torque_nm(e, 560), 149.208, 1e-12,

@@ -15,16 +15,6 @@ static struct eng *eng;
 static struct mvem_par par;
 static struct mvem_src cs = { MVEM_SRC_CONST, 0.45, NULL, 0, NULL };
 
-static char *
-datafile(const char *rel)
-{
-	const char *top = getenv("TOP");
-	static char buf[4096];
-
-	snprintf(buf, sizeof buf, "%s/data/%s", top ? top : ".", rel);
-	return buf;
-}
-
 /* Steady state with the speed imposed at (n, pe) from a cold start. */
 static int
 steady_point(double n_rpm, double pe_kw, double h, struct mvem_sim *s)
@@ -261,7 +251,7 @@ test_tem_limiter(void)
 int
 main(void)
 {
-	eng = eng_load(datafile("paper-engine/engine.conf"));
+	eng = eng_load(unit_datafile("paper-engine/engine.conf"));
 	mvem_par_init(&par, eng);
 	test_balances();
 	test_step_halving();

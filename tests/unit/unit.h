@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /*
@@ -43,6 +44,17 @@ static int unit_failed;
 		unit_failed = 1; \
 	} \
 } while (0)
+
+/* The path of a file under the source tree's data/ ($TOP from the runner). */
+static inline char *
+unit_datafile(const char *rel)
+{
+	const char *top = getenv("TOP");
+	static char buf[4096];
+
+	snprintf(buf, sizeof buf, "%s/data/%s", top ? top : ".", rel);
+	return buf;
+}
 
 static int
 unit_done(void)
