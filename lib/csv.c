@@ -412,6 +412,7 @@ csv_writer_init(struct csv_writer *w, FILE *fp, char delim, int digits)
 	w->delim = delim;
 	w->digits = digits;
 	w->nfield = 0;
+	w->first_empty = 0;
 }
 
 void
@@ -421,6 +422,8 @@ csv_put_str(struct csv_writer *w, const char *s)
 
 	if (w->nfield++ > 0)
 		putc(w->delim, w->fp);
+	else
+		w->first_empty = s[0] == '\0';
 	if (w->delim == '\t') {
 		if (strpbrk(s, "\t\r\n") != NULL)
 			die("cannot write a TAB, CR or LF inside a TSV field");
@@ -457,8 +460,15 @@ csv_put_num(struct csv_writer *w, double x)
 void
 csv_end_row(struct csv_writer *w)
 {
+	/* a row of one empty field must not become an empty line */
+	if (w->nfield == 1 && w->first_empty) {
+		if (w->delim == '\t')
+			die("cannot write a TSV row of one empty field");
+		fputs("\"\"", w->fp);
+	}
 	putc('\n', w->fp);
 	w->nfield = 0;
+	w->first_empty = 0;
 }
 
 void

@@ -76,14 +76,18 @@ void csv_close(struct csv_reader *r);
 /*
  * Writer: fields are written as they come and a row ends with LF.  CSV
  * fields are quoted only when they hold the delimiter, a quote, CR or
- * LF, or start a row with '#' (which would read as a comment); a TSV field holding TAB, CR or LF is an error (die), since TSV has
- * no quoting.  Numbers go through num_format with `digits`.
+ * LF, or start a row with '#' (which would read as a comment), or are
+ * the lone empty field of a row (an empty line would be skipped on
+ * reading, so it is written as "").  A TSV field holding TAB, CR or LF,
+ * or a TSV row of one empty field, is an error (die), since TSV has no
+ * quoting.  Numbers go through num_format with `digits`.
  */
 struct csv_writer {
 	FILE *fp;
 	char delim;
 	int digits;	/* 0: round-trip; else significant digits */
 	size_t nfield;	/* fields written in the current row */
+	int first_empty;	/* the row's first field was an empty string */
 };
 
 void csv_writer_init(struct csv_writer *w, FILE *fp, char delim, int digits);

@@ -251,6 +251,7 @@ end_row(struct csv_writer *w, FILE *tmp)
 	}
 	putc('\0', tmp);
 	w->nfield = 0;
+	w->first_empty = 0;
 }
 
 /* Keep the values of the columns to normalise for the second pass. */

@@ -95,9 +95,10 @@ write_all(void *arg)
 }
 
 /*
- * A table the writer cannot give back unchanged by design: a lone empty
- * field (an empty line, skipped), a first written field starting with a
- * BOM, or in TSV (no quoting) with '#' (read back as a BOM, a comment).
+ * A table the writer cannot give back unchanged by design: a first
+ * written field starting with a BOM, or in TSV (no quoting) with '#'
+ * (read back as a BOM, a comment).  (A lone empty TSV field is refused
+ * by the writer.)
  */
 static int
 lossy(const struct table *t, int header, int tsv)
@@ -105,11 +106,6 @@ lossy(const struct table *t, int header, int tsv)
 	const char *p = t->text, *end = t->text + t->len;
 	size_t i;
 
-	if (t->ncols == 1)
-		for (; p < end; p += strlen(p) + 1)
-			if (*p == '\0')
-				return 1;
-	p = t->text;
 	if (!header)
 		for (i = 0; i < t->ncols; i++)
 			p += strlen(p) + 1;
@@ -139,7 +135,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		goto done;
 	if ((j.out = open_memstream(&out, &outlen)) == NULL)
 		abort();
-	bad = fz_try(write_all, &j);	/* a TAB or newline in a TSV field */
+	bad = fz_try(write_all, &j);	/* TSV: a TAB, newline, lone empty field */
 	fclose(j.out);
 	if (bad)
 		goto done;

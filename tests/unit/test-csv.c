@@ -125,11 +125,43 @@ test_writer(void)
 	    csv_parse_delim("\"") == -1, "delimiter arguments");
 }
 
+/* A one-column table with an empty value must not lose that row. */
+static void
+test_lone_empty_field(void)
+{
+	static const char *const col[] = { "name", "", "x" };
+	FILE *fp = tmpfile();
+	struct csv_writer w;
+	struct csv_reader *r;
+	char buf[64];
+	size_t i, len;
+	int n = 0, empty = 0;
+
+	csv_writer_init(&w, fp, ',', 0);
+	for (i = 0; i < 3; i++) {
+		csv_put_str(&w, col[i]);
+		csv_end_row(&w);
+	}
+	rewind(fp);
+	len = fread(buf, 1, sizeof buf - 1, fp);
+	buf[len] = '\0';
+	CHECK_STR(buf, "name\n\"\"\nx\n", "a lone empty field is written as \"\"");
+	rewind(fp);
+	r = csv_open_stream(fp, "e.csv", ',', 1);
+	while (csv_read(r)) {
+		n++;
+		empty += csv_field(r, 0)[0] == '\0';
+	}
+	csv_close(r);
+	CHECK(n == 2 && empty == 1, "the empty row reads back as a record");
+}
+
 int
 main(void)
 {
 	test_reader();
 	test_long_line();
 	test_writer();
+	test_lone_empty_field();
 	return unit_done();
 }
