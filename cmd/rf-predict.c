@@ -71,8 +71,8 @@ main(int argc, char **argv)
 		case 'p': o.digits = (int)opt_long_arg(st.name, st.arg, 1, 17);
 			break;
 		case 'm': model = st.arg; break;
-		case 'j': o.nthreads = (int)opt_long_arg(st.name, st.arg, 1,
-			    64); break;
+		case 'j': o.nthreads = opt_threads_arg(st.name, st.arg);
+			break;
 		case 'y': o.ycol = st.arg; break;
 		case 1: o.eval = 1; break;
 		case 2: o.spread = 1; break;

@@ -99,8 +99,8 @@ main(int argc, char **argv)
 			    1, 0x7fffffff); break;
 		case 's': o.prm.seed = (uint64_t)opt_long_arg(st.name, st.arg,
 			    0, 0x7fffffffffffffffL); break;
-		case 'j': o.prm.nthreads = (int)opt_long_arg(st.name, st.arg,
-			    1, 64); break;
+		case 'j': o.prm.nthreads = opt_threads_arg(st.name,
+			    st.arg); break;
 		case 'o': o.model_out = st.arg; break;
 		case 1: o.prm.mtry = (size_t)opt_long_arg(st.name, st.arg, 1,
 			    65535); break;

@@ -1,9 +1,11 @@
 /* opt: short and long command-line options, without getopt. */
+#include <limits.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "cpu.h"
 #include "csv.h"
 #include "err.h"
 #include "num.h"
@@ -152,6 +154,12 @@ opt_long_arg(const char *name, const char *arg, long min, long max)
 		opt_fail("option '%s': '%s' is not an integer from %ld to %ld",
 		    name, arg, min, max);
 	return v;
+}
+
+int
+opt_threads_arg(const char *name, const char *arg)
+{
+	return cpu_clamp_threads(opt_long_arg(name, arg, 1, LONG_MAX));
 }
 
 double

@@ -50,6 +50,12 @@ _Noreturn void opt_usage(void);
  * the option and the range.
  */
 long opt_long_arg(const char *name, const char *arg, long min, long max);
+
+/*
+ * A thread count (-j): an integer >= 1, else opt_fail; a count above the
+ * online processors is accepted and lowered to them (cpu_clamp_threads).
+ */
+int opt_threads_arg(const char *name, const char *arg);
 double opt_num_arg(const char *name, const char *arg, double min,
     double max);
 

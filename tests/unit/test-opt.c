@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cpu.h"
 #include "opt.h"
 #include "unit.h"
 
@@ -22,6 +23,19 @@ argv_of(const char *const *words, int n)
 		v[i] = strcpy(store[i], words[i]);
 	v[n] = NULL;
 	return v;
+}
+
+/* -j: any count >= 1 is accepted and lowered to the processors. */
+static void
+test_threads(void)
+{
+	int n = cpu_online();
+
+	CHECK(n >= 1, "the online processors are found on this machine");
+	CHECK(opt_threads_arg("-j", "1") == 1, "-j 1");
+	CHECK(opt_threads_arg("-j", "100000") == (n < CPU_MAX_THREADS ? n :
+	    CPU_MAX_THREADS), "-j 100000 is lowered to the processors");
+	CHECK(cpu_clamp_threads(2) == (n < 2 ? n : 2), "-j 2");
 }
 
 int
@@ -58,5 +72,6 @@ main(void)
 	CHECK(c == -1 && st.ind == 1, "- is an operand");
 	CHECK(opt_long_arg("-n", "12", 1, 100) == 12, "integer argument");
 	CHECK(opt_num_arg("-f", "0.25", 0, 1) == 0.25, "number argument");
+	test_threads();
 	return unit_done();
 }
