@@ -16,7 +16,8 @@
 
 static const char synopsis[] =
     "[-Hht] [-d delim] -e engine --eta src [-j threads] [-p digits]\n"
-    "                 [--step s] [--interval s] [--load-mode mode] [file]\n"
+    "                 [--step s] [--interval s] [--load-mode mode]\n"
+    "                 [--max-time s] [file]\n"
     "       mvem-sim --load-char [-Hht] [-d delim] -e engine --eta src\n"
     "                 [-j threads] [-p digits] [--speeds list] [--speed-tol r/min]\n"
     "                 [--step s] [--window s] [--tol-dx x] [--tol-rate x]\n"
@@ -46,6 +47,7 @@ help(void)
 "                        --load-char and --build-map)\n"
 "      --interval S      output interval of a scenario (default 0.1)\n"
 "      --load-mode M     dyno (default), propeller or generator\n"
+"      --max-time S      longest scenario accepted (default 86400 s)\n"
 "      --speeds LIST     speed lines kept (default 800,1000,1200,1400,1500)\n"
 "      --speed-tol R     a point is on a line within R r/min (default 10)\n"
 "      --markdown        --summary: a markdown table instead of CSV\n"
@@ -107,7 +109,7 @@ main(int argc, char **argv)
 		{ "speeds", OPT_ARG, 4 }, { "speed-tol", OPT_ARG, 5 },
 		{ "window", OPT_ARG, 6 }, { "tol-dx", OPT_ARG, 7 },
 		{ "tol-rate", OPT_ARG, 8 }, { "timeout", OPT_ARG, 9 },
-		{ "markdown", OPT_NOARG, 10 },
+		{ "markdown", OPT_NOARG, 10 }, { "max-time", OPT_ARG, 11 },
 		{ NULL, 0, 0 }
 	};
 	static double speeds[64] = { 800, 1000, 1200, 1400, 1500 };
@@ -131,6 +133,7 @@ main(int argc, char **argv)
 	o.nspeeds = 5;
 	o.speed_tol_rpm = 10;
 	o.interval_s = 0.1;
+	o.max_time_s = MVEM_MAX_TIME_DEFAULT;
 	o.load_dyno = 1;
 	mvem_steady_default(&o.steady);
 	while ((c = opt_next(&st, argc, argv, "Hhtd:e:j:p:", longopts)) != -1) {
@@ -143,7 +146,7 @@ main(int argc, char **argv)
 		case 'p': o.digits = (int)opt_long_arg(st.name, st.arg, 1, 17);
 			break;
 		case 'e': engine = st.arg; break;
-		case 'j': o.threads = (int)opt_long_arg(st.name, st.arg, 1, 64);
+		case 'j': o.threads = opt_threads_arg(st.name, st.arg);
 			break;
 		case 'E': eta = st.arg; break;
 		case 'L': run = RUN_LOADCHAR; break;
@@ -165,6 +168,8 @@ main(int argc, char **argv)
 		case 9: o.steady.t_max_s = opt_num_arg(st.name, st.arg, 0.01,
 		    1e6); break;
 		case 10: markdown = 1; break;
+		case 11: o.max_time_s = opt_num_arg(st.name, st.arg, 0, 1e9);
+			break;
 		}
 	}
 	if (argc - st.ind > 1)

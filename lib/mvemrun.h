@@ -26,7 +26,11 @@ struct mvem_run_opts {
 	enum mvem_load load;		/* propeller, generator (not dyno) */
 	int load_dyno;			/* dyno: the column decides */
 	double interval_s;		/* output interval */
+	double max_time_s;		/* longest scenario accepted */
 };
+
+/* Default bound on a scenario's last time (--max-time): one day. */
+#define MVEM_MAX_TIME_DEFAULT	86400.0
 
 /*
  * A column of the input: by name, or without a header (-H) by its
@@ -51,7 +55,9 @@ void mvem_load_char(const struct mvem_run_opts *o, struct csv_reader *r,
  * Transient scenario from r (columns t_s, n_set_rpm, and load_kw or
  * load_nm unless the load is the propeller law; without a header the
  * first three columns, the load in kW), piecewise linear
- * between rows, rows with equal times making steps.  Settles at the
+ * between rows, rows with equal times making steps.  A row whose time
+ * exceeds max_time_s is an error at its line (the bound keeps a typo
+ * from running for hours).  Settles at the
  * first row's inputs, then writes the time series every interval_s.  A
  * stall (n < n_set / 2) or an overspeed trip writes the rows so far and
  * dies with the time and the state.

@@ -56,6 +56,10 @@ read_scenario(const struct mvem_run_opts *o, struct csv_reader *r,
 		if (!(t >= 0) || (sc->n_rows > 0 && t < sc->t[sc->n_rows - 1]))
 			die_at(csv_name(r), csv_line(r), "field %zu (t_s): "
 			    "time missing, negative or decreasing", ct + 1);
+		if (t > o->max_time_s)
+			die_at(csv_name(r), csv_line(r), "field %zu (t_s): "
+			    "%g s is beyond the scenario bound of %g s "
+			    "(--max-time raises it)", ct + 1, t, o->max_time_s);
 		if (!(n > 0))
 			die_at(csv_name(r), csv_line(r), "field %zu "
 			    "(n_set_rpm): speed set point missing or not "

@@ -19,13 +19,19 @@ struct rf_model;
  * Load and validate a model file (man/rf-model.5): magic, version,
  * counts, names, finite numbers, feature and child indices, leaf rows,
  * the byte count and the checksum.  Any damage, truncation or foreign
- * file ends the program with "PATH: message" (exit 1).  A compiled
+ * file ends the program with "PATH: message" (exit 1), and so does a
+ * file larger than RF_MAX_MODEL_BYTES, refused before it is read whole.
+ * The counts of the header must fit the data that follows (a row's
+ * target takes 8 bytes, a tree at least 2), so the loader never
+ * allocates for more than the file holds.  A compiled
  * lookup table is built when the forest has at most RF_COMPILE_MAXDIM
  * inputs, the table fits RF_COMPILE_BYTES and building it is cheap
  * (RF_COMPILE_WORK); call rf_compile to build a larger one when many
  * predictions will follow.
  */
 struct rf_model *rf_load(const char *path);
+
+#define RF_MAX_MODEL_BYTES ((size_t)4 << 30)
 
 /* Free a model (NULL is a no-op). */
 void rf_free(struct rf_model *m);

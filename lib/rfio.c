@@ -63,6 +63,7 @@ static void r_leaves(struct rin *r, struct rf_model *m, size_t t,
 static void r_data(struct rin *r, struct rf_model *m);
 static uint32_t *order0(const struct rf_model *m);
 static void r_trees(struct rin *r, struct rf_model *m);
+static _Noreturn void too_large(const char *path);
 
 uint64_t
 rf_checksum(const unsigned char *buf, size_t len)
@@ -761,6 +762,13 @@ rf_parse(unsigned char *buf, size_t len, const char *name)
 	return m;
 }
 
+static _Noreturn void
+too_large(const char *path)
+{
+	die("%s: model file larger than the limit of %zu MiB", err_name(path),
+	    RF_MAX_MODEL_BYTES >> 20);
+}
+
 struct rf_model *
 rf_load(const char *path)
 {
@@ -769,13 +777,24 @@ rf_load(const char *path)
 	size_t len = 0, cap = 0, k;
 	struct rf_model *m;
 
+	/* a file that can seek tells its size before anything is read; a
+	 * pipe is read up to one byte past the limit */
+	if (fseek(fp, 0, SEEK_END) == 0) {
+		if (ftell(fp) > (long)RF_MAX_MODEL_BYTES)
+			too_large(path);
+		rewind(fp);
+	}
 	do {
-		if (cap - len < 65536) {
+		if (cap - len < 65536 && cap <= RF_MAX_MODEL_BYTES) {
 			cap = cap * 2 + 65536;
+			if (cap > RF_MAX_MODEL_BYTES + 1)
+				cap = RF_MAX_MODEL_BYTES + 1;
 			buf = erealloc(buf, cap);
 		}
 		k = fread(buf + len, 1, cap - len, fp);
 		len += k;
+		if (len > RF_MAX_MODEL_BYTES)
+			too_large(path);
 	} while (k > 0);
 	if (ferror(fp))
 		die("cannot read '%s':", path);

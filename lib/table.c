@@ -53,6 +53,9 @@ read_header(struct table *t, struct csv_reader *r)
 		    "after the row axis, found %zu", n - 1);
 	t->xname = estrdup(csv_colname(r, 0));
 	t->ny = n - 1;
+	if (2 * t->ny > TABLE_MAX_VALUES)
+		die_at(csv_name(r), 1, "the table holds more than %zu values "
+		    "(the limit)", TABLE_MAX_VALUES);
 	t->y = emalloc(t->ny * sizeof(double));
 	for (j = 0; j < t->ny; j++) {
 		if (num_parse(csv_colname(r, j + 1), &v) != NUM_OK)
@@ -72,8 +75,13 @@ read_rows(struct table *t, struct csv_reader *r, double zmin, double zmax)
 	double v;
 
 	while (csv_read(r)) {
+		if ((t->nx + 1) * t->ny > TABLE_MAX_VALUES)
+			die_at(csv_name(r), csv_line(r), "the table holds more "
+			    "than %zu values (the limit)", TABLE_MAX_VALUES);
 		if (t->nx == cap) {
 			cap = cap ? 2 * cap : 16;
+			if (cap * t->ny > TABLE_MAX_VALUES)
+				cap = TABLE_MAX_VALUES / t->ny;
 			t->x = ereallocarray(t->x, cap, sizeof(double));
 			t->z = ereallocarray(t->z, cap * t->ny, sizeof(double));
 		}

@@ -10,8 +10,11 @@
  * header is the row-axis name followed by the column-axis values, e.g.
  * "phi,800,1000,1200"; each row is a row-axis value followed by one
  * value per column.  Both axes strictly increasing with at least 2
- * points; every value a finite number.
+ * points; every value a finite number; at most TABLE_MAX_VALUES values
+ * (rows times columns, 128 MiB of doubles).
  */
+#define TABLE_MAX_VALUES	((size_t)1 << 24)
+
 struct table {
 	char *xname;	/* row-axis name ("phi", "lambda") */
 	size_t nx, ny;	/* rows, columns */
@@ -24,8 +27,9 @@ struct table {
 /*
  * Read a table from path; dies with "FILE:LINE: message" on any damage:
  * a header cell that is not a number, axes not strictly increasing,
- * fewer than 2 rows or columns, a missing or non-finite value, or a
- * value outside [zmin, zmax].
+ * fewer than 2 rows or columns, a missing or non-finite value, a
+ * value outside [zmin, zmax], or more than TABLE_MAX_VALUES values
+ * (refused at the row that would exceed it, before allocating for it).
  */
 struct table *table_load(const char *path, double zmin, double zmax);
 
