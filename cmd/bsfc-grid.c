@@ -13,7 +13,7 @@
 
 static const char synopsis[] =
     "[-ht] [-d delim] -e engine -m model | --measured file [-p digits]\n"
-    "                 [--line-gap rpm] [--speed from:to:step]\n"
+    "                 [--line-gap rpm] [--skip-missing] [--speed from:to:step]\n"
     "                 [--power from:to:step] [--full-load file] [--no-envelope]\n"
     "                 [--min-load frac] [--mark] [--matrix | --optimum | --propeller]\n"
     "                 [--propeller-k k] [--speed-input col] [--power-input col]";
@@ -32,6 +32,7 @@ help(void)
 "                          instead: linear along and between speed lines\n"
 "      --line-gap R        speeds further apart than R r/min are separate\n"
 "                          lines (default 20)\n"
+"      --skip-missing      --measured: drop rows with a missing value\n"
 "      --speed A:B:S       speeds from A to B by S r/min (default: the\n"
 "                          full-load curve's range, step 10)\n"
 "      --power A:B:S       powers in kW (default: step 1/50 of the maximum\n"
@@ -107,7 +108,7 @@ main(int argc, char **argv)
 		{ "propeller", OPT_NOARG, 8 }, { "propeller-k", OPT_ARG, 9 },
 		{ "speed-input", OPT_ARG, 10 }, { "power-input", OPT_ARG, 11 },
 		{ "measured", OPT_ARG, 12 }, { "line-gap", OPT_ARG, 13 },
-		{ "min-load", OPT_ARG, 14 },
+		{ "min-load", OPT_ARG, 14 }, { "skip-missing", OPT_NOARG, 15 },
 		{ NULL, 0, 0 }
 	};
 	struct opt_state st = { 1, NULL, NULL, 0, "" };
@@ -118,6 +119,7 @@ main(int argc, char **argv)
 	struct bsfc_lines *lines = NULL;
 	const char *speed_col = "n_rpm", *power_col = "pe_kw";
 	int c, have_speed = 0, have_power = 0, no_envelope = 0, modes = 0;
+	int skip_missing = 0;
 	long outside;
 	struct eng *e;
 	struct rf_model *m = NULL;
@@ -154,6 +156,7 @@ main(int argc, char **argv)
 		case 12: measured = st.arg; break;
 		case 13: gap = opt_num_arg(st.name, st.arg, 0, 1e5); break;
 		case 14: o.min_load = opt_num_arg(st.name, st.arg, 0, 1); break;
+		case 15: skip_missing = 1; break;
 		}
 	}
 	if (st.ind < argc)
@@ -161,6 +164,8 @@ main(int argc, char **argv)
 	if (engine == NULL || (model == NULL) == (measured == NULL))
 		opt_fail("an engine definition (-e) and either a model (-m) or "
 		    "--measured are required");
+	if (skip_missing && measured == NULL)
+		opt_fail("--skip-missing needs --measured");
 	if (modes > 1)
 		opt_fail("--matrix, --optimum and --propeller exclude each other");
 	if (!isnan(o.prop_k) && o.mode != BSFC_PROPELLER)
@@ -174,7 +179,8 @@ main(int argc, char **argv)
 		o.model = m = rf_load(model);
 		bsfc_bind_model(&o, speed_col, power_col);
 	} else
-		o.lines = lines = bsfc_read_lines(measured, gap);
+		o.lines = lines = bsfc_read_lines(measured, gap,
+		    skip_missing);
 	if (o.model != NULL && o.target == BSFC_TARGET_BSFC)
 		warnx("model target is bsfc_g_kwh: BSFC taken from the forest "
 		    "directly, eta_i from Eq. 4");

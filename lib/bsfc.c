@@ -77,24 +77,37 @@ by_power(const void *a, const void *b)
 	return x->p < y->p ? -1 : x->p > y->p;
 }
 
-/* Read the points of a measured map (dies on a bad or impossible row). */
+/* Read the points of a measured map (dies on a bad or impossible row,
+ * and on a missing value unless skip_missing). */
 static struct point *
-read_points(const char *path, size_t *n)
+read_points(const char *path, int skip_missing, size_t *n)
 {
 	struct csv_reader *r = csv_open(path, ',', 1);
-	size_t in = csv_col(r, "n_rpm"), ip = csv_col(r, "pe_kw");
-	size_t ib = csv_col(r, "bsfc_g_kwh"), cap = 0;
+	size_t col[3], j, cap = 0, skipped = 0;
 	struct point *pt = NULL;
+	double v[3];
 
+	col[0] = csv_col(r, "n_rpm");
+	col[1] = csv_col(r, "pe_kw");
+	col[2] = csv_col(r, "bsfc_g_kwh");
 	*n = 0;
 	while (csv_read(r)) {
 		struct point q;
 
-		q.n = csv_num(r, in);
-		q.p = csv_num(r, ip);
-		q.b = csv_num(r, ib);
-		if (isnan(q.n) || isnan(q.p) || isnan(q.b))
+		for (j = 0; j < 3; j++)
+			if (isnan(v[j] = csv_num(r, col[j])) && !skip_missing) {
+				free(pt);
+				die_at(csv_name(r), csv_line(r), "missing value "
+				    "in column '%s' (--skip-missing drops such "
+				    "rows)", csv_colname(r, col[j]));
+			}
+		q.n = v[0];
+		q.p = v[1];
+		q.b = v[2];
+		if (isnan(q.n) || isnan(q.p) || isnan(q.b)) {
+			skipped++;
 			continue;
+		}
 		if (q.n <= 0 || q.p <= 0 || q.b <= 0) {
 			free(pt);
 			die_at(csv_name(r), csv_line(r), "physically impossible "
@@ -106,6 +119,9 @@ read_points(const char *path, size_t *n)
 		}
 		pt[(*n)++] = q;
 	}
+	if (skipped > 0)
+		warnx("%s: %zu row%s with a missing value skipped", csv_name(r),
+		    skipped, skipped == 1 ? "" : "s");
 	if (*n == 0)
 		die_at(csv_name(r), 0, "no data rows");
 	csv_close(r);
@@ -113,11 +129,11 @@ read_points(const char *path, size_t *n)
 }
 
 struct bsfc_lines *
-bsfc_read_lines(const char *path, double gap_rpm)
+bsfc_read_lines(const char *path, double gap_rpm, int skip_missing)
 {
 	struct bsfc_lines *l = ecalloc(1, sizeof *l);
 	size_t n, i, k, j0;
-	struct point *pt = read_points(path, &n);
+	struct point *pt = read_points(path, skip_missing, &n);
 	double sum;
 
 	qsort(pt, n, sizeof *pt, by_speed);

@@ -63,10 +63,12 @@ void bsfc_bind_model(struct bsfc_opts *o, const char *speed_col,
 /*
  * Read measured points (columns n_rpm, pe_kw, bsfc_g_kwh) from path and
  * group them into speed lines: sorted by speed, a new line starts where
- * the speed jumps by more than gap_rpm.  Dies on a bad table or when a
- * line has fewer than two points.
+ * the speed jumps by more than gap_rpm.  Dies on a bad table, on a row
+ * with a missing value (unless skip_missing: then such rows are left out
+ * and counted on stderr) or when a line has fewer than two points.
  */
-struct bsfc_lines *bsfc_read_lines(const char *path, double gap_rpm);
+struct bsfc_lines *bsfc_read_lines(const char *path, double gap_rpm,
+    int skip_missing);
 void bsfc_free_lines(struct bsfc_lines *l);
 
 /*
