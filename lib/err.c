@@ -13,7 +13,7 @@ const char *err_prog = "mvem";
 static void (*cleanups[8])(void);
 
 static void vmessage(const char *file, long line, const char *fmt, va_list ap);
-static void run_cleanups(void);
+static _Noreturn void end_fatal(void);
 
 void
 err_init(const char *prog)
@@ -42,8 +42,15 @@ vmessage(const char *file, long line, const char *fmt, va_list ap)
 	fputc('\n', stderr);
 }
 
-static void
-run_cleanups(void)
+/*
+ * The end of a fatal error: the registered cleanups, then every output
+ * stream flushed (a streaming tool's rows so far reach the reader), then
+ * _Exit.  Not exit(): a die() may come from a worker thread while others
+ * run, and what the program still holds is returned by the system (the
+ * leak checkers would otherwise report every error path's live memory).
+ */
+static _Noreturn void
+end_fatal(void)
 {
 	size_t i;
 
@@ -54,6 +61,8 @@ run_cleanups(void)
 			cleanups[i] = NULL;
 			fn();
 		}
+	fflush(NULL);
+	_Exit(1);
 }
 
 void
@@ -64,8 +73,7 @@ die(const char *fmt, ...)
 	va_start(ap, fmt);
 	vmessage(NULL, 0, fmt, ap);
 	va_end(ap);
-	run_cleanups();
-	exit(1);
+	end_fatal();
 }
 
 void
@@ -76,8 +84,7 @@ die_at(const char *file, long line, const char *fmt, ...)
 	va_start(ap, fmt);
 	vmessage(file, line, fmt, ap);
 	va_end(ap);
-	run_cleanups();
-	exit(1);
+	end_fatal();
 }
 
 void

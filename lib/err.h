@@ -14,7 +14,9 @@ void err_init(const char *prog);
 /*
  * Print "prog: message" on stderr and exit 1.  A format ending in ':'
  * gets ": strerror(errno)" appended (the errno current at the call).
- * Registered cleanups (err_atexit) run before exiting.
+ * Registered cleanups (err_atexit) run, output streams are flushed, and
+ * the process ends with _Exit(1) (no atexit handlers: safe from a worker
+ * thread).
  */
 _Noreturn void die(const char *fmt, ...);
 
