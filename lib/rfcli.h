@@ -22,6 +22,20 @@ const char *rf_recs_field(const struct rf_recs *s, size_t i, size_t j);
 void rf_recs_clear(struct rf_recs *s);
 void rf_recs_free(struct rf_recs *s);
 
+/* A report row: key, then the string s, or the number x when s is NULL. */
+void rf_put_kv(struct csv_writer *w, const char *key, const char *s,
+    double x);
+
+/*
+ * The metrics of predictions h against targets y (n rows) as report rows:
+ * n, mse, rmse, mae, r2, rel_mae (paper Eq. 6-8) in the target's units,
+ * then mse_norm, rmse_norm, mae_norm, normalised with the range [ymin,
+ * ymax] of the training target (Eq. 5).  Each key is "PREFIX_name", or
+ * just the name when prefix is NULL.
+ */
+void rf_put_metrics(struct csv_writer *w, const char *prefix,
+    const double *h, const double *y, size_t n, double ymin, double ymax);
+
 /* What rf-train was asked to do. */
 struct rf_train_opts {
 	const char *input;	/* NULL or "-": stdin */

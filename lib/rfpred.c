@@ -147,30 +147,14 @@ eval_report(const struct rf_model *m, const struct rf_pred_opts *o,
     const double *h, const double *y, size_t n, size_t outside, FILE *out)
 {
 	struct csv_writer w;
-	struct stats_metrics s;
-	double ymin, ymax, r;
+	double ymin, ymax;
 
 	rf_target_range(m, &ymin, &ymax);
-	r = ymax - ymin > 0 ? ymax - ymin : 1;
-	stats_metrics(h, y, n, &s);
 	csv_writer_init(&w, out, o->delim, o->digits);
-#define KV(name, val) do { csv_put_str(&w, name); csv_put_num(&w, val); \
-	csv_end_row(&w); } while (0)
-	csv_put_str(&w, "key");
-	csv_put_str(&w, "value");
-	csv_end_row(&w);
-	KV("rows", (double)n);
-	KV("n", (double)s.n);
-	KV("outside", (double)outside);
-	KV("mse", s.mse);
-	KV("rmse", s.rmse);
-	KV("mae", s.mae);
-	KV("r2", s.r2);
-	KV("rel_mae", s.rel_mae);
-	KV("mse_norm", s.mse / (r * r));
-	KV("rmse_norm", s.rmse / r);
-	KV("mae_norm", s.mae / r);
-#undef KV
+	rf_put_kv(&w, "key", "value", 0);
+	rf_put_kv(&w, "rows", NULL, (double)n);
+	rf_put_kv(&w, "outside", NULL, (double)outside);
+	rf_put_metrics(&w, NULL, h, y, n, ymin, ymax);
 }
 
 size_t

@@ -42,12 +42,8 @@ static void shuffle(size_t *a, size_t n, uint64_t seed, uint64_t stream);
 static void make_set(const struct tab *t, const size_t *rows, size_t n,
     struct set *s);
 static void free_set(struct set *s);
-static void put_kv(struct csv_writer *w, const char *key, const char *s,
-    double x);
 static void put_params(struct csv_writer *w, const struct tab *t,
     const struct rf_params *prm);
-static void put_metrics(struct csv_writer *w, const char *set,
-    const double *h, const double *y, size_t n, double ymin, double ymax);
 static void report(const struct rf_train_opts *o, const struct tab *t,
     const struct set *tr, const struct rf_model *m,
     const struct rf_fit *fit, FILE *out);
@@ -206,35 +202,24 @@ free_set(struct set *s)
 }
 
 static void
-put_kv(struct csv_writer *w, const char *key, const char *s, double x)
-{
-	csv_put_str(w, key);
-	if (s != NULL)
-		csv_put_str(w, s);
-	else
-		csv_put_num(w, x);
-	csv_end_row(w);
-}
-
-static void
 put_params(struct csv_writer *w, const struct tab *t,
     const struct rf_params *prm)
 {
 	char buf[32];
 
 	snprintf(buf, sizeof(buf), "%llu", (unsigned long long)prm->seed);
-	put_kv(w, "target", csv_colname(t->r, t->ycol), 0);
-	put_kv(w, "inputs", NULL, (double)t->p);
-	put_kv(w, "trees", NULL, (double)prm->ntrees);
-	put_kv(w, "mtry", NULL, (double)rf_mtry(prm, t->p));
-	put_kv(w, "min_leaf", NULL, (double)prm->minleaf);
-	put_kv(w, "leaf_rule", prm->leaf_rows ? "rows" : "draws", 0);
-	put_kv(w, "max_depth", NULL, (double)prm->max_depth);
-	put_kv(w, "mse_stop", NULL, prm->mse_stop);
-	put_kv(w, "sample_fraction", NULL, prm->sample_fraction);
-	put_kv(w, "replace", NULL, prm->replace);
-	put_kv(w, "normalize", NULL, prm->normalize);
-	put_kv(w, "seed", buf, 0);
+	rf_put_kv(w, "target", csv_colname(t->r, t->ycol), 0);
+	rf_put_kv(w, "inputs", NULL, (double)t->p);
+	rf_put_kv(w, "trees", NULL, (double)prm->ntrees);
+	rf_put_kv(w, "mtry", NULL, (double)rf_mtry(prm, t->p));
+	rf_put_kv(w, "min_leaf", NULL, (double)prm->minleaf);
+	rf_put_kv(w, "leaf_rule", prm->leaf_rows ? "rows" : "draws", 0);
+	rf_put_kv(w, "max_depth", NULL, (double)prm->max_depth);
+	rf_put_kv(w, "mse_stop", NULL, prm->mse_stop);
+	rf_put_kv(w, "sample_fraction", NULL, prm->sample_fraction);
+	rf_put_kv(w, "replace", NULL, prm->replace);
+	rf_put_kv(w, "normalize", NULL, prm->normalize);
+	rf_put_kv(w, "seed", buf, 0);
 }
 
 static double
@@ -243,32 +228,6 @@ norm_mse(double mse, double ymin, double ymax)
 	double r = ymax - ymin;
 
 	return r > 0 ? mse / (r * r) : mse;
-}
-
-/* RMSE, R2, MAE (Eq. 6-8) of one set, in target units and normalised
- * with the training target's range (Eq. 5). */
-static void
-put_metrics(struct csv_writer *w, const char *set, const double *h,
-    const double *y, size_t n, double ymin, double ymax)
-{
-	struct stats_metrics s;
-	double r = ymax - ymin > 0 ? ymax - ymin : 1;
-	char key[64];
-
-	stats_metrics(h, y, n, &s);
-#define KV(name, val) do { \
-	snprintf(key, sizeof(key), "%s_%s", set, name); \
-	put_kv(w, key, NULL, val); } while (0)
-	KV("n", (double)s.n);
-	KV("mse", s.mse);
-	KV("rmse", s.rmse);
-	KV("mae", s.mae);
-	KV("r2", s.r2);
-	KV("rel_mae", s.rel_mae);
-	KV("mse_norm", s.mse / (r * r));
-	KV("rmse_norm", s.rmse / r);
-	KV("mae_norm", s.mae / r);
-#undef KV
 }
 
 static void
@@ -282,36 +241,36 @@ report(const struct rf_train_opts *o, const struct tab *t,
 
 	rf_target_range(m, &ymin, &ymax);
 	csv_writer_init(&w, out, o->delim, o->digits);
-	put_kv(&w, "key", "value", 0);
+	rf_put_kv(&w, "key", "value", 0);
 	put_params(&w, t, rf_model_params(m));
-	put_kv(&w, "rows", NULL, (double)t->n);
-	put_kv(&w, "train_rows", NULL, (double)t->ntrain);
-	put_kv(&w, "test_rows", NULL, (double)t->ntest);
-	put_kv(&w, "skipped_rows", NULL, (double)(t->n - t->ntrain -
+	rf_put_kv(&w, "rows", NULL, (double)t->n);
+	rf_put_kv(&w, "train_rows", NULL, (double)t->ntrain);
+	rf_put_kv(&w, "test_rows", NULL, (double)t->ntest);
+	rf_put_kv(&w, "skipped_rows", NULL, (double)(t->n - t->ntrain -
 	    t->ntest));
-	put_kv(&w, "nodes", NULL, (double)fit->nodes);
+	rf_put_kv(&w, "nodes", NULL, (double)fit->nodes);
 	h = ereallocarray(NULL, t->ntrain + t->ntest + 1, sizeof(*h));
-	put_metrics(&w, "train", fit->train_pred, tr->y, tr->d.n, ymin, ymax);
-	put_metrics(&w, "oob", fit->oob_pred, tr->y, tr->d.n, ymin, ymax);
+	rf_put_metrics(&w, "train", fit->train_pred, tr->y, tr->d.n, ymin, ymax);
+	rf_put_metrics(&w, "oob", fit->oob_pred, tr->y, tr->d.n, ymin, ymax);
 	if (t->ntest > 0) {
 		struct set ts;
 
 		make_set(t, t->test, t->ntest, &ts);
 		rf_predict_rows(m, ts.x, ts.d.n, h);
-		put_metrics(&w, "test", h, ts.y, ts.d.n, ymin, ymax);
+		rf_put_metrics(&w, "test", h, ts.y, ts.d.n, ymin, ymax);
 		free_set(&ts);
 	}
 	if (o->cv > 0) {
 		cross_validate(o, t, h);
-		put_metrics(&w, "cv", h, tr->y, tr->d.n, ymin, ymax);
+		rf_put_metrics(&w, "cv", h, tr->y, tr->d.n, ymin, ymax);
 	}
 	for (i = 0; fit->importance != NULL && i < t->p; i++) {
 		char *key = emalloc(strlen(t->names[i]) + 20);
 
 		sprintf(key, "importance_%s", t->names[i]);
-		put_kv(&w, key, NULL, fit->importance[i]);
+		rf_put_kv(&w, key, NULL, fit->importance[i]);
 		strcat(key, "_norm");
-		put_kv(&w, key, NULL, norm_mse(fit->importance[i], ymin, ymax));
+		rf_put_kv(&w, key, NULL, norm_mse(fit->importance[i], ymin, ymax));
 		free(key);
 	}
 	free(h);
