@@ -6,7 +6,10 @@
 # RF_BENCH_SETS (paper surf friedman big) data sets; RF_BENCH_BIG=1 runs
 # the references on the 1,000,000-row set too (minutes, gigabytes);
 # RF_BENCH_THREADS ("1 2").  Installs nothing: see the message printed
-# when a reference is missing.
+# when a reference is missing.  Memory is the peak resident size of one
+# fit (each tool reads VmHWM after its first fit: what a single training
+# run needs, without the allocator's fragmentation over repetitions);
+# peak_all_MB is the whole process's (/usr/bin/time), for reference.
 set -u
 B=${B:-build}
 TOP=${TOP:-$(cd "$(dirname "$0")/../.." && pwd)}
@@ -135,19 +138,20 @@ function v(line, key,   i, a, n, kv) {
 	if (!(k in bt) || v($0, "train_cpu_s") < bt[k]) bt[k] = v($0, "train_cpu_s")
 	if (!(k in btw) || v($0, "train_s") < btw[k]) btw[k] = v($0, "train_s")
 	if (!(k in bp) || v($0, "predict_s") < bp[k]) bp[k] = v($0, "predict_s")
-	if (!(k in bm) || v($0, "peak_kb") < bm[k]) bm[k] = v($0, "peak_kb")
+	if (!(k in bm) || v($0, "fit_peak_kb") < bm[k]) bm[k] = v($0, "fit_peak_kb")
 	if (t == "ranger") rs[k] = v($0, "model_bytes")
 	if (!(k in bo) || v($0, "oob_mse") < bo[k]) bo[k] = v($0, "oob_mse")
 	if (!(k in bte) || v($0, "test_mse") < bte[k]) bte[k] = v($0, "test_mse") } }
 END {
-	printf "%-8s %-8s %2s %9s %9s %9s %9s %8s %8s %11s %11s\n", "data", "tool",
-	    "j", "train_s", "train_cpu", "pred_s", "pred_cpu", "peak_MB", "model_MB",
-	    "oob_mse", "test_mse"
+	printf "%-8s %-8s %2s %9s %9s %9s %9s %8s %8s %8s %11s %11s\n", "data", "tool",
+	    "j", "train_s", "train_cpu", "pred_s", "pred_cpu", "peak_MB", "all_MB",
+	    "model_MB", "oob_mse", "test_mse"
 	for (i = 1; i <= NR; i++) if (i in r) { l = r[i]
-		printf "%-8s %-8s %2s %9.4f %9.4f %9.4f %9.4f %8.1f %8.1f %11.5g %11.5g\n",
+		printf "%-8s %-8s %2s %9.4f %9.4f %9.4f %9.4f %8.1f %8.1f %8.1f %11.5g %11.5g\n",
 		    v(l, "data"), v(l, "tool"), v(l, "threads"), v(l, "train_s"),
 		    v(l, "train_cpu_s"), v(l, "predict_s"), v(l, "predict_cpu_s"),
-		    v(l, "peak_kb") / 1024, v(l, "model_bytes") / 1048576,
+		    v(l, "fit_peak_kb") / 1024, v(l, "peak_kb") / 1024,
+		    v(l, "model_bytes") / 1048576,
 		    v(l, "oob_mse"), v(l, "test_mse") }
 	print ""
 	print "ratios, faster reference / ours (train: CPU time; predict: wall time of 100,000 rows):"
@@ -156,7 +160,7 @@ END {
 		printf "%-8s %-8s j=%s train %.1fx (wall %.1fx)  predict %.1fx  memory %.2f  model/ranger %.2f  oob %.3f  test %.3f\n",
 		    v(l, "data"), v(l, "tool"), v(l, "threads"),
 		    bt[k] / v(l, "train_cpu_s"), btw[k] / v(l, "train_s"),
-		    bp[k] / v(l, "predict_s"), v(l, "peak_kb") / bm[k],
+		    bp[k] / v(l, "predict_s"), v(l, "fit_peak_kb") / bm[k],
 		    (k in rs) ? v(l, "model_bytes") / rs[k] : 0,
 		    v(l, "oob_mse") / bo[k], v(l, "test_mse") / bte[k] }
 }' "$work/results"

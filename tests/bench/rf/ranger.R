@@ -10,6 +10,12 @@ p <- ncol(tr) - 1
 names(tr)[p + 1] <- "target"; names(ts)[p + 1] <- "target"
 tw <- tc <- pw <- pc <- numeric(0)
 oob <- test <- 0
+# the peak of one fit (VmHWM, kB), as rfbench.c
+hwm <- function() {
+	l <- grep("^VmHWM:", readLines("/proc/self/status"), value = TRUE)
+	as.numeric(gsub("[^0-9]", "", l))
+}
+fit_peak <- -1
 for (k in seq_len(reps)) {
 	t0 <- proc.time()
 	rf <- ranger(target ~ ., data = tr, num.trees = trees, mtry = mtry,
@@ -20,6 +26,7 @@ for (k in seq_len(reps)) {
 	oob <- oob + rf$prediction.error / reps
 	test <- test + mean((predict(rf, ts, num.threads = threads)$predictions -
 	    ts$target)^2) / reps
+	if (k == 1) fit_peak <- hwm()
 }
 for (k in seq_len(min(reps, 3))) {
 	t0 <- proc.time()
@@ -30,6 +37,6 @@ for (k in seq_len(min(reps, 3))) {
 saveRDS(rf, a[8])
 med <- function(v) sort(v)[length(v) %/% 2 + 1]
 nodes <- sum(sapply(rf$forest$child.nodeIDs, function(t) length(t[[1]])))
-cat(sprintf("train_s=%.4f train_cpu_s=%.4f predict_s=%.4f predict_cpu_s=%.4f oob_mse=%.6g test_mse=%.6g nodes=%d model_bytes=%d\n",
+cat(sprintf("train_s=%.4f train_cpu_s=%.4f predict_s=%.4f predict_cpu_s=%.4f oob_mse=%.6g test_mse=%.6g nodes=%d model_bytes=%d fit_peak_kb=%.0f\n",
     med(tw), med(tc), med(pw), med(pc), oob, test, nodes,
-    file.size(a[8])))
+    file.size(a[8]), fit_peak))

@@ -16,8 +16,11 @@
  * needs only the inputs).  Prints one line of key=value: train_s,
  * train_cpu_s (medians over reps), predict_s, predict_cpu_s (query rows,
  * medians of at most 3), oob_mse, test_mse (means over the reps, whose
- * seeds are 1, 2, ...), nodes, model_bytes.  With "compile" the forest is
- * compiled before predicting.
+ * seeds are 1, 2, ...), nodes, model_bytes, and fit_peak_kb: the peak
+ * resident memory (Linux's VmHWM) after the first fit and its test
+ * prediction, i.e. that of one training run: later repetitions only add
+ * the allocator's fragmentation.  With "compile" the forest is compiled
+ * before predicting.
  */
 
 struct tab {
@@ -28,6 +31,7 @@ struct tab {
 
 static void load(const char *path, struct tab *t, size_t p);
 static double now(void);
+static long peak_kb(void);
 static double cpu(void);
 static int dbl_cmp(const void *a, const void *b);
 static double median(double *v, int n);
@@ -65,6 +69,23 @@ now(void)
 	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
+/* VmHWM of /proc/self/status in kB, -1 when it cannot be read. */
+static long
+peak_kb(void)
+{
+	FILE *fp = fopen("/proc/self/status", "r");
+	char line[256];
+	long kb = -1;
+
+	if (fp == NULL)
+		return -1;
+	while (fgets(line, sizeof line, fp) != NULL)
+		if (strncmp(line, "VmHWM:", 6) == 0)
+			kb = atol(line + 6);
+	fclose(fp);
+	return kb;
+}
+
 static double
 cpu(void)
 {
@@ -99,7 +120,7 @@ main(int argc, char **argv)
 	double oob = 0, test = 0;
 	int k, reps, preps;
 	FILE *fp;
-	long bytes;
+	long bytes, fit_peak = -1;
 
 	err_init("rfbench");
 	if (argc < 9)
@@ -141,6 +162,8 @@ main(int argc, char **argv)
 		stats_metrics(h, ts.y, ts.n, &s);
 		oob += fit.oob_mse / reps;
 		test += s.mse / reps;
+		if (k == 0)
+			fit_peak = peak_kb();
 	}
 	rf_save(m, argv[8]);
 	fp = fopen(argv[8], "rb");
@@ -157,8 +180,8 @@ main(int argc, char **argv)
 	}
 	printf("train_s=%.4f train_cpu_s=%.4f predict_s=%.4f "
 	    "predict_cpu_s=%.4f oob_mse=%.6g test_mse=%.6g nodes=%zu "
-	    "model_bytes=%ld compiled=%zu\n", median(tw, reps), median(tc, reps),
-	    median(pw, preps), median(pc, preps), oob, test,
-	    rf_nnodes(m), bytes, rf_compiled_bytes(m));
+	    "model_bytes=%ld compiled=%zu fit_peak_kb=%ld\n", median(tw, reps),
+	    median(tc, reps), median(pw, preps), median(pc, preps), oob, test,
+	    rf_nnodes(m), bytes, rf_compiled_bytes(m), fit_peak);
 	return 0;
 }

@@ -1,6 +1,6 @@
 # sk.py: scikit-learn's RandomForestRegressor on the bench data (tests/bench/rf.sh).
 # usage: python3 sk.py train.csv test.csv query.csv trees threads reps mtry model
-import pickle, os, sys, time
+import pickle, os, resource, sys, time
 import numpy as np
 from sklearn.ensemble import RandomForestRegressor
 
@@ -23,6 +23,8 @@ for k in range(reps):
     tw.append(time.perf_counter() - t0); tc.append(time.process_time() - c0)
     oob += float(np.mean((rf.oob_prediction_ - y) ** 2)) / reps
     test += float(np.mean((rf.predict(ts[:, :p]) - ts[:, p]) ** 2)) / reps
+    if k == 0:  # the peak of one fit (kB on Linux), as rfbench.c
+        fit_peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 for k in range(min(reps, 3)):
     t0, c0 = time.perf_counter(), time.process_time()
     rf.predict(q[:, :p])
@@ -32,5 +34,6 @@ with open(sys.argv[8], "wb") as f:
 nodes = sum(e.tree_.node_count for e in rf.estimators_)
 med = lambda v: sorted(v)[len(v) // 2]
 print("train_s=%.4f train_cpu_s=%.4f predict_s=%.4f predict_cpu_s=%.4f "
-      "oob_mse=%.6g test_mse=%.6g nodes=%d model_bytes=%d" % (med(tw), med(tc),
-      med(pw), med(pc), oob, test, nodes, os.path.getsize(sys.argv[8])))
+      "oob_mse=%.6g test_mse=%.6g nodes=%d model_bytes=%d fit_peak_kb=%d" % (
+      med(tw), med(tc), med(pw), med(pc), oob, test, nodes,
+      os.path.getsize(sys.argv[8]), fit_peak))
