@@ -15,14 +15,15 @@
 #include "opt.h"
 
 static const char synopsis[] =
-    "[-Hht] [-d delim] -e engine --eta src [-j threads] [-p digits]\n"
-    "                 [--step s] [--interval s] [--load-mode mode]\n"
-    "                 [--max-time s] [file]\n"
-    "       mvem-sim --load-char [-Hht] [-d delim] -e engine --eta src\n"
-    "                 [-j threads] [-p digits] [--speeds list] [--speed-tol r/min]\n"
-    "                 [--step s] [--window s] [--tol-dx x] [--tol-rate x]\n"
-    "                 [--timeout s] [file]\n"
-    "       mvem-sim --build-map [-Hht] [-d delim] -e engine [-p digits] [file]\n"
+    "[-Hht] [-d delim] -e engine [--set key=value] --eta src\n"
+    "                 [-j threads] [-p digits] [--step s] [--interval s]\n"
+    "                 [--load-mode mode] [--max-time s] [file]\n"
+    "       mvem-sim --load-char [-Hht] [-d delim] -e engine [--set key=value]\n"
+    "                 --eta src [-j threads] [-p digits] [--speeds list]\n"
+    "                 [--speed-tol r/min] [--step s] [--window s]\n"
+    "                 [--tol-dx x] [--tol-rate x] [--timeout s] [file]\n"
+    "       mvem-sim --build-map [-Hht] [-d delim] -e engine [--set key=value]\n"
+    "                 [-p digits] [file]\n"
     "       mvem-sim --summary [-Hht] [-d delim] [-p digits] [--markdown] [file]";
 
 enum { RUN_SCENARIO, RUN_LOADCHAR, RUN_MAP, RUN_SUMMARY };
@@ -38,6 +39,7 @@ help(void)
 "speed imposed; with --build-map, training rows to the Method 1 eta_i map;\n"
 "with --summary, load-characteristic rows to an error table.\n\n"
 "  -e, --engine FILE     engine definition (engine.conf(5))\n"
+"      --set KEY=VALUE   override a key of the engine file (repeatable)\n"
 "      --eta SRC         efficiency: rf:FILE, map:FILE or const:X\n"
 "  -j, --threads N       operating points in parallel (default 1)\n"
 "  -p, --precision N     print N significant digits (default round-trip)\n"
@@ -110,9 +112,12 @@ main(int argc, char **argv)
 		{ "window", OPT_ARG, 6 }, { "tol-dx", OPT_ARG, 7 },
 		{ "tol-rate", OPT_ARG, 8 }, { "timeout", OPT_ARG, 9 },
 		{ "markdown", OPT_NOARG, 10 }, { "max-time", OPT_ARG, 11 },
+		{ "set", OPT_ARG, 12 },
 		{ NULL, 0, 0 }
 	};
 	static double speeds[64] = { 800, 1000, 1200, 1400, 1500 };
+	static const char *sets[64];
+	size_t nsets = 0;
 	struct opt_state st = { 1, NULL, NULL, 0, "" };
 	struct mvem_run_opts o;
 	struct mvem_par par;
@@ -170,10 +175,15 @@ main(int argc, char **argv)
 		case 10: markdown = 1; break;
 		case 11: o.max_time_s = opt_num_arg(st.name, st.arg, 0, 1e9);
 			break;
+		case 12: if (nsets == 64)
+				opt_fail("--set: at most 64 overrides");
+			sets[nsets++] = st.arg; break;
 		}
 	}
 	if (argc - st.ind > 1)
 		opt_fail("too many operands");
+	if (nsets > 0 && engine == NULL)
+		opt_fail("--set needs an engine definition (-e file)");
 	if (markdown && run != RUN_SUMMARY)
 		opt_fail("--markdown needs --summary");
 	if (st.ind < argc)
@@ -190,7 +200,7 @@ main(int argc, char **argv)
 	if (eta != NULL)
 		src = mvem_src_open(eta);
 	if (engine != NULL) {
-		e = eng_load(engine);
+		e = eng_load_set(engine, sets, nsets);
 		mvem_par_init(&par, e);
 		o.par = &par;
 	}

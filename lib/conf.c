@@ -8,7 +8,6 @@
 #include "err.h"
 
 static char *read_line(FILE *fp, const char *path, long line, int *eof);
-static char *trim(char *s);
 static void add_entry(struct conf *c, char *s, long line);
 
 /* Read one line of any length; *eof is set when the file has ended. */
@@ -35,8 +34,8 @@ read_line(FILE *fp, const char *path, long line, int *eof)
 	return s;
 }
 
-static char *
-trim(char *s)
+char *
+conf_trim(char *s)
 {
 	char *end;
 
@@ -55,14 +54,14 @@ add_entry(struct conf *c, char *s, long line)
 
 	if ((p = strchr(s, '#')) != NULL)
 		*p = '\0';
-	s = trim(s);
+	s = conf_trim(s);
 	if (*s == '\0')
 		return;
 	if ((eq = strchr(s, '=')) == NULL)
 		die_at(c->path, line, "expected 'key = value'");
 	*eq = '\0';
-	key = trim(s);
-	value = trim(eq + 1);
+	key = conf_trim(s);
+	value = conf_trim(eq + 1);
 	if (*key == '\0')
 		die_at(c->path, line, "missing key before '='");
 	for (p = key; *p != '\0'; p++)

@@ -35,4 +35,7 @@ char *conf_path(const struct conf *c, const char *value);
 
 void conf_free(struct conf *c);
 
+/* s without leading and trailing blanks and tabs (in place). */
+char *conf_trim(char *s);
+
 #endif

@@ -18,8 +18,11 @@ const struct eng_keyinfo eng_keys[ENG_NKEYS] = {
 };
 
 static enum eng_key find_key(const char *key);
-static void parse_value(struct eng *e, enum eng_key k, const char *v);
-static void parse_curve(struct eng *e, enum eng_key k, const char *v);
+static void parse_value(struct eng *e, enum eng_key k, const char *v,
+    const char *where, long line);
+static void parse_curve(struct eng *e, enum eng_key k, const char *v,
+    const char *where, long line);
+static void apply_sets(struct eng *e, const char *const *set, size_t nset);
 static void read_curve_file(struct eng *e, const struct conf *c,
     enum eng_key file, enum eng_key scol, const char *sdef,
     enum eng_key tcol, const char *tdef, double sign,
@@ -41,7 +44,8 @@ find_key(const char *key)
 
 /* Parse "x:y x:y ..." (blanks or commas between pairs). */
 static void
-parse_curve(struct eng *e, enum eng_key k, const char *v)
+parse_curve(struct eng *e, enum eng_key k, const char *v, const char *where,
+    long line)
 {
 	struct eng_curve *cv = &e->curve[k];
 	char *s = estrdup(v), *tok, *colon;
@@ -49,15 +53,15 @@ parse_curve(struct eng *e, enum eng_key k, const char *v)
 
 	for (tok = strtok(s, " \t,"); tok != NULL; tok = strtok(NULL, " \t,")) {
 		if ((colon = strchr(tok, ':')) == NULL)
-			die_at(e->path, e->line[k], "%s: expected 'x:y' pairs, "
+			die_at(where, line, "%s: expected 'x:y' pairs, "
 			    "found '%s'", eng_keys[k].key, tok);
 		*colon = '\0';
 		if (num_parse(tok, &x) != NUM_OK ||
 		    num_parse(colon + 1, &y) != NUM_OK)
-			die_at(e->path, e->line[k], "%s: invalid number in "
+			die_at(where, line, "%s: invalid number in "
 			    "pair '%s:%s'", eng_keys[k].key, tok, colon + 1);
 		if (cv->n > 0 && x <= cv->x[cv->n - 1])
-			die_at(e->path, e->line[k], "%s: x values must "
+			die_at(where, line, "%s: x values must "
 			    "increase", eng_keys[k].key);
 		cv->x = ereallocarray(cv->x, cv->n + 1, sizeof(double));
 		cv->y = ereallocarray(cv->y, cv->n + 1, sizeof(double));
@@ -67,11 +71,13 @@ parse_curve(struct eng *e, enum eng_key k, const char *v)
 	}
 	free(s);
 	if (cv->n == 0)
-		die_at(e->path, e->line[k], "%s: empty curve", eng_keys[k].key);
+		die_at(where, line, "%s: empty curve", eng_keys[k].key);
 }
 
+/* Parse v into key k; errors name `where` and `line` (0: none). */
 static void
-parse_value(struct eng *e, enum eng_key k, const char *v)
+parse_value(struct eng *e, enum eng_key k, const char *v, const char *where,
+    long line)
 {
 	const struct eng_keyinfo *ki = &eng_keys[k];
 	char lo[NUM_BUFSZ], hi[NUM_BUFSZ];
@@ -80,24 +86,28 @@ parse_value(struct eng *e, enum eng_key k, const char *v)
 
 	switch (ki->type) {
 	case ENG_STR:
+		free(e->str[k]);
 		e->str[k] = estrdup(v);
 		return;
 	case ENG_CURVE:
-		parse_curve(e, k, v);
+		free(e->curve[k].x);
+		free(e->curve[k].y);
+		memset(&e->curve[k], 0, sizeof(e->curve[k]));
+		parse_curve(e, k, v, where, line);
 		return;
 	case ENG_INT:
 		if (num_parse_long(v, (long)ki->min, (long)ki->max, &n) != 0)
-			die_at(e->path, e->line[k], "%s: '%s' is not an integer "
+			die_at(where, line, "%s: '%s' is not an integer "
 			    "from %ld to %ld", ki->key, v, (long)ki->min,
 			    (long)ki->max);
 		e->num[k] = (double)n;
 		return;
 	case ENG_NUM:
 		if (num_parse(v, &x) != NUM_OK)
-			die_at(e->path, e->line[k], "%s: invalid number '%s'",
+			die_at(where, line, "%s: invalid number '%s'",
 			    ki->key, v);
 		if (x < ki->min || x > ki->max)
-			die_at(e->path, e->line[k], "%s: %s %s is out of the "
+			die_at(where, line, "%s: %s %s is out of the "
 			    "range %s to %s", ki->key, v, ki->unit,
 			    num_format(lo, ki->min, 0), num_format(hi, ki->max, 0));
 		e->num[k] = x;
@@ -191,8 +201,40 @@ derive(struct eng *e, const struct conf *c)
 		    &e->full_load);
 }
 
+/* The --set overrides "key=value", after the file, before the checks. */
+static void
+apply_sets(struct eng *e, const char *const *set, size_t nset)
+{
+	size_t i;
+
+	for (i = 0; i < nset; i++) {
+		char *s = estrdup(set[i]), *eq = strchr(s, '='), *key, *val;
+		enum eng_key k;
+
+		if (eq == NULL)
+			die("--set: expected key=value, not '%s'", set[i]);
+		*eq = '\0';
+		key = conf_trim(s);
+		val = conf_trim(eq + 1);
+		if ((k = find_key(key)) == ENG_NKEYS)
+			die("--set: unknown key '%s'", key);
+		if (*val == '\0')
+			die("--set: %s: empty value", key);
+		parse_value(e, k, val, "--set", 0);
+		e->set[k] = 1;
+		e->line[k] = 0;
+		free(s);
+	}
+}
+
 struct eng *
 eng_load(const char *path)
+{
+	return eng_load_set(path, NULL, 0);
+}
+
+struct eng *
+eng_load_set(const char *path, const char *const *set, size_t nset)
 {
 	struct conf *c = conf_read(path);
 	struct eng *e = ecalloc(1, sizeof *e);
@@ -208,8 +250,9 @@ eng_load(const char *path)
 			    c->e[i].key);
 		e->set[key] = 1;
 		e->line[key] = c->e[i].line;
-		parse_value(e, key, c->e[i].value);
+		parse_value(e, key, c->e[i].value, path, c->e[i].line);
 	}
+	apply_sets(e, set, nset);
 	for (k = 0; k < ENG_NKEYS; k++)
 		if (eng_keys[k].group == ENG_CORE && !e->set[k])
 			die_at(path, 0, "missing key '%s'", eng_keys[k].key);

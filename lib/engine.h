@@ -59,6 +59,14 @@ struct eng {
  */
 struct eng *eng_load(const char *path);
 
+/*
+ * As eng_load, then override keys with the nset strings "key=value" of
+ * set (a value as in the file; a curve replaces the file's), checked as
+ * the file's lines are, with errors naming "--set"; the checks of
+ * missing keys and consistency come after the overrides.
+ */
+struct eng *eng_load_set(const char *path, const char *const *set, size_t nset);
+
 void eng_free(struct eng *e);
 
 /* Die "FILE: missing key 'k' (needed by ...)" for each absent key of

@@ -105,10 +105,13 @@ static double fuel(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, struct mvem_out *o, double *dxi);
 static void set_fuel(const struct mvem_par *p, const struct mvem_in *in,
     double q, struct mvem_out *o);
+static double t_em_of(const struct mvem_par *p, const struct mvem_out *o);
 static void exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
     struct mvem_out *o);
+static double fuel_actuator(const struct mvem_par *p,
+    const struct mvem_in *in, const double *x, struct mvem_out *o);
 static void turbine(const struct mvem_par *p, double p_im, double p_em,
-    double w_tc, struct mvem_out *o);
+    double w_tc, double t_t, struct mvem_out *o);
 static double load_torque(const struct mvem_par *p, const struct mvem_in *in,
     double w);
 
@@ -190,6 +193,8 @@ mvem_par_init(struct mvem_par *p, const struct eng *e)
 	p->ti_s = v[ENG_K_gov_ti_s];
 	p->droop = eng_get_or(e, ENG_K_gov_droop, 0);
 	p->fc_tau_s = eng_get_or(e, ENG_K_fuelctl_tau_s, 0.3);
+	p->act_tau_s = eng_get_or(e, ENG_K_fuel_act_tau_s, 0);
+	p->tem_tau_s = eng_get_or(e, ENG_K_t_em_tau_s, 0);
 	p->n_gov_rpm = v[ENG_K_overspeed_gov] * p->n_r_rpm;
 	p->n_trip_rpm = v[ENG_K_overspeed_trip] * p->n_r_rpm;
 	p->t_em_lim = e->set[ENG_K_t_em_limit_c] ?
@@ -230,6 +235,8 @@ mvem_cold_state(const struct mvem_par *p, double n_rpm, double q0_pu,
 	x[MVEM_PEM] = p->p_es;
 	x[MVEM_WTC] = 2000;
 	x[MVEM_XI] = q0_pu;
+	x[MVEM_QACT] = q0_pu;
+	x[MVEM_TEMD] = p->t_amb;
 }
 
 /* y^(gamma/(gamma - 1)): y^3 sqrt(y) for air's 1.4, else pow. */
@@ -363,6 +370,15 @@ set_fuel(const struct mvem_par *p, const struct mvem_in *in, double q,
 	    mvem_src_eta(in->src, o->lambda, o->n_rpm, NAN);
 }
 
+/* (E10): exhaust temperature by energy balance at the current fuel. */
+static double
+t_em_of(const struct mvem_par *p, const struct mvem_out *o)
+{
+	double a = (1 - o->eta_i - p->xi_w) * p->hu_cpe;
+
+	return o->t_im + a * o->mf_kg_s / (o->w_e + o->mf_kg_s + 1e-9);
+}
+
 /* (E10) and the optional exhaust-temperature limiter. */
 static void
 exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
@@ -370,7 +386,7 @@ exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
 {
 	double a = (1 - o->eta_i - p->xi_w) * p->hu_cpe, r, mf;
 
-	o->t_em = o->t_im + a * o->mf_kg_s / (o->w_e + o->mf_kg_s + 1e-9);
+	o->t_em = t_em_of(p, o);
 	if (p->t_em_lim > 0 && o->t_em > p->t_em_lim && a > 0) {
 		/* the fuel that gives T_em = limit at this air flow */
 		r = (p->t_em_lim - o->t_im) / a;
@@ -379,15 +395,33 @@ exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
 			set_fuel(p, in, o->q_pu * mf / o->mf_kg_s, o);
 			o->limiter |= MVEM_LIM_TEM;
 		}
-		o->t_em = o->t_im + a * o->mf_kg_s /
-		    (o->w_e + o->mf_kg_s + 1e-9);
+		o->t_em = t_em_of(p, o);
 	}
+}
+
+/*
+ * The optional fuel actuator lag (mvem-spec 3.3): the governor and its
+ * limiters set the command, the cylinders burn the actuator's output.
+ * Returns the actuator's derivative (0 without the lag).
+ */
+static double
+fuel_actuator(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, struct mvem_out *o)
+{
+	double q_act = maxd(x[MVEM_QACT], 0);
+
+	o->q_cmd_pu = o->q_pu;
+	if (p->act_tau_s <= 0)
+		return 0;
+	set_fuel(p, in, in->fuel_cut ? 0 : q_act, o);
+	o->t_em = t_em_of(p, o);
+	return (o->q_cmd_pu - x[MVEM_QACT]) / p->act_tau_s;
 }
 
 /* (E11): turbine (ellipse flow law, linear near Pi = 1) and wastegate. */
 static void
 turbine(const struct mvem_par *p, double p_im, double p_em, double w_tc,
-    struct mvem_out *o)
+    double t_t, struct mvem_out *o)
 {
 	double pi = p->p_es / p_em, f, fl, dh, a, uwg;
 
@@ -397,12 +431,13 @@ turbine(const struct mvem_par *p, double p_im, double p_em, double w_tc,
 	else
 		f = pi < 1 ? fl * (1 - pi) / (1 - p->t_pilin) : 0;
 	o->pi_t = pi;
-	a = p_em * f / sqrt(p->r_e * o->t_em);
+	o->t_t = t_t;
+	a = p_em * f / sqrt(p->r_e * t_t);
 	o->w_t = p->t_area * a;
 	uwg = clampd((p_im - p->wg_p_open) /
 	    (p->wg_p_full - p->wg_p_open), 0, 1);
 	o->w_wg = p->wg_area > 0 ? uwg * p->wg_area * a : 0;
-	dh = pi < 1 ? p->cp_e * o->t_em * (1 - pow(pi, p->ke)) : 0;
+	dh = pi < 1 ? p->cp_e * t_t * (1 - pow(pi, p->ke)) : 0;
 	o->bsr = p->t_r * maxd(w_tc, 0) / sqrt(2 * dh + 1e-6);
 	o->eta_t = clampd(p->t_etamax - p->t_cm * (o->bsr - p->t_bsropt) *
 	    (o->bsr - p->t_bsropt), 0.30, 0.90);
@@ -433,7 +468,7 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 {
 	struct mvem_out tmp;
 	double w, p_im = maxd(x[MVEM_PIM], P_GUARD);
-	double p_em = maxd(x[MVEM_PEM], P_GUARD), q, dxi, pref;
+	double p_em = maxd(x[MVEM_PEM], P_GUARD), q, dxi, dqact, pref;
 
 	if (o == NULL)
 		o = &tmp;
@@ -445,7 +480,10 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 	q = fuel(p, in, x, o, &dxi);
 	set_fuel(p, in, q, o);
 	exhaust_temp(p, in, o);
-	turbine(p, p_im, p_em, x[MVEM_WTC], o);
+	dqact = fuel_actuator(p, in, x, o);
+	/* the optional thermal lag: the turbine sees the manifold's T_emd */
+	turbine(p, p_im, p_em, x[MVEM_WTC], p->tem_tau_s > 0 ?
+	    maxd(x[MVEM_TEMD], 200) : o->t_em, o);
 	/* (E9), paper Eq. 9 and Eq. 11-13 */
 	o->t_i_nm = o->eta_i * p->hu_j_kg * o->mf_kg_s / maxd(w, 1);
 	o->t_f_nm = eng_friction_torque_nm(p->eng, o->n_rpm);
@@ -458,18 +496,21 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 	if (in->mode == MVEM_SPEED) {
 		pref = p->p_r_w * maxd(o->n_rpm, 1) / p->n_r_rpm;
 		dxi = (in->p_dem_kw * 1e3 - o->pe_w) / pref / p->fc_tau_s;
-		if ((x[MVEM_XI] > o->q_pu && dxi > 0) ||
+		if ((x[MVEM_XI] > o->q_cmd_pu && dxi > 0) ||
 		    (x[MVEM_XI] < 0 && dxi < 0))
 			dxi = 0;
 	}
 	dx[MVEM_WE] = in->mode == MVEM_FREE ?
 	    (o->t_e_nm - o->t_load_nm) / p->j_e : 0;
 	dx[MVEM_PIM] = p->r_a * o->t_im * (o->w_c - o->w_e) / p->v_im; /* E5 */
-	dx[MVEM_PEM] = p->r_e * o->t_em *
+	dx[MVEM_PEM] = p->r_e * o->t_t *
 	    (o->w_e + o->mf_kg_s - o->w_t - o->w_wg) / p->v_em;	/* E12 */
 	dx[MVEM_WTC] = (o->p_t_w - o->p_c_w) /
 	    (p->j_tc * maxd(x[MVEM_WTC], 10));	/* E13 */
 	dx[MVEM_XI] = dxi;
+	dx[MVEM_QACT] = dqact;
+	dx[MVEM_TEMD] = p->tem_tau_s > 0 ? (o->t_em - x[MVEM_TEMD]) /
+	    p->tem_tau_s : 0;
 }
 
 const char *

@@ -7,13 +7,19 @@
 struct mvem_src;
 struct table;
 
-/* The states (mvem-spec 3.3), SI units. */
+/*
+ * The states (mvem-spec 3.3), SI units: five core states and two
+ * optional lags, which stay constant (derivative 0, value unused) when
+ * their time constant is 0.
+ */
 enum {
 	MVEM_WE,	/* crank speed omega_e [rad/s] */
 	MVEM_PIM,	/* intake manifold pressure [Pa] */
 	MVEM_PEM,	/* exhaust manifold pressure [Pa] */
 	MVEM_WTC,	/* turbocharger speed [rad/s] */
 	MVEM_XI,	/* governor or fuel-controller integrator [p.u. fuel] */
+	MVEM_QACT,	/* optional: fuel actuator output [p.u.] */
+	MVEM_TEMD,	/* optional: exhaust gas at the turbine [K] */
 	MVEM_NX
 };
 
@@ -55,6 +61,7 @@ struct mvem_par {
 	double wg_area, wg_p_open, wg_p_full;
 	const struct eng_curve *qmax;
 	double lambda_min, kp, ti_s, droop, fc_tau_s;
+	double act_tau_s, tem_tau_s;	/* optional lags, 0: off */
 	double n_gov_rpm, n_trip_rpm, t_em_lim;	/* t_em_lim 0: off */
 	double prop_k, gen_eff;
 	/* derived constants */
@@ -90,7 +97,9 @@ struct mvem_in {
 struct mvem_out {
 	double n_rpm, q_pu, mf_kg_s, lambda, eta_i;
 	double pi_c, eta_c, mu, n_corr, w_c, t_c, p_c_w, t_im;
+	double q_cmd_pu;	/* fuel command (q_pu without actuator lag) */
 	double eta_v, w_e, t_em, pi_t, eta_t, bsr, w_t, w_wg, p_t_w;
+	double t_t;		/* turbine inlet: t_em, or the lagged T_emd */
 	double t_i_nm, t_f_nm, t_e_nm, t_load_nm, pe_w, bsfc_g_kwh;
 	int limiter;
 };
@@ -105,7 +114,7 @@ void mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o);
 
 /* A cold start state at speed n_rpm: ambient pressures, omega_tc 2000
- * rad/s, integrator q0_pu. */
+ * rad/s, integrator and fuel actuator q0_pu, exhaust gas at ambient. */
 void mvem_cold_state(const struct mvem_par *p, double n_rpm, double q0_pu,
     double *x);
 

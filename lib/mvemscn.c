@@ -112,7 +112,7 @@ write_sample(struct csv_writer *w, const struct mvem_sim *s)
 		s->x[MVEM_WE] * 30 / NUM_PI,
 		o->t_load_nm, o->pe_w / 1e3, o->q_pu * s->p->q_r_kg * 1e6,
 		o->mf_kg_s * 3600, o->lambda, o->eta_i, s->x[MVEM_PIM] / 1e5,
-		s->x[MVEM_PEM] / 1e5, o->t_em - 273.15,
+		s->x[MVEM_PEM] / 1e5, o->t_t - 273.15,
 		s->x[MVEM_WTC] * 30 / NUM_PI, o->w_c, o->w_e, o->bsfc_g_kwh
 	};
 	size_t i;
