@@ -33,12 +33,13 @@ hold_eta(struct mvem_sim *s)
 		pe_kw = s->in.mode == MVEM_SPEED ? s->in.p_dem_kw :
 		    s->pe_prev_kw;
 	}
-	/* the same inputs give the same prediction: keep it */
-	if (n_rpm == s->eta_n_rpm && pe_kw == s->eta_pe_kw)
+	/* the forest is constant on the cell of its threshold grid that
+	 * held the last query: inside it, keep the prediction */
+	if (n_rpm > s->eta_lo[0] && n_rpm <= s->eta_hi[0] &&
+	    pe_kw > s->eta_lo[1] && pe_kw <= s->eta_hi[1])
 		return;
-	s->eta_n_rpm = n_rpm;
-	s->eta_pe_kw = pe_kw;
-	s->in.eta_hold = mvem_src_eta(s->in.src, NAN, n_rpm, pe_kw);
+	s->in.eta_hold = mvem_src_eta_box(s->in.src, n_rpm, pe_kw, s->eta_lo,
+	    s->eta_hi, &s->memo);
 }
 
 /* Equal inputs: the derivative at the end of a step serves the next. */
@@ -66,7 +67,8 @@ mvem_sim_init(struct mvem_sim *s, const struct mvem_par *p,
 	memcpy(s->x, x, sizeof(s->x));
 	s->h_s = h_s;
 	s->pe_prev_kw = pe_hint_kw;
-	s->eta_n_rpm = s->eta_pe_kw = NAN;
+	s->eta_lo[0] = s->eta_lo[1] = s->eta_hi[0] = s->eta_hi[1] = NAN;
+	rf_memo_clear(&s->memo);
 	hold_eta(s);
 	mvem_deriv(p, &s->in, s->x, s->dx, &s->out);
 	s->in_dx = s->in;

@@ -3,6 +3,7 @@
 #define MVEMINT_H
 
 #include "mvem.h"
+#include "rf.h"
 
 /*
  * Default steps [s], chosen by accuracy (mvem-sim(1), CAVEATS): for
@@ -19,7 +20,9 @@ struct mvem_sim {
 	double x[MVEM_NX];
 	double t_s, h_s;
 	double pe_prev_kw;	/* brake power after the last step (ZOH) */
-	double eta_n_rpm, eta_pe_kw;	/* inputs of the held eta_hold */
+	double eta_lo[2], eta_hi[2];	/* eta_hold holds in this box of
+					   (n_rpm, pe_kw) */
+	struct rf_memo memo;		/* forest values of cells met */
 	struct mvem_out out;	/* algebraic variables at (t_s, x) */
 	double dx[MVEM_NX];	/* derivative at (t_s, x), inputs in_dx */
 	struct mvem_in in_dx;

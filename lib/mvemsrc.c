@@ -37,6 +37,7 @@ open_rf(struct mvem_src *s, const char *path)
 	if (strcmp(rf_target_name(m), "eta_i") != 0)
 		die("%s: the forest's target must be eta_i, not '%s'", path,
 		    rf_target_name(m));
+	rf_build_cuts(m);	/* for mvem_src_eta_box */
 	s->rf = m;
 }
 
@@ -101,4 +102,19 @@ mvem_src_eta(const struct mvem_src *s, double lambda, double n_rpm,
 	default:
 		return s->c;
 	}
+}
+
+double
+mvem_src_eta_box(const struct mvem_src *s, double n_rpm, double pe_kw,
+    double *lo, double *hi, struct rf_memo *memo)
+{
+	double x[2];
+
+	if (s->kind != MVEM_SRC_RF) {
+		lo[0] = lo[1] = hi[0] = hi[1] = NAN;
+		return mvem_src_eta(s, NAN, n_rpm, pe_kw);
+	}
+	x[0] = n_rpm;
+	x[1] = pe_kw;
+	return rf_predict_memo(s->rf, x, lo, hi, memo);
 }

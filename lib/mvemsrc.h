@@ -2,6 +2,8 @@
 #ifndef MVEMSRC_H
 #define MVEMSRC_H
 
+#include "rf.h"
+
 struct table;
 struct rf_model;
 
@@ -40,5 +42,15 @@ int mvem_src_uses_power(const struct mvem_src *s);
  */
 double mvem_src_eta(const struct mvem_src *s, double lambda, double n_rpm,
     double pe_kw);
+
+/*
+ * The forest's eta_i at (n_rpm, pe_kw) and the box around that point on
+ * which it is the same (rf_predict_box): lo[0] < n_rpm <= hi[0] and
+ * lo[1] < pe_kw <= hi[1]; cells met before come from memo (the caller's,
+ * see rf_predict_memo; may be NULL).  An empty (NaN) box for other
+ * sources.
+ */
+double mvem_src_eta_box(const struct mvem_src *s, double n_rpm,
+    double pe_kw, double *lo, double *hi, struct rf_memo *memo);
 
 #endif

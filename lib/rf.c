@@ -13,6 +13,8 @@
 #define BLOCK 4096
 /* Walks interleaved by rf_walk_block. */
 #define GROUP 8
+/* Trees of one rf_predict walked together. */
+#define TGROUP 8
 
 struct rowkey {
 	uint64_t key;
@@ -187,10 +189,27 @@ rf_predict(const struct rf_model *m, const double *x)
 		return NAN;
 	if (m->table != NULL)
 		return rf_table_lookup(m->table, x);
-	for (t = 0; t < m->ntrees; t++) {
-		double v = rf_walk(m->tree[t].node, x)->v;
+	/* TGROUP trees walked in lockstep, so that their node loads
+	 * overlap; the mean still adds the trees in order */
+	for (t = 0; t < m->ntrees; t += TGROUP) {
+		const struct rf_node *nd[TGROUP];
+		size_t k, g = m->ntrees - t < TGROUP ? m->ntrees - t : TGROUP;
+		int busy;
 
-		mean += (v - mean) * m->inv[t];
+		for (k = 0; k < g; k++)
+			nd[k] = m->tree[t + k].node;
+		do {
+			busy = 0;
+			for (k = 0; k < g; k++)
+				if (nd[k]->feat >= 0) {
+					nd[k] = x[nd[k]->feat] <= nd[k]->v ?
+					    nd[k] + 1 : m->tree[t + k].node +
+					    nd[k]->right;
+					busy = 1;
+				}
+		} while (busy);
+		for (k = 0; k < g; k++)
+			mean += (nd[k]->v - mean) * m->inv[t + k];
 	}
 	return mean;
 }
@@ -480,6 +499,10 @@ rf_free(struct rf_model *m)
 	free(m->tree);
 	free(m->inv);
 	rf_table_free(m->table);
+	for (i = 0; m->cut != NULL && i < m->p; i++)
+		free(m->cut[i]);
+	free(m->cut);
+	free(m->ncut);
 	free(m);
 }
 

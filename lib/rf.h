@@ -98,6 +98,47 @@ void rf_quantiles(const struct rf_model *m, const double *x,
 #define RF_COMPILE_BYTES ((size_t)64 << 20)
 
 /*
+ * Collect, once, each input's sorted distinct split thresholds: the grid
+ * on whose cells the forest is constant (rf_predict_box).  Not
+ * thread-safe: call it before the model is shared.
+ */
+void rf_build_cuts(struct rf_model *m);
+
+/*
+ * rf_predict(m, x), and the cell of the threshold grid holding x:
+ * lo[f] < x[f] <= hi[f] for every input f (-HUGE_VAL and HUGE_VAL past
+ * the outer thresholds).  rf_predict gives the same value anywhere in
+ * the box, so a caller whose next query stays inside can keep it.  Needs
+ * rf_build_cuts (else, and for a NaN input, the bounds are NaN: an empty
+ * box).  Allocates nothing; safe from several threads.
+ */
+double rf_predict_box(const struct rf_model *m, const double *x,
+    double *lo, double *hi);
+
+/*
+ * A caller's memory of forest values by grid cell, for a model of at
+ * most RF_COMPILE_MAXDIM inputs queried again and again at points that
+ * come back to the same cells (a simulation hovering around an operating
+ * point): direct-mapped, RF_MEMO_SIZE cells.  Owned by one thread.
+ */
+#define RF_MEMO_SIZE 8192
+struct rf_memo {
+	uint32_t key[RF_MEMO_SIZE][RF_COMPILE_MAXDIM];	/* cell indices */
+	double val[RF_MEMO_SIZE];			/* NaN: empty */
+};
+
+/* Forget every cell (also what a new memo needs before its first use). */
+void rf_memo_clear(struct rf_memo *c);
+
+/*
+ * As rf_predict_box, but a cell met before is answered from memo
+ * without walking the trees (the same value: the forest is constant on
+ * the cell).  memo NULL, or a model of more inputs: rf_predict_box.
+ */
+double rf_predict_memo(const struct rf_model *m, const double *x,
+    double *lo, double *hi, struct rf_memo *memo);
+
+/*
  * Replace m's compiled table by one within max_bytes, or drop it when
  * max_bytes is 0 or the table would not fit.  The forest is constant on
  * the cells of the grid of its split thresholds, so the table gives

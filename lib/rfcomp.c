@@ -1,4 +1,5 @@
 /* rfcomp: the compiled form: a lookup table over the grid of split thresholds. */
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,6 +15,9 @@ struct box {
 };
 
 static int dbl_cmp(const void *a, const void *b);
+static void collect_cuts(const struct rf_model *m, double **t, size_t *n);
+static int cell_box(const struct rf_model *m, const double *x, double *lo,
+    double *hi, uint32_t *k);
 static int thresholds(const struct rf_model *m, struct rf_table *t,
     size_t max_bytes);
 static size_t lower_bound(const double *t, size_t n, double x);
@@ -30,37 +34,49 @@ dbl_cmp(const void *a, const void *b)
 	return (u > v) - (u < v);
 }
 
-/* Collect the sorted distinct thresholds per input; 0 when the table
- * would exceed max_bytes. */
-static int
-thresholds(const struct rf_model *m, struct rf_table *tb, size_t max_bytes)
+/* Each input's sorted distinct thresholds into the p arrays t (sizes
+ * n), allocated here. */
+static void
+collect_cuts(const struct rf_model *m, double **t, size_t *n)
 {
-	size_t f, k, i, n[RF_COMPILE_MAXDIM] = { 0 }, cells = 1, tbytes = 0;
+	size_t f, k, i;
 
+	memset(n, 0, m->p * sizeof(*n));
 	for (k = 0; k < m->ntrees; k++)
 		for (i = 0; i < m->tree[k].nnodes; i++)
 			if (m->tree[k].node[i].feat >= 0)
 				n[m->tree[k].node[i].feat]++;
 	for (f = 0; f < m->p; f++)
-		tb->t[f] = ereallocarray(NULL, n[f] + 1, sizeof(double));
-	memset(n, 0, sizeof(n));
+		t[f] = ereallocarray(NULL, n[f] + 1, sizeof(double));
+	memset(n, 0, m->p * sizeof(*n));
 	for (k = 0; k < m->ntrees; k++)
 		for (i = 0; i < m->tree[k].nnodes; i++) {
 			const struct rf_node *nd = m->tree[k].node + i;
 
 			if (nd->feat >= 0)
-				tb->t[nd->feat][n[nd->feat]++] = nd->v;
+				t[nd->feat][n[nd->feat]++] = nd->v;
 		}
 	for (f = 0; f < m->p; f++) {
 		size_t u = 0;
 
-		qsort(tb->t[f], n[f], sizeof(double), dbl_cmp);
+		qsort(t[f], n[f], sizeof(double), dbl_cmp);
 		for (i = 0; i < n[f]; i++)
-			if (u == 0 || tb->t[f][i] != tb->t[f][u - 1])
-				tb->t[f][u++] = tb->t[f][i];
-		tb->nt[f] = u;
-		tbytes += u * sizeof(double);
+			if (u == 0 || t[f][i] != t[f][u - 1])
+				t[f][u++] = t[f][i];
+		n[f] = u;
 	}
+}
+
+/* The sorted distinct thresholds per input; 0 when the table would
+ * exceed max_bytes. */
+static int
+thresholds(const struct rf_model *m, struct rf_table *tb, size_t max_bytes)
+{
+	size_t f, cells = 1, tbytes = 0;
+
+	collect_cuts(m, tb->t, tb->nt);
+	for (f = 0; f < m->p; f++)
+		tbytes += tb->nt[f] * sizeof(double);
 	for (f = m->p; f-- > 0;) {
 		tb->stride[f] = cells;
 		if (cells > max_bytes / sizeof(double) / (tb->nt[f] + 1))
@@ -194,6 +210,79 @@ rf_table_lookup(const struct rf_table *tb, const double *x)
 	for (f = 0; f < tb->dim; f++)
 		c += lower_bound(tb->t[f], tb->nt[f], x[f]) * tb->stride[f];
 	return tb->val[c];
+}
+
+void
+rf_build_cuts(struct rf_model *m)
+{
+	if (m->cut != NULL)
+		return;
+	m->cut = ecalloc(m->p, sizeof(*m->cut));
+	m->ncut = ecalloc(m->p, sizeof(*m->ncut));
+	collect_cuts(m, m->cut, m->ncut);
+}
+
+/* The box of the grid cell holding x, its cell indices into k (when
+ * not NULL); 0 when there is no box (no cuts, or a NaN input). */
+static int
+cell_box(const struct rf_model *m, const double *x, double *lo, double *hi,
+    uint32_t *k)
+{
+	size_t f, i;
+	int ok = m->cut != NULL;
+
+	for (f = 0; f < m->p; f++) {
+		if (!ok || isnan(x[f])) {
+			lo[f] = hi[f] = NAN;
+			ok = 0;
+			continue;
+		}
+		i = lower_bound(m->cut[f], m->ncut[f], x[f]);
+		lo[f] = i > 0 ? m->cut[f][i - 1] : -HUGE_VAL;
+		hi[f] = i < m->ncut[f] ? m->cut[f][i] : HUGE_VAL;
+		if (k != NULL && f < RF_COMPILE_MAXDIM)
+			k[f] = (uint32_t)i;
+	}
+	return ok;
+}
+
+double
+rf_predict_box(const struct rf_model *m, const double *x, double *lo,
+    double *hi)
+{
+	cell_box(m, x, lo, hi, NULL);
+	return rf_predict(m, x);
+}
+
+void
+rf_memo_clear(struct rf_memo *c)
+{
+	size_t i;
+
+	memset(c->key, 0, sizeof(c->key));
+	for (i = 0; i < RF_MEMO_SIZE; i++)
+		c->val[i] = NAN;
+}
+
+double
+rf_predict_memo(const struct rf_model *m, const double *x, double *lo,
+    double *hi, struct rf_memo *memo)
+{
+	uint32_t k[RF_COMPILE_MAXDIM] = { 0 };
+	uint64_t h = 0;
+	size_t f, slot;
+
+	if (memo == NULL || m->p > RF_COMPILE_MAXDIM ||
+	    !cell_box(m, x, lo, hi, k))
+		return rf_predict_box(m, x, lo, hi);
+	for (f = 0; f < m->p; f++)
+		h = (h ^ k[f]) * 0x9e3779b97f4a7c15u;
+	slot = (size_t)(h >> 51) & (RF_MEMO_SIZE - 1);
+	if (!isnan(memo->val[slot]) &&
+	    memcmp(memo->key[slot], k, sizeof(k)) == 0)
+		return memo->val[slot];
+	memcpy(memo->key[slot], k, sizeof(k));
+	return memo->val[slot] = rf_predict(m, x);
 }
 
 size_t

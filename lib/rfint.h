@@ -87,6 +87,9 @@ struct rf_model {
 	size_t nhull;
 	struct rf_hull *hull;
 	struct rf_table *table;
+	double **cut;		/* p sorted distinct split thresholds, or NULL
+				   before rf_build_cuts */
+	size_t *ncut;
 };
 
 /* Most threads any rf function uses. */

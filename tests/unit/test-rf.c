@@ -29,6 +29,7 @@ static void test_oob(void);
 static void test_threads(void);
 static void test_roundtrip(void);
 static void test_compiled(void);
+static void test_box_memo(void);
 static void test_quantiles(void);
 static void test_envelope(void);
 static void test_leaf_rules(void);
@@ -405,6 +406,57 @@ test_compiled(void)
 	}
 }
 
+/*
+ * The cell box holds the query, the forest gives the same value at its
+ * inclusive upper corner and just above its lower one, and the memo
+ * answers exactly as the trees do over a walk that comes back to cells.
+ */
+static void
+test_box_memo(void)
+{
+	static struct rf_memo memo;
+	struct ds s;
+	struct rf_params prm;
+	struct rf_model *m;
+	struct rng r;
+	size_t i, inside = 0, same = 0, memo_ok = 0, n = 4000;
+	double x[2] = { 5, 5 };
+
+	make_ds(&s, 150, 2, 29, 0);
+	rf_params_default(&prm);
+	prm.ntrees = 20;
+	m = rf_train(&s.d, &prm, NULL);
+	rf_build_cuts(m);
+	rf_memo_clear(&memo);
+	rng_seed(&r, 3, 0);
+	for (i = 0; i < n; i++) {
+		double lo[2], hi[2], v, c[2];
+
+		/* a random walk: small steps revisit cells */
+		x[0] += (rng_uniform(&r) - 0.5) * 0.4;
+		x[1] += (rng_uniform(&r) - 0.5) * 0.4;
+		v = rf_predict_box(m, x, lo, hi);
+		inside += lo[0] < x[0] && x[0] <= hi[0] && lo[1] < x[1] &&
+		    x[1] <= hi[1];
+		c[0] = isinf(hi[0]) ? x[0] + 1 : hi[0];
+		c[1] = isinf(lo[1]) ? x[1] - 1 : nextafter(lo[1], HUGE_VAL);
+		same += rf_predict(m, c) == v;
+		memo_ok += rf_predict_memo(m, x, lo, hi, &memo) == v;
+	}
+	CHECK(inside == n, "the cell box holds the query");
+	CHECK(same == n, "the forest is constant on the cell box");
+	CHECK(memo_ok == n, "the cell memo answers as the trees do");
+	x[0] = NAN;
+	{
+		double lo[2], hi[2];
+
+		CHECK(isnan(rf_predict_memo(m, x, lo, hi, &memo)) &&
+		    isnan(lo[0]) && isnan(hi[1]), "a NaN input: NaN, no box");
+	}
+	rf_free(m);
+	free_ds(&s);
+}
+
 static void
 test_quantiles(void)
 {
@@ -582,6 +634,7 @@ main(int argc, char **argv)
 	test_threads();
 	test_roundtrip();
 	test_compiled();
+	test_box_memo();
 	test_quantiles();
 	test_envelope();
 	test_leaf_rules();
