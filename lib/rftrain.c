@@ -12,22 +12,15 @@
 #include "stats.h"
 
 /*
- * A distinct in-bag row as seen by one feature's sorted list: the split
- * target, the row, its bootstrap count and the rank of its value among
- * the feature's distinct values (equal values, equal ranks; the value
- * itself is m->vals[f][rank]).  Each node is a range [lo, hi) of every
- * feature's list, sorted by that feature; a split partitions every list
- * stably (the SLIQ layout), so nothing is sorted after the presort.
+ * A distinct in-bag row as seen by one feature's sorted list: the
+ * feature's value, the split target, the row and its bootstrap count.
+ * Each node is a range [lo, hi) of every feature's list, sorted by that
+ * feature; a split partitions every list stably (the SLIQ layout), so
+ * nothing is sorted after the presort.
  */
 struct ent {
-	double y;
-	uint32_t row, w, rank;
-};
-
-/* A row in one feature's presorted order, as fill needs it. */
-struct sorted {
-	double y;
-	uint32_t row, rank;
+	double x, y;
+	uint32_t row, w;
 };
 
 struct xsort {
@@ -47,7 +40,7 @@ struct ctx {
 	const struct rf_data *d;
 	const struct rf_params *prm;
 	size_t n, p, mtry, draws;
-	struct sorted **sorted;	/* p lists of n, sorted by (x, row) */
+	struct xsort **sorted;	/* p lists of n, sorted by (x, row) */
 	uint32_t *zorder;	/* the rows in Z-order, for the OOB walks */
 	double mse_scale;	/* --mse-stop's unit in target units^2 */
 	struct rf_model *m;
@@ -102,7 +95,6 @@ struct split {
 static void presort(struct ctx *c);
 static int xsort_cmp(const void *a, const void *b);
 static void ranks(struct ctx *c, size_t f, const struct xsort *s);
-static void keep_sorted(struct ctx *c, size_t f, const struct xsort *s);
 static void work_init(struct work *w, struct ctx *c);
 static void work_free(struct work *w);
 static size_t fill(struct work *w);
@@ -155,25 +147,9 @@ presort(struct ctx *c)
 			s[i].row = (uint32_t)i;
 		}
 		qsort(s, c->n, sizeof(*s), xsort_cmp);
+		c->sorted[f] = s;
 		ranks(c, f, s);
-		keep_sorted(c, f, s);
-		free(s);
 	}
-}
-
-/* Feature f's order with what fill reads, so that it reads in order. */
-static void
-keep_sorted(struct ctx *c, size_t f, const struct xsort *s)
-{
-	struct sorted *k = ereallocarray(NULL, c->n, sizeof(*k));
-	size_t i;
-
-	for (i = 0; i < c->n; i++) {
-		k[i].y = c->d->y[s[i].row];
-		k[i].row = s[i].row;
-		k[i].rank = c->m->rank[s[i].row * c->p + f];
-	}
-	c->sorted[f] = k;
 }
 
 /* Input f's distinct values and each row's rank among them, which the
@@ -279,7 +255,7 @@ fill(struct work *w)
 	size_t f, i, m = 0;
 
 	for (f = 0; f < c->p; f++) {
-		const struct sorted *s = c->sorted[f];
+		const struct xsort *s = c->sorted[f];
 		struct ent *e = w->e[0][f];
 
 		m = 0;
@@ -288,8 +264,8 @@ fill(struct work *w)
 
 			if (w->cnt[r] == 0)
 				continue;
-			e[m].y = s[i].y;
-			e[m].rank = s[i].rank;
+			e[m].x = s[i].x;
+			e[m].y = c->d->y[r];
 			e[m].row = r;
 			e[m].w = w->cnt[r];
 			m++;
@@ -337,7 +313,7 @@ scan(const struct ent *e, size_t f, size_t lo, size_t hi, double W,
 
 		wl += e[i].w;
 		sl += e[i].w * (e[i].y - ybar);
-		if (e[i].rank == e[i + 1].rank || wl < minleaf)
+		if (e[i].x == e[i + 1].x || wl < minleaf)
 			continue;
 		if (W - wl < minleaf)
 			break;
@@ -400,7 +376,7 @@ grow_node(struct work *w, const struct item *it, struct split *best)
 		w->feat[k] = w->feat[j];
 		w->feat[j] = f;
 		e = list(w, it->mask, f);
-		if (e[lo].rank == e[hi - 1].rank)
+		if (e[lo].x == e[hi - 1].x)
 			continue;
 		tried++;
 		scan(e, f, lo, hi, W, ybar, prm, best);
@@ -408,10 +384,9 @@ grow_node(struct work *w, const struct item *it, struct split *best)
 	if (best->feat < 0)
 		return 0;
 	e = list(w, it->mask, (size_t)best->feat) + lo + best->nl;
-	best->ra = e[-1].rank;
-	best->rb = e[0].rank;
-	best->thr = rf_midpoint(c->m->vals[best->feat][best->ra],
-	    c->m->vals[best->feat][best->rb]);
+	best->thr = rf_midpoint(e[-1].x, e[0].x);
+	best->ra = c->m->rank[e[-1].row * c->p + (size_t)best->feat];
+	best->rb = c->m->rank[e[0].row * c->p + (size_t)best->feat];
 	return 1;
 }
 
