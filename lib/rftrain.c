@@ -78,6 +78,7 @@ struct work {
 	struct rf_node *node;
 	struct rf_leafrow *leaf;
 	struct item *stack;
+	uint32_t *srow;		/* 2 per node: a split's row_a, row_b */
 	size_t *feat;
 	double *xo;		/* n * p: the OOB rows' inputs */
 	double *col, *vo;	/* n: a saved column, permuted predictions */
@@ -87,7 +88,7 @@ struct work {
 /* The best split found in a node. */
 struct split {
 	double num, den, thr;	/* gain num / den, see scan() */
-	uint32_t ra, rb;	/* ranks of the values on either side */
+	uint32_t row_a, row_b;	/* rows of the values on either side */
 	long feat;
 	size_t nl;
 };
@@ -99,6 +100,8 @@ static void work_init(struct work *w, struct ctx *c);
 static void work_free(struct work *w);
 static size_t fill(struct work *w);
 static void grow(struct work *w, struct rf_tree *tree);
+static void encode(const struct work *w, const struct rf_node *node,
+    size_t nn, struct rf_bytes *enc);
 static int grow_node(struct work *w, const struct item *it,
     struct split *best);
 static void scan(const struct ent *e, size_t f, size_t lo, size_t hi,
@@ -107,6 +110,8 @@ static struct ent *list(const struct work *w, uint64_t mask, size_t f);
 static uint64_t child_mask(const struct work *w, uint64_t mask, size_t bf);
 static void partition(struct work *w, const struct split *s, uint64_t mask,
     size_t lo, size_t hi);
+static void split_list(const struct ent *restrict src, size_t n,
+    const unsigned char *restrict left, struct ent *restrict dst, size_t nl);
 static double make_leaf(struct work *w, uint64_t mask, size_t lo, size_t hi,
     size_t npool);
 static void tree_oob(struct work *w, const struct rf_tree *tree,
@@ -188,6 +193,7 @@ work_init(struct work *w, struct ctx *c)
 	}
 	w->left = emalloc(n);
 	w->stack = ereallocarray(NULL, 2 * n + 1, sizeof(*w->stack));
+	w->srow = ereallocarray(NULL, 2 * n + 1, 2 * sizeof(*w->srow));
 	w->feat = ereallocarray(NULL, c->p, sizeof(*w->feat));
 	w->xo = ereallocarray(NULL, n, c->p * sizeof(*w->xo));
 	w->col = ereallocarray(NULL, n, sizeof(*w->col));
@@ -209,6 +215,7 @@ work_free(struct work *w)
 	free(w->perm);
 	free(w->left);
 	free(w->stack);
+	free(w->srow);
 	free(w->feat);
 	free(w->xo);
 	free(w->col);
@@ -385,8 +392,8 @@ grow_node(struct work *w, const struct item *it, struct split *best)
 		return 0;
 	e = list(w, it->mask, (size_t)best->feat) + lo + best->nl;
 	best->thr = rf_midpoint(e[-1].x, e[0].x);
-	best->ra = c->m->rank[e[-1].row * c->p + (size_t)best->feat];
-	best->rb = c->m->rank[e[0].row * c->p + (size_t)best->feat];
+	best->row_a = e[-1].row;
+	best->row_b = e[0].row;
 	return 1;
 }
 
@@ -421,28 +428,37 @@ partition(struct work *w, const struct split *s, uint64_t mask, size_t lo,
 	size_t f, i, bf = (size_t)s->feat, mid = lo + s->nl, p = w->c->p;
 	uint64_t cm = child_mask(w, mask, bf);
 	const struct ent *e = list(w, mask, bf);
+	unsigned char *left = w->left;
 
 	for (i = lo; i < hi; i++)
-		w->left[e[i].row] = i < mid;
+		left[e[i].row] = i < mid;
 	if (p > 64)
 		memcpy(list(w, cm, bf) + lo, e + lo, (hi - lo) * sizeof(*e));
 	for (f = 0; f < p; f++) {
-		struct ent *l, *r;
-
 		if (f == bf)
 			continue;
-		e = list(w, mask, f);
-		l = list(w, cm, f) + lo;
-		r = l + s->nl;
-		/* Branch-free: which side a row goes is a coin toss. */
-		for (i = lo; i < hi; i++) {
-			size_t go = w->left[e[i].row];
-			struct ent *dst = go ? l : r;
+		split_list(list(w, mask, f) + lo, hi - lo, left,
+		    list(w, cm, f) + lo, s->nl);
+	}
+}
 
-			*dst = e[i];
-			l += go;
-			r += 1 - go;
-		}
+/* Copy the n entries of src to dst, those whose row is marked in left
+ * first (nl of them), each side in its order.  Branch-free: which side
+ * a row goes is a coin toss. */
+static void
+split_list(const struct ent *restrict src, size_t n,
+    const unsigned char *restrict left, struct ent *restrict dst, size_t nl)
+{
+	struct ent *l = dst, *r = dst + nl;
+	size_t i;
+
+	for (i = 0; i < n; i++) {
+		size_t go = left[src[i].row];
+		struct ent *to = go ? l : r;
+
+		*to = src[i];
+		l += go;
+		r += 1 - go;
 	}
 }
 
@@ -470,6 +486,37 @@ make_leaf(struct work *w, uint64_t mask, size_t lo, size_t hi, size_t npool)
 	return same ? y0 : swy / sw;
 }
 
+/*
+ * The tree as the model file stores it, in node order: per split its
+ * input + 1 and the ranks of the values on either side of the
+ * threshold, per leaf 0.  Done after growing, in one pass, so that the
+ * rank lookups (misses in a large table) overlap instead of stalling
+ * every split.
+ */
+static void
+encode(const struct work *w, const struct rf_node *node, size_t nn,
+    struct rf_bytes *enc)
+{
+	const uint32_t *rank = w->c->m->rank;
+	size_t i, p = w->c->p;
+
+	for (i = 0; i < nn; i++) {
+		uint32_t ra, rb;
+		size_t f;
+
+		if (node[i].feat < 0) {
+			rf_bytes_varint(enc, 0);
+			continue;
+		}
+		f = (size_t)node[i].feat;
+		ra = rank[w->srow[2 * i] * p + f];
+		rb = rank[w->srow[2 * i + 1] * p + f];
+		rf_bytes_varint(enc, (uint64_t)f + 1);
+		rf_bytes_varint(enc, ra);
+		rf_bytes_varint(enc, rb - ra);
+	}
+}
+
 /* Grow one tree depth-first (pre-order, so a left child follows its
  * parent) into w's buffers, then copy it out trimmed. */
 static void
@@ -494,9 +541,8 @@ grow(struct work *w, struct rf_tree *tree)
 		if (grow_node(w, &it, &s)) {
 			uint64_t cm = child_mask(w, it.mask, (size_t)s.feat);
 
-			rf_bytes_varint(&enc, (uint64_t)s.feat + 1);
-			rf_bytes_varint(&enc, s.ra);
-			rf_bytes_varint(&enc, s.rb - s.ra);
+			w->srow[2 * (nn - 1)] = s.row_a;
+			w->srow[2 * (nn - 1) + 1] = s.row_b;
 			partition(w, &s, it.mask, it.lo, it.hi);
 			nd->v = s.thr;
 			nd->feat = (int32_t)s.feat;
@@ -507,13 +553,13 @@ grow(struct work *w, struct rf_tree *tree)
 			w->stack[sp++] = (struct item){ it.lo, mid,
 			    it.depth + 1, -1, cm };
 		} else {
-			rf_bytes_varint(&enc, 0);
 			nd->right = (int32_t)np;
 			nd->feat = -(int32_t)(it.hi - it.lo);
 			nd->v = make_leaf(w, it.mask, it.lo, it.hi, np);
 			np += it.hi - it.lo;
 		}
 	}
+	encode(w, w->node, nn, &enc);
 	/* Shrinking gives the unused tail back without a copy. */
 	tree->nnodes = nn;
 	tree->nleaf = np;
