@@ -7,7 +7,8 @@ size_t fz_scenario_read(enum mvem_load load, struct csv_reader *r,
 /*
  * Read a scenario from r as mvem-sim would in load mode `load`; return
  * its row count and the last time, after checking what the simulation
- * relies on: times finite, non-negative and non-decreasing, set points
+ * relies on: times finite, non-negative, non-decreasing and within the
+ * default --max-time bound, set points
  * positive, loads non-negative.
  */
 size_t
@@ -20,9 +21,11 @@ fz_scenario_read(enum mvem_load load, struct csv_reader *r, double *t_last)
 
 	memset(&o, 0, sizeof(o));
 	o.load = load;
+	o.max_time_s = MVEM_MAX_TIME_DEFAULT;
 	read_scenario(&o, r, &sc);
 	for (i = 0; i < sc.n_rows; i++)
 		if (!isfinite(sc.t[i]) || sc.t[i] < 0 ||
+		    sc.t[i] > MVEM_MAX_TIME_DEFAULT ||
 		    (i > 0 && sc.t[i] < sc.t[i - 1]) || !(sc.n[i] > 0) ||
 		    !(sc.load[i] >= 0) || !isfinite(sc.n[i]) ||
 		    !isfinite(sc.load[i]))
