@@ -703,10 +703,7 @@ worker(void *arg)
 static double
 oob_mse_now(const struct ctx *c)
 {
-	struct stats_metrics s;
-
-	stats_metrics(c->oob_sum, c->d->y, c->n, &s);
-	return s.mse;
+	return stats_mse(c->oob_sum, c->d->y, c->n);
 }
 
 /* The forest's predictions for its own training rows, for free: an

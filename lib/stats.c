@@ -60,6 +60,23 @@ stats_metrics(const double *h, const double *y, size_t n,
 	m->rel_mae = stats_sum_get(&srel) / (double)k;
 }
 
+double
+stats_mse(const double *h, const double *y, size_t n)
+{
+	struct stats_sum sse = { 0, 0 };
+	double d;
+	size_t i, k = 0;
+
+	for (i = 0; i < n; i++) {
+		if (isnan(h[i]) || isnan(y[i]))
+			continue;
+		d = h[i] - y[i];
+		stats_sum_add(&sse, d * d);
+		k++;
+	}
+	return k > 0 ? stats_sum_get(&sse) / (double)k : (double)NAN;
+}
+
 size_t
 stats_bracket(const double *x, size_t n, double xq)
 {

@@ -22,6 +22,10 @@ struct stats_metrics {
 void stats_metrics(const double *h, const double *y, size_t n,
     struct stats_metrics *m);
 
+/* The mse of stats_metrics alone, bit for bit (the same sum in the same
+ * order), for callers that need it often (the OOB curve). */
+double stats_mse(const double *h, const double *y, size_t n);
+
 /* Kahan-Babuska (Neumaier) compensated running sum. */
 struct stats_sum {
 	double sum, c;

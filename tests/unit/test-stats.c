@@ -17,6 +17,7 @@ main(void)
 	stats_metrics(h, y, 4, &m);
 	CHECK(m.n == 3, "metrics skip NaN pairs");
 	CHECK_NEAR(m.mse, (0.01 + 0.01 + 0.04) / 3, 1e-15, "MSE by hand");
+	CHECK(stats_mse(h, y, 4) == m.mse, "stats_mse is the mse of stats_metrics");
 	CHECK_NEAR(m.rmse, sqrt(0.06 / 3), 1e-15, "RMSE (Eq. 6) by hand");
 	CHECK_NEAR(m.r2, 1 - 0.06 / 2, 1e-15, "R2 (Eq. 7) by hand");
 	CHECK_NEAR(m.mae, 0.4 / 3, 1e-15, "MAE by hand");
