@@ -23,6 +23,9 @@ struct tab {
 	unsigned char *role;
 	size_t *col, ycol;
 	char **names;
+	char *xlist;		/* parse_cols' copy of -x, cut at commas; held
+				   here so that a die() in between leaves it
+				   reachable */
 	struct rf_recs recs;
 	size_t ntrain, ntest;
 	size_t *train, *test;	/* row numbers of each set */
@@ -60,7 +63,7 @@ static double norm_mse(double mse, double ymin, double ymax);
 static void
 parse_cols(const struct rf_train_opts *o, struct tab *t)
 {
-	char *list = estrdup(o->xcols), *s = list, *c;
+	char *list = t->xlist = estrdup(o->xcols), *s = list, *c;
 	size_t i, j;
 
 	t->ycol = csv_col(t->r, o->ycol);
@@ -83,6 +86,7 @@ parse_cols(const struct rf_train_opts *o, struct tab *t)
 		s = c + 1;
 	}
 	free(list);
+	t->xlist = NULL;
 }
 
 static void
