@@ -93,10 +93,12 @@ split_set() {	# name rows inputs: first 80 % train, rest test
 }
 
 # run TOOL NAME THREADS MTRY [compile]: one line "key=value ..." plus peak_kb.
-# The paper's small set gets 10 seeds at least: its errors vary by seed.
+# The paper's small set gets 100 seeds at least: on its 59 test rows the
+# test MSE of one seed varies by some 8 %, so 10 seeds leave a standard
+# error of the mean above 2 %, the size of the accuracy target.
 run() {
 	tool=$1 name=$2 th=$3 mtry=$4 reps=$REPS
-	[ "$name" = paper ] && [ "$reps" -lt 10 ] && reps=10
+	[ "$name" = paper ] && [ "$reps" -lt 100 ] && reps=100
 	args="$work/$name.train.csv $work/$name.test.csv $work/$name.query.csv 100 $th $reps $mtry"
 	case $tool in
 	ours|compiled) cmd="$work/rfbench $args $work/m.rf ${5:-}" ;;

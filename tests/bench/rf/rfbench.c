@@ -116,7 +116,7 @@ main(int argc, char **argv)
 	struct rf_fit fit;
 	struct rf_model *m = NULL;
 	struct stats_metrics s;
-	double tw[16], tc[16], pw[16], pc[16], *h;
+	double *tw, *tc, pw[3], pc[3], *h;
 	double oob = 0, test = 0;
 	int k, reps, preps;
 	FILE *fp;
@@ -133,7 +133,9 @@ main(int argc, char **argv)
 	prm.ntrees = (size_t)atol(argv[4]);
 	prm.nthreads = atoi(argv[5]);
 	reps = atoi(argv[6]);
-	reps = reps < 1 ? 1 : reps > 16 ? 16 : reps;
+	reps = reps < 1 ? 1 : reps > 1000 ? 1000 : reps;
+	tw = ereallocarray(NULL, (size_t)reps, sizeof(*tw));
+	tc = ereallocarray(NULL, (size_t)reps, sizeof(*tc));
 	preps = reps < 3 ? reps : 3;
 	prm.mtry = (size_t)atol(argv[7]);
 	prm.importance = 0;
