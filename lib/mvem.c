@@ -16,7 +16,6 @@
 #define LAMBDA_CAP 12.0		/* lambda without fuel (E7) */
 #define P_GUARD 0.3e5		/* pressures in formulas [Pa] (spec 3.9) */
 
-
 /* Parameters read straight from a key: field, key, factor to SI. */
 static const struct {
 	size_t off;
