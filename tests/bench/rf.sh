@@ -5,7 +5,8 @@
 # are medians, errors are means over the seeds;
 # RF_BENCH_SETS (paper surf friedman big) data sets; RF_BENCH_BIG=1 runs
 # the references on the 1,000,000-row set too (minutes, gigabytes);
-# RF_BENCH_THREADS ("1 2").  Installs nothing: see the message printed
+# RF_BENCH_THREADS ("1 2"); RF_BENCH_PAPER_SEEDS (1000) seeds on the paper
+# set, whose test set is small (see run).  Installs nothing: see the message printed
 # when a reference is missing.  Memory is the peak resident size of one
 # fit (each tool reads VmHWM after its first fit: what a single training
 # run needs, without the allocator's fragmentation over repetitions);
@@ -17,6 +18,7 @@ REPS=${RF_BENCH_REPS:-3}
 SETS=${RF_BENCH_SETS:-paper surf friedman big}
 THREADS=${RF_BENCH_THREADS:-1 2}
 BIG=${RF_BENCH_BIG:-0}
+PAPER_SEEDS=${RF_BENCH_PAPER_SEEDS:-1000}
 PY=/usr/bin/python3
 D=$TOP/tests/bench/rf
 work=$(mktemp -d "${TMPDIR:-/tmp}/rf-bench.XXXXXX") || exit 1
@@ -93,12 +95,13 @@ split_set() {	# name rows inputs: first 80 % train, rest test
 }
 
 # run TOOL NAME THREADS MTRY [compile]: one line "key=value ..." plus peak_kb.
-# The paper's small set gets 100 seeds at least: on its 59 test rows the
-# test MSE of one seed varies by some 8 %, so 10 seeds leave a standard
-# error of the mean above 2 %, the size of the accuracy target.
+# The paper's small set gets RF_BENCH_PAPER_SEEDS (1000) seeds: on its 58
+# test rows the test MSE of one seed varies by some 10 %, so 100 seeds
+# still leave a standard error of 1 % on each tool's mean, half the
+# accuracy target; 1000 leave 0.3 %.  test_se in the table is that error.
 run() {
 	tool=$1 name=$2 th=$3 mtry=$4 reps=$REPS
-	[ "$name" = paper ] && [ "$reps" -lt 100 ] && reps=100
+	[ "$name" = paper ] && [ "$reps" -lt "$PAPER_SEEDS" ] && reps=$PAPER_SEEDS
 	args="$work/$name.train.csv $work/$name.test.csv $work/$name.query.csv 100 $th $reps $mtry"
 	case $tool in
 	ours|compiled) cmd="$work/rfbench $args $work/m.rf ${5:-}" ;;
@@ -143,26 +146,30 @@ function v(line, key,   i, a, n, kv) {
 	if (!(k in bm) || v($0, "fit_peak_kb") < bm[k]) bm[k] = v($0, "fit_peak_kb")
 	if (t == "ranger") rs[k] = v($0, "model_bytes")
 	if (!(k in bo) || v($0, "oob_mse") < bo[k]) bo[k] = v($0, "oob_mse")
-	if (!(k in bte) || v($0, "test_mse") < bte[k]) bte[k] = v($0, "test_mse") } }
+	if (!(k in bte) || v($0, "test_mse") < bte[k]) {
+		bte[k] = v($0, "test_mse"); bse[k] = v($0, "test_se") } } }
 END {
-	printf "%-8s %-8s %2s %9s %9s %9s %9s %8s %8s %8s %11s %11s\n", "data", "tool",
+	printf "%-8s %-8s %2s %9s %9s %9s %9s %8s %8s %8s %11s %11s %9s\n", "data", "tool",
 	    "j", "train_s", "train_cpu", "pred_s", "pred_cpu", "peak_MB", "all_MB",
-	    "model_MB", "oob_mse", "test_mse"
+	    "model_MB", "oob_mse", "test_mse", "test_se"
 	for (i = 1; i <= NR; i++) if (i in r) { l = r[i]
-		printf "%-8s %-8s %2s %9.4f %9.4f %9.4f %9.4f %8.1f %8.1f %8.1f %11.5g %11.5g\n",
+		printf "%-8s %-8s %2s %9.4f %9.4f %9.4f %9.4f %8.1f %8.1f %8.1f %11.5g %11.5g %9.2g\n",
 		    v(l, "data"), v(l, "tool"), v(l, "threads"), v(l, "train_s"),
 		    v(l, "train_cpu_s"), v(l, "predict_s"), v(l, "predict_cpu_s"),
 		    v(l, "fit_peak_kb") / 1024, v(l, "peak_kb") / 1024,
 		    v(l, "model_bytes") / 1048576,
-		    v(l, "oob_mse"), v(l, "test_mse") }
+		    v(l, "oob_mse"), v(l, "test_mse"), v(l, "test_se") }
 	print ""
-	print "ratios, faster reference / ours (train: CPU time; predict: wall time of 100,000 rows):"
+	print "ratios, faster reference / ours (train: CPU time; predict: wall time of 100,000 rows);"
+	print "memory, model, oob and test: ours / the smaller reference (test: +- one standard error of the seeds):"
 	for (i = 1; i <= NR; i++) if ((i in r) && v(r[i], "tool") ~ /^(ours|compiled)$/) {
 		l = r[i]; k = v(l, "data") " " v(l, "threads"); if (!(k in bt)) continue
-		printf "%-8s %-8s j=%s train %.1fx (wall %.1fx)  predict %.1fx  memory %.2f  model/ranger %.2f  oob %.3f  test %.3f\n",
+		rt = v(l, "test_mse") / bte[k]
+		printf "%-8s %-8s j=%s train %.1fx (wall %.1fx)  predict %.1fx  memory %.2f  model/ranger %.2f  oob %.3f  test %.3f +- %.3f\n",
 		    v(l, "data"), v(l, "tool"), v(l, "threads"),
 		    bt[k] / v(l, "train_cpu_s"), btw[k] / v(l, "train_s"),
 		    bp[k] / v(l, "predict_s"), v(l, "fit_peak_kb") / bm[k],
 		    (k in rs) ? v(l, "model_bytes") / rs[k] : 0,
-		    v(l, "oob_mse") / bo[k], v(l, "test_mse") / bte[k] }
+		    v(l, "oob_mse") / bo[k], rt,
+		    rt * sqrt((v(l, "test_se") / v(l, "test_mse"))^2 + (bse[k] / bte[k])^2) }
 }' "$work/results"

@@ -1,4 +1,5 @@
 /* rfbench: time rf_train (with OOB) and prediction in-process, for tests/bench/rf.sh. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,7 +17,8 @@
  * needs only the inputs).  Prints one line of key=value: train_s,
  * train_cpu_s (medians over reps), predict_s, predict_cpu_s (query rows,
  * medians of at most 3), oob_mse, test_mse (means over the reps, whose
- * seeds are 1, 2, ...), nodes, model_bytes, and fit_peak_kb: the peak
+ * seeds are 1, 2, ...), test_se (the standard error of that mean),
+ * nodes, model_bytes, and fit_peak_kb: the peak
  * resident memory (Linux's VmHWM) after the first fit and its test
  * prediction, i.e. that of one training run: later repetitions only add
  * the allocator's fragmentation.  With "compile" the forest is compiled
@@ -117,7 +119,7 @@ main(int argc, char **argv)
 	struct rf_model *m = NULL;
 	struct stats_metrics s;
 	double *tw, *tc, pw[3], pc[3], *h;
-	double oob = 0, test = 0;
+	double oob = 0, test = 0, test2 = 0;
 	int k, reps, preps;
 	FILE *fp;
 	long bytes, fit_peak = -1;
@@ -164,6 +166,7 @@ main(int argc, char **argv)
 		stats_metrics(h, ts.y, ts.n, &s);
 		oob += fit.oob_mse / reps;
 		test += s.mse / reps;
+		test2 += s.mse * s.mse / reps;
 		if (k == 0)
 			fit_peak = peak_kb();
 	}
@@ -181,9 +184,10 @@ main(int argc, char **argv)
 		pc[k] = cpu() - c0;
 	}
 	printf("train_s=%.4f train_cpu_s=%.4f predict_s=%.4f "
-	    "predict_cpu_s=%.4f oob_mse=%.6g test_mse=%.6g nodes=%zu "
+	    "predict_cpu_s=%.4f oob_mse=%.6g test_mse=%.6g test_se=%.3g nodes=%zu "
 	    "model_bytes=%ld compiled=%zu fit_peak_kb=%ld\n", median(tw, reps),
 	    median(tc, reps), median(pw, preps), median(pc, preps), oob, test,
+	    sqrt(fmax(test2 - test * test, 0) / reps),
 	    rf_nnodes(m), bytes, rf_compiled_bytes(m), fit_peak);
 	return 0;
 }

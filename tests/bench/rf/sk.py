@@ -13,7 +13,7 @@ trees, threads, reps, mtry = (int(v) for v in sys.argv[4:8])
 p = tr.shape[1] - 1
 X, y = tr[:, :p], tr[:, p]
 tw, tc, pw, pc = [], [], [], []
-oob = test = 0.0
+oob = test = test2 = 0.0
 for k in range(reps):
     rf = RandomForestRegressor(n_estimators=trees, min_samples_leaf=1,
         max_features=mtry, bootstrap=True, oob_score=True, n_jobs=threads,
@@ -22,7 +22,9 @@ for k in range(reps):
     rf.fit(X, y)
     tw.append(time.perf_counter() - t0); tc.append(time.process_time() - c0)
     oob += float(np.mean((rf.oob_prediction_ - y) ** 2)) / reps
-    test += float(np.mean((rf.predict(ts[:, :p]) - ts[:, p]) ** 2)) / reps
+    e = float(np.mean((rf.predict(ts[:, :p]) - ts[:, p]) ** 2))
+    test += e / reps
+    test2 += e * e / reps
     if k == 0:  # the peak of one fit (kB on Linux), as rfbench.c
         fit_peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 for k in range(min(reps, 3)):
@@ -34,6 +36,7 @@ with open(sys.argv[8], "wb") as f:
 nodes = sum(e.tree_.node_count for e in rf.estimators_)
 med = lambda v: sorted(v)[len(v) // 2]
 print("train_s=%.4f train_cpu_s=%.4f predict_s=%.4f predict_cpu_s=%.4f "
-      "oob_mse=%.6g test_mse=%.6g nodes=%d model_bytes=%d fit_peak_kb=%d" % (
-      med(tw), med(tc), med(pw), med(pc), oob, test, nodes,
+      "oob_mse=%.6g test_mse=%.6g test_se=%.3g nodes=%d model_bytes=%d fit_peak_kb=%d" % (
+      med(tw), med(tc), med(pw), med(pc), oob, test,
+      (max(test2 - test * test, 0) / reps) ** 0.5, nodes,
       os.path.getsize(sys.argv[8]), fit_peak))
