@@ -108,7 +108,7 @@ main(int argc, char **argv)
 			break;
 		case 3: o.cv = (size_t)opt_long_arg(st.name, st.arg, 2, 1000);
 			break;
-		case 4: o.oob_curve = 1; break;
+		case 4: o.oob_curve = o.prm.oob_curve = 1; break;
 		case 5: o.sweep = st.arg; break;
 		case 6: o.split_out = st.arg; break;
 		case 7: o.prm.max_depth = (size_t)opt_long_arg(st.name, st.arg,

@@ -151,20 +151,14 @@ rf_walk(const struct rf_node *tree, const double *x)
 void
 rf_finish(struct rf_model *m)
 {
-	size_t t, i;
+	size_t t;
 
 	free(m->inv);
 	m->inv = ereallocarray(NULL, m->ntrees, sizeof(*m->inv));
 	m->maxleaf_sum = 0;
 	for (t = 0; t < m->ntrees; t++) {
-		size_t big = 0;
-
 		m->inv[t] = 1.0 / (double)(t + 1);
-		for (i = 0; i < m->tree[t].nnodes; i++)
-			if (m->tree[t].node[i].feat < 0 &&
-			    (size_t)-m->tree[t].node[i].feat > big)
-				big = (size_t)-m->tree[t].node[i].feat;
-		m->maxleaf_sum += big;
+		m->maxleaf_sum += m->tree[t].maxleaf;
 	}
 }
 

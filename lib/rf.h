@@ -172,6 +172,7 @@ struct rf_params {
 	int nthreads;		/* >= 1 */
 	int importance;		/* compute OOB permutation importance */
 	int keep_inbag;		/* keep the bootstrap counts (tests) */
+	int oob_curve;		/* fill rf_fit's oob_curve (0: NULL) */
 	int progress;		/* progress on stderr */
 };
 
@@ -201,7 +202,8 @@ struct rf_fit {
 	double *train_pred;	/* n: the forest's prediction (= rf_predict) */
 	double oob_mse;		/* over rows with an OOB prediction (PE*) */
 	size_t oob_n;		/* rows with an OOB prediction */
-	double *oob_curve;	/* ntrees: OOB MSE using trees 0..t */
+	double *oob_curve;	/* ntrees: OOB MSE using trees 0..t, or NULL
+				   (unless rf_params' oob_curve) */
 	double *importance;	/* p: mean increase in a tree's OOB MSE when
 				   the input is permuted, or NULL */
 	uint32_t *inbag;	/* ntrees * n bootstrap counts, or NULL */

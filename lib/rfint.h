@@ -34,18 +34,10 @@ struct rf_tree {
 	size_t nnodes;
 	struct rf_leafrow *leaf;
 	size_t nleaf;
+	size_t maxleaf;		/* rows in its largest leaf */
 	unsigned char *enc;	/* the tree as stored in the file */
 	size_t nenc;
 };
-
-/* A growable byte string (the encoded trees). */
-struct rf_bytes {
-	unsigned char *b;
-	size_t n, cap;
-};
-
-/* Append v as an unsigned LEB128 varint. */
-void rf_bytes_varint(struct rf_bytes *s, uint64_t v);
 
 /* The convex hull of the training rows on the inputs (i, j), in
  * normalised coordinates, counter-clockwise. */
@@ -132,8 +124,8 @@ void rf_walk_block(const struct rf_node *tree, const double *x,
  * allocated). */
 uint32_t *rf_zorder(const struct rf_model *m, const double *x, size_t n);
 
-/* Allocate the model's derived arrays (inv) once trees are in place;
- * and compute maxleaf_sum. */
+/* Allocate the model's derived arrays (inv) once trees are in place,
+ * and sum the trees' maxleaf into maxleaf_sum. */
 void rf_finish(struct rf_model *m);
 
 /* Build the envelope of m from the training inputs (rfenv.c); needs

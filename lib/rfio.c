@@ -608,6 +608,8 @@ r_leaves(struct rin *r, struct rf_model *m, size_t t, struct regrow *g)
 				    "training row)");
 			tr->node[i].right = (int32_t)np;
 			tr->node[i].feat = -(int32_t)g->k[i];
+			if (g->k[i] > tr->maxleaf)
+				tr->maxleaf = g->k[i];
 			np += g->k[i];
 			g->k[i] = 0;
 		}

@@ -377,6 +377,7 @@ sweep(const struct rf_train_opts *o, const struct tab *t,
 		opt_fail("--sweep: bad range '%s'", eq + 1);
 	trees = strcmp(name, "trees") == 0;
 	prm.importance = 0;
+	prm.oob_curve = trees;
 	csv_writer_init(&w, out, o->delim, o->digits);
 	csv_put_str(&w, name);
 	csv_put_str(&w, "oob_mse");

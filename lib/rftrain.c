@@ -11,6 +11,9 @@
 #include "rng.h"
 #include "stats.h"
 
+/* The longest varint of a 32-bit value, in bytes. */
+#define ENC_MAX 5
+
 /*
  * A distinct in-bag row as seen by one feature's sorted list: the
  * feature's value, the split target, the row and its bootstrap count.
@@ -33,6 +36,7 @@ struct item {
 	uint32_t lo, hi, depth;
 	int32_t parent;		/* node whose right child this is, or -1 */
 	uint64_t mask;		/* bit f: the buffer holding feature f's list */
+	double W, S;		/* the node's sums of w and of w y */
 };
 
 /* Read-only training state shared by the workers. */
@@ -88,6 +92,7 @@ struct work {
 /* The best split found in a node. */
 struct split {
 	double num, den, thr;	/* gain num / den, see scan() */
+	double wl, sl;		/* left child's sum of w and of w (y - ybar) */
 	uint32_t row_a, row_b;	/* rows of the values on either side */
 	long feat;
 	size_t nl;
@@ -98,10 +103,11 @@ static int xsort_cmp(const void *a, const void *b);
 static void ranks(struct ctx *c, size_t f, const struct xsort *s);
 static void work_init(struct work *w, struct ctx *c);
 static void work_free(struct work *w);
-static size_t fill(struct work *w);
+static size_t fill(struct work *w, double *W, double *S);
 static void grow(struct work *w, struct rf_tree *tree);
-static void encode(const struct work *w, const struct rf_node *node,
-    size_t nn, struct rf_bytes *enc);
+static size_t encode(const struct work *w, const struct rf_node *node,
+    size_t nn, unsigned char *out);
+static unsigned char *put_varint(unsigned char *b, uint32_t v);
 static int grow_node(struct work *w, const struct item *it,
     struct split *best);
 static void scan(const struct ent *e, size_t f, size_t lo, size_t hi,
@@ -230,8 +236,10 @@ rf_bootstrap(uint32_t *cnt, uint32_t *perm, size_t n, size_t draws,
 
 	memset(cnt, 0, n * sizeof(*cnt));
 	if (replace) {
+		uint64_t th = rng_threshold(n);
+
 		for (i = 0; i < draws; i++)
-			cnt[rng_below(r, n)]++;
+			cnt[rng_below_fixed(r, n, th)]++;
 		return;
 	}
 	for (i = 0; i < n; i++)
@@ -254,9 +262,10 @@ rf_draws(const struct rf_params *prm, size_t n)
 	return k < 1 ? 1 : k;
 }
 
-/* Build each feature's sorted list of the distinct in-bag rows. */
+/* Build each feature's sorted list of the distinct in-bag rows; their
+ * number, and the sums of w and w y over them (in input 0's order). */
 static size_t
-fill(struct work *w)
+fill(struct work *w, double *W, double *S)
 {
 	const struct ctx *c = w->c;
 	size_t f, i, m = 0;
@@ -265,18 +274,23 @@ fill(struct work *w)
 		const struct xsort *s = c->sorted[f];
 		struct ent *e = w->e[0][f];
 
+		/* Branch-free: a row is out of bag by chance, 37 % of the
+		 * time; its entry is written and then overwritten. */
 		m = 0;
 		for (i = 0; i < c->n; i++) {
 			uint32_t r = s[i].row;
 
-			if (w->cnt[r] == 0)
-				continue;
 			e[m].x = s[i].x;
 			e[m].y = c->d->y[r];
 			e[m].row = r;
 			e[m].w = w->cnt[r];
-			m++;
+			m += e[m].w != 0;
 		}
+	}
+	*W = *S = 0;
+	for (i = 0; i < m; i++) {
+		*W += w->e[0][0][i].w;
+		*S += w->e[0][0][i].w * w->e[0][0][i].y;
 	}
 	return m;
 }
@@ -329,6 +343,8 @@ scan(const struct ent *e, size_t f, size_t lo, size_t hi, double W,
 		if (num * best->den > best->num * den) {
 			best->num = num;
 			best->den = den;
+			best->wl = wl;
+			best->sl = sl;
 			best->feat = (long)f;
 			best->nl = i + 1 - lo;
 		}
@@ -349,15 +365,12 @@ grow_node(struct work *w, const struct item *it, struct split *best)
 	const struct rf_params *prm = c->prm;
 	const struct ent *e = list(w, it->mask, 0);
 	size_t i, j, lo = it->lo, hi = it->hi, tried = 0;
-	double W = 0, S = 0, ybar;
-	int pure = 1;
+	double W = it->W, S = it->S, ybar;
 
-	for (i = lo; i < hi; i++) {
-		W += e[i].w;
-		S += e[i].w * e[i].y;
-		pure &= e[i].y == e[lo].y;
-	}
-	if (pure || (prm->leaf_rows ? (double)(hi - lo) : W) <
+	/* pure: the targets rarely agree for long, so this is quick */
+	for (i = lo + 1; i < hi && e[i].y == e[lo].y; i++)
+		;
+	if (i == hi || (prm->leaf_rows ? (double)(hi - lo) : W) <
 	    2.0 * (double)prm->minleaf)
 		return 0;
 	if (prm->max_depth > 0 && it->depth >= prm->max_depth)
@@ -493,28 +506,42 @@ make_leaf(struct work *w, uint64_t mask, size_t lo, size_t hi, size_t npool)
  * rank lookups (misses in a large table) overlap instead of stalling
  * every split.
  */
-static void
+static size_t
 encode(const struct work *w, const struct rf_node *node, size_t nn,
-    struct rf_bytes *enc)
+    unsigned char *out)
 {
 	const uint32_t *rank = w->c->m->rank;
 	size_t i, p = w->c->p;
+	unsigned char *b = out;
 
 	for (i = 0; i < nn; i++) {
-		uint32_t ra, rb;
-		size_t f;
+		uint32_t ra, rb, f;
 
 		if (node[i].feat < 0) {
-			rf_bytes_varint(enc, 0);
+			*b++ = 0;
 			continue;
 		}
-		f = (size_t)node[i].feat;
+		f = (uint32_t)node[i].feat;
 		ra = rank[w->srow[2 * i] * p + f];
 		rb = rank[w->srow[2 * i + 1] * p + f];
-		rf_bytes_varint(enc, (uint64_t)f + 1);
-		rf_bytes_varint(enc, ra);
-		rf_bytes_varint(enc, rb - ra);
+		b = put_varint(b, f + 1);
+		b = put_varint(b, ra);
+		b = put_varint(b, rb - ra);
 	}
+	return (size_t)(b - out);
+}
+
+/* Write v as an unsigned LEB128 varint at b (at most ENC_MAX bytes);
+ * return the byte after it. */
+static unsigned char *
+put_varint(unsigned char *b, uint32_t v)
+{
+	while (v >= 0x80) {
+		*b++ = (unsigned char)(v | 0x80);
+		v >>= 7;
+	}
+	*b++ = (unsigned char)v;
+	return b;
 }
 
 /* Grow one tree depth-first (pre-order, so a left child follows its
@@ -522,13 +549,13 @@ encode(const struct work *w, const struct rf_node *node, size_t nn,
 static void
 grow(struct work *w, struct rf_tree *tree)
 {
-	size_t m = fill(w), nn = 0, np = 0, sp = 0;
-	struct rf_bytes enc = { NULL, 0, 0 };
+	double W, S;
+	size_t m = fill(w, &W, &S), nn = 0, np = 0, sp = 0;
 
 	/* The tree is grown in its own arrays, which the model keeps. */
 	w->node = ereallocarray(NULL, 2 * m + 1, sizeof(*w->node));
 	w->leaf = ereallocarray(NULL, m + 1, sizeof(*w->leaf));
-	w->stack[sp++] = (struct item){ 0, (uint32_t)m, 0, -1, 0 };
+	w->stack[sp++] = (struct item){ 0, (uint32_t)m, 0, -1, 0, W, S };
 	while (sp > 0) {
 		struct item it = w->stack[--sp];
 		struct rf_node *nd = w->node + nn;
@@ -540,6 +567,8 @@ grow(struct work *w, struct rf_tree *tree)
 		nn++;
 		if (grow_node(w, &it, &s)) {
 			uint64_t cm = child_mask(w, it.mask, (size_t)s.feat);
+			/* the children's sums, from the scan's left sums */
+			double sl = s.sl + s.wl * (it.S / it.W);
 
 			w->srow[2 * (nn - 1)] = s.row_a;
 			w->srow[2 * (nn - 1) + 1] = s.row_b;
@@ -549,17 +578,22 @@ grow(struct work *w, struct rf_tree *tree)
 			nd->right = -1;
 			mid = it.lo + (uint32_t)s.nl;
 			w->stack[sp++] = (struct item){ mid, it.hi,
-			    it.depth + 1, (int32_t)(nn - 1), cm };
+			    it.depth + 1, (int32_t)(nn - 1), cm,
+			    it.W - s.wl, it.S - sl };
 			w->stack[sp++] = (struct item){ it.lo, mid,
-			    it.depth + 1, -1, cm };
+			    it.depth + 1, -1, cm, s.wl, sl };
 		} else {
 			nd->right = (int32_t)np;
 			nd->feat = -(int32_t)(it.hi - it.lo);
 			nd->v = make_leaf(w, it.mask, it.lo, it.hi, np);
 			np += it.hi - it.lo;
+			if (it.hi - it.lo > tree->maxleaf)
+				tree->maxleaf = it.hi - it.lo;
 		}
 	}
-	encode(w, w->node, nn, &enc);
+	/* a split takes at most 3 varints of 5 bytes, a leaf 1 byte */
+	tree->enc = ereallocarray(NULL, nn, 3 * ENC_MAX);
+	tree->nenc = encode(w, w->node, nn, tree->enc);
 	/* Shrinking gives the unused tail back without a copy. */
 	tree->nnodes = nn;
 	tree->nleaf = np;
@@ -567,24 +601,7 @@ grow(struct work *w, struct rf_tree *tree)
 	tree->leaf = ereallocarray(w->leaf, np, sizeof(*tree->leaf));
 	w->node = NULL;
 	w->leaf = NULL;
-	tree->enc = erealloc(enc.b, enc.n);
-	tree->nenc = enc.n;
-}
-
-void
-rf_bytes_varint(struct rf_bytes *s, uint64_t v)
-{
-	if (s->cap - s->n < 10) {
-		s->cap = s->cap * 2 + 256;
-		s->b = erealloc(s->b, s->cap);
-	}
-	do {
-		s->b[s->n] = (unsigned char)(v & 0x7f);
-		v >>= 7;
-		if (v != 0)
-			s->b[s->n] |= 0x80;
-		s->n++;
-	} while (v != 0);
+	tree->enc = erealloc(tree->enc, tree->nenc);
 }
 
 /* The tree's predictions for its out-of-bag rows, whose inputs are
@@ -753,7 +770,7 @@ reduce(struct ctx *c, size_t t)
 		c->oob_sum[r] += (o->oob_pred[i] - c->oob_sum[r]) /
 		    (double)c->oob_k[r];
 	}
-	if (c->fit != NULL)
+	if (c->fit != NULL && c->fit->oob_curve != NULL)
 		c->fit->oob_curve[t] = oob_mse_now(c);
 	if (o->imp != NULL && o->noob >= 2) {
 		for (i = 0; i < c->p; i++)
@@ -854,8 +871,9 @@ rf_train(const struct rf_data *d, const struct rf_params *prm,
 	c.mse_scale = prm->normalize && range > 0 ? range * range : 1;
 	if (fit != NULL) {
 		memset(fit, 0, sizeof(*fit));
-		fit->oob_curve = ereallocarray(NULL, prm->ntrees,
-		    sizeof(*fit->oob_curve));
+		if (prm->oob_curve)
+			fit->oob_curve = ereallocarray(NULL, prm->ntrees,
+			    sizeof(*fit->oob_curve));
 		if (prm->keep_inbag)
 			fit->inbag = ereallocarray(NULL, prm->ntrees * d->n,
 			    sizeof(*fit->inbag));

@@ -57,15 +57,27 @@ rng_uniform(struct rng *r)
 uint64_t
 rng_below(struct rng *r, uint64_t n)
 {
-	/* Lemire's multiply-and-reject on 32-bit halves would need 128-bit
-	 * products; use the portable threshold rejection instead. */
-	uint64_t threshold = (0 - n) % n;
+	return rng_below_fixed(r, n, rng_threshold(n));
+}
+
+/* Lemire's multiply-and-reject would need 128-bit products; this is the
+ * portable threshold rejection: values below 2^64 mod n are redrawn. */
+uint64_t
+rng_threshold(uint64_t n)
+{
+	return (n & (n - 1)) == 0 ? 0 : (0 - n) % n;
+}
+
+uint64_t
+rng_below_fixed(struct rng *r, uint64_t n, uint64_t threshold)
+{
 	uint64_t x;
 
 	do
 		x = rng_next(r);
 	while (x < threshold);
-	return x % n;
+	/* a power of two needs no division (threshold is 0 for it) */
+	return (n & (n - 1)) == 0 ? x & (n - 1) : x % n;
 }
 
 double

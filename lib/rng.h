@@ -33,6 +33,12 @@ double rng_uniform(struct rng *r);
 /* An integer uniform on [0, n), n >= 1, without modulo bias (threshold rejection). */
 uint64_t rng_below(struct rng *r, uint64_t n);
 
+/* The same for many draws below one n, without a division per draw for
+ * the threshold: rng_below_fixed(r, n, rng_threshold(n)) is rng_below(r, n),
+ * number for number. */
+uint64_t rng_threshold(uint64_t n);
+uint64_t rng_below_fixed(struct rng *r, uint64_t n, uint64_t threshold);
+
 /* A standard normal deviate (polar Box-Muller; one value per call). */
 double rng_normal(struct rng *r);
 

@@ -205,6 +205,7 @@ test_oob(void)
 	rf_params_default(&prm);
 	prm.ntrees = 20;
 	prm.keep_inbag = 1;
+	prm.oob_curve = 1;
 	m = rf_train(&s.d, &prm, &fit);
 	for (i = 0; i < n; i++) {
 		double mean = 0;
@@ -262,6 +263,7 @@ test_threads(void)
 	make_ds(&s, 400, 3, 9, 0);
 	rf_params_default(&prm);
 	prm.ntrees = 16;
+	prm.oob_curve = 1;
 	a = rf_train(&s.d, &prm, &f1);
 	prm.nthreads = 3;
 	b = rf_train(&s.d, &prm, &f2);

@@ -6,6 +6,46 @@
 #include "rng.h"
 #include "unit.h"
 
+/* Threshold rejection spelled out: values below 2^64 mod n are redrawn,
+ * the rest taken mod n.  rng_below must give these numbers exactly. */
+static uint64_t
+below_reference(struct rng *r, uint64_t n)
+{
+	uint64_t x, th = (0 - n) % n;
+
+	do
+		x = rng_next(r);
+	while (x < th);
+	return x % n;
+}
+
+/* rng_below and rng_below_fixed against the reference for n of every
+ * kind: 1, powers of two (no division), others, and near 2^64 (where
+ * about half the draws are rejected). */
+static void
+test_below(void)
+{
+	static const uint64_t ns[] = { 1, 2, 3, 8, 10, 232, 4096, 65537,
+	    (uint64_t)1 << 32, ((uint64_t)1 << 63) + 1, UINT64_MAX };
+	size_t k;
+	int i, ok = 1;
+
+	for (k = 0; k < sizeof(ns) / sizeof(ns[0]); k++) {
+		struct rng a, b, c;
+		uint64_t th = rng_threshold(ns[k]);
+
+		rng_seed(&a, 11, k);
+		b = c = a;
+		for (i = 0; i < 2000; i++) {
+			uint64_t v = below_reference(&a, ns[k]);
+
+			ok &= rng_below(&b, ns[k]) == v &&
+			    rng_below_fixed(&c, ns[k], th) == v;
+		}
+	}
+	CHECK(ok, "rng_below and rng_below_fixed = threshold rejection");
+}
+
 int
 main(void)
 {
@@ -48,5 +88,6 @@ main(void)
 	CHECK(fabs(sum / 1e5) < 0.02 && fabs(sum2 / 1e5 - 1) < 0.02,
 	    "normal mean 0, variance 1");
 	CHECK(rng_below(&a, 1) == 0, "rng_below(1) is 0");
+	test_below();
 	return unit_done();
 }
