@@ -15,6 +15,9 @@
 #define GROUP 8
 /* Trees of one rf_predict walked together. */
 #define TGROUP 8
+/* Key bits per pass of the Z-order radix sort. */
+#define RADIX_BITS 11
+#define RADIX_MASK (((uint64_t)1 << RADIX_BITS) - 1)
 
 struct rowkey {
 	uint64_t key;
@@ -252,6 +255,48 @@ key_cmp(const void *a, const void *b)
 	return (u->row > v->row) - (u->row < v->row);
 }
 
+/*
+ * Sort a[0..n) by key, rows of equal key in their order: an LSD radix
+ * sort, RADIX_BITS of the key per pass, skipping a digit that all keys
+ * share; small arrays go to qsort (same order: key_cmp breaks ties by
+ * row, and the rows come in ascending).
+ */
+static void
+radix_sort(struct rowkey *a, size_t n)
+{
+	size_t cnt[1 << RADIX_BITS], i, d, sh;
+	struct rowkey *tmp, *src = a, *dst;
+
+	if (n < 4096) {
+		qsort(a, n, sizeof(*a), key_cmp);
+		return;
+	}
+	tmp = ereallocarray(NULL, n, sizeof(*tmp));
+	dst = tmp;
+	for (sh = 0; sh < 64; sh += RADIX_BITS) {
+		size_t sum = 0;
+
+		memset(cnt, 0, sizeof(cnt));
+		for (i = 0; i < n; i++)
+			cnt[(src[i].key >> sh) & RADIX_MASK]++;
+		if (cnt[(src[0].key >> sh) & RADIX_MASK] == n)
+			continue;
+		for (d = 0; d <= RADIX_MASK; d++) {
+			size_t c = cnt[d];
+
+			cnt[d] = sum;
+			sum += c;
+		}
+		for (i = 0; i < n; i++)
+			dst[cnt[(src[i].key >> sh) & RADIX_MASK]++] = src[i];
+		dst = src;
+		src = dst == a ? tmp : a;
+	}
+	if (src != a)
+		memcpy(a, src, n * sizeof(*a));
+	free(tmp);
+}
+
 static struct rowkey *
 zorder(const struct rf_model *m, const double *x, size_t n)
 {
@@ -262,7 +307,7 @@ zorder(const struct rf_model *m, const double *x, size_t n)
 		idx[i].key = morton(m, x + i * m->p);
 		idx[i].row = i;
 	}
-	qsort(idx, n, sizeof(*idx), key_cmp);
+	radix_sort(idx, n);
 	return idx;
 }
 
@@ -304,25 +349,35 @@ predict_block(const struct rf_model *m, const double *x,
 		    mean[i];
 }
 
-/* A thread's share of rf_predict_rows_mt: blocks [lo, hi). */
+/* The work of rf_predict_rows_mt, which its threads take block by block
+ * (a slower core simply takes fewer). */
 struct share {
 	const struct rf_model *m;
 	const double *x;
 	const struct rowkey *idx;
-	size_t n, lo, hi;
+	size_t n, next;		/* rows; the first row not yet taken */
 	double *out;
+	mtx_t mu;		/* guards next */
 };
 
 static int
 share_run(void *arg)
 {
-	struct share *s = arg;
+	struct share *s = *(struct share **)arg;
 	double *xb = ereallocarray(NULL, BLOCK, s->m->p * sizeof(*xb));
-	size_t b;
 
-	for (b = s->lo; b < s->hi; b += BLOCK)
-		predict_block(s->m, s->x, s->idx + b, b + BLOCK < s->hi ?
-		    BLOCK : s->hi - b, xb, s->out);
+	for (;;) {
+		size_t b;
+
+		mtx_lock(&s->mu);
+		b = s->next;
+		s->next = b < s->n ? b + BLOCK : b;
+		mtx_unlock(&s->mu);
+		if (b >= s->n)
+			break;
+		predict_block(s->m, s->x, s->idx + b, b + BLOCK < s->n ?
+		    BLOCK : s->n - b, xb, s->out);
+	}
 	free(xb);
 	return 0;
 }
@@ -353,7 +408,7 @@ void
 rf_predict_rows_mt(const struct rf_model *m, const double *x, size_t n,
     double *out, int nthreads)
 {
-	struct share sh[RF_MAXTHREADS];
+	struct share sh, *arg[RF_MAXTHREADS];
 	struct rowkey *idx;
 	size_t i, k, nb = (n + BLOCK - 1) / BLOCK, nt;
 
@@ -364,24 +419,25 @@ rf_predict_rows_mt(const struct rf_model *m, const double *x, size_t n,
 	}
 	/* Visit the rows in Z-order, so that a block's walks share their
 	 * paths through each tree and its nodes stay in cache; threads
-	 * take contiguous runs of blocks, and every row's result is
-	 * computed alone, so the split changes nothing. */
+	 * take the blocks in turn, and every row's result is computed
+	 * alone, so who took which changes nothing. */
 	idx = zorder(m, x, n);
 	nt = nthreads < 1 ? 1 : nthreads > RF_MAXTHREADS ? RF_MAXTHREADS :
 	    (size_t)nthreads;
 	if (nt > nb)
 		nt = nb > 0 ? nb : 1;
-	for (k = 0; k < nt; k++) {
-		sh[k].m = m;
-		sh[k].x = x;
-		sh[k].idx = idx;
-		sh[k].out = out;
-		sh[k].lo = nb * k / nt * BLOCK;
-		sh[k].hi = nb * (k + 1) / nt * BLOCK;
-		if (sh[k].hi > n)
-			sh[k].hi = n;
-	}
-	rf_parallel(share_run, sh, sizeof(*sh), nt);
+	sh.m = m;
+	sh.x = x;
+	sh.idx = idx;
+	sh.out = out;
+	sh.n = n;
+	sh.next = 0;
+	if (mtx_init(&sh.mu, mtx_plain) != thrd_success)
+		die("cannot create a mutex");
+	for (k = 0; k < nt; k++)
+		arg[k] = &sh;
+	rf_parallel(share_run, arg, sizeof(*arg), nt);
+	mtx_destroy(&sh.mu);
 	free(idx);
 }
 

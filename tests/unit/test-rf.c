@@ -623,6 +623,48 @@ damage(int argc, char **argv)
 	return 0;
 }
 
+/* The Z-order of rows (radix-sorted from 4096 rows up, qsort below):
+ * on one input it is the order of x, ties in row order, and it holds
+ * every row once. */
+static void
+test_zorder(void)
+{
+	static const size_t sizes[] = { 100, 4095, 4096, 20000 };
+	struct rf_params prm;
+	struct ds s;
+	size_t k, i;
+	char name[80];
+
+	rf_params_default(&prm);
+	prm.ntrees = 1;
+	for (k = 0; k < sizeof(sizes) / sizeof(sizes[0]); k++) {
+		size_t n = sizes[k], bad = 0;
+		struct rf_model *m;
+		unsigned char *seen = calloc(n, 1);
+		uint32_t *z;
+
+		make_ds(&s, n, 1, 40 + k, 0);
+		for (i = 0; i < n / 10; i++)	/* equal keys: ties */
+			s.x[n - 1 - i] = s.x[i];
+		m = rf_train(&s.d, &prm, NULL);
+		z = rf_zorder(m, s.x, n);
+		for (i = 0; i < n; i++) {
+			bad += z[i] >= n || seen[z[i]]++;
+			if (i > 0 && z[i] < n && z[i - 1] < n)
+				bad += s.x[z[i - 1]] > s.x[z[i]] ||
+				    (s.x[z[i - 1]] == s.x[z[i]] &&
+				    z[i - 1] > z[i]);
+		}
+		snprintf(name, sizeof(name), "Z-order of %zu rows on one "
+		    "input: x order, ties by row", n);
+		CHECK(bad == 0, name);
+		free(z);
+		free(seen);
+		rf_free(m);
+		free_ds(&s);
+	}
+}
+
 int
 main(int argc, char **argv)
 {
@@ -640,5 +682,6 @@ main(int argc, char **argv)
 	test_quantiles();
 	test_envelope();
 	test_leaf_rules();
+	test_zorder();
 	return unit_done();
 }
