@@ -354,7 +354,7 @@ predict_block(const struct rf_model *m, const double *x,
 struct share {
 	const struct rf_model *m;
 	const double *x;
-	const struct rowkey *idx;
+	const struct rowkey *idx;	/* Z-order, or NULL: row by row */
 	size_t n, next;		/* rows; the first row not yet taken */
 	double *out;
 	mtx_t mu;		/* guards next */
@@ -375,8 +375,14 @@ share_run(void *arg)
 		mtx_unlock(&s->mu);
 		if (b >= s->n)
 			break;
-		predict_block(s->m, s->x, s->idx + b, b + BLOCK < s->n ?
-		    BLOCK : s->n - b, xb, s->out);
+		if (s->idx == NULL) {
+			size_t i, e = b + BLOCK < s->n ? b + BLOCK : s->n;
+
+			for (i = b; i < e; i++)
+				s->out[i] = rf_predict(s->m, s->x + i * s->m->p);
+		} else
+			predict_block(s->m, s->x, s->idx + b, b + BLOCK < s->n ?
+			    BLOCK : s->n - b, xb, s->out);
 	}
 	free(xb);
 	return 0;
@@ -409,19 +415,16 @@ rf_predict_rows_mt(const struct rf_model *m, const double *x, size_t n,
     double *out, int nthreads)
 {
 	struct share sh, *arg[RF_MAXTHREADS];
-	struct rowkey *idx;
-	size_t i, k, nb = (n + BLOCK - 1) / BLOCK, nt;
+	struct rowkey *idx = NULL;
+	size_t k, nb = (n + BLOCK - 1) / BLOCK, nt;
 
-	if (m->table != NULL || m->ntrees == 0) {
-		for (i = 0; i < n; i++)
-			out[i] = rf_predict(m, x + i * m->p);
-		return;
-	}
 	/* Visit the rows in Z-order, so that a block's walks share their
-	 * paths through each tree and its nodes stay in cache; threads
-	 * take the blocks in turn, and every row's result is computed
-	 * alone, so who took which changes nothing. */
-	idx = zorder(m, x, n);
+	 * paths through each tree and its nodes stay in cache (a compiled
+	 * table goes row by row); threads take the blocks in turn, and
+	 * every row's result is computed alone, so who took which changes
+	 * nothing. */
+	if (m->table == NULL && m->ntrees > 0)
+		idx = zorder(m, x, n);
 	nt = nthreads < 1 ? 1 : nthreads > RF_MAXTHREADS ? RF_MAXTHREADS :
 	    (size_t)nthreads;
 	if (nt > nb)

@@ -403,6 +403,21 @@ test_compiled(void)
 		    "compiled table = trees (1 input)" : p == 2 ?
 		    "compiled table = trees (2 inputs)" :
 		    "compiled table = trees (3 inputs)");
+		if (p == 2) {	/* batches of blocks on threads */
+			size_t n = 10000;
+			double *x = malloc(n * p * sizeof(*x)),
+			    *h = malloc(n * sizeof(*h));
+
+			for (i = 0; i < n * p; i++)
+				x[i] = rng_uniform(&r) * 14 - 2;
+			rf_predict_rows_mt(m, x, n, h, 3);
+			for (i = 0; i < n && h[i] == rf_predict(m, x + i * p);
+			    i++)
+				;
+			CHECK(i == n, "compiled batch on 3 threads = rf_predict");
+			free(x);
+			free(h);
+		}
 		rf_free(m);
 		free_ds(&s);
 	}
