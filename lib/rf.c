@@ -364,10 +364,11 @@ static int
 share_run(void *arg)
 {
 	struct share *s = *(struct share **)arg;
-	double *xb = ereallocarray(NULL, BLOCK, s->m->p * sizeof(*xb));
+	size_t p = s->m->p;
+	double *xb = ereallocarray(NULL, BLOCK, p * sizeof(*xb));
 
 	for (;;) {
-		size_t b;
+		size_t b, i, len;
 
 		mtx_lock(&s->mu);
 		b = s->next;
@@ -375,14 +376,12 @@ share_run(void *arg)
 		mtx_unlock(&s->mu);
 		if (b >= s->n)
 			break;
-		if (s->idx == NULL) {
-			size_t i, e = b + BLOCK < s->n ? b + BLOCK : s->n;
-
-			for (i = b; i < e; i++)
-				s->out[i] = rf_predict(s->m, s->x + i * s->m->p);
-		} else
-			predict_block(s->m, s->x, s->idx + b, b + BLOCK < s->n ?
-			    BLOCK : s->n - b, xb, s->out);
+		len = b + BLOCK < s->n ? BLOCK : s->n - b;
+		if (s->idx != NULL)
+			predict_block(s->m, s->x, s->idx + b, len, xb, s->out);
+		else
+			for (i = b; i < b + len; i++)
+				s->out[i] = rf_predict(s->m, s->x + i * p);
 	}
 	free(xb);
 	return 0;

@@ -414,7 +414,8 @@ test_compiled(void)
 			for (i = 0; i < n && h[i] == rf_predict(m, x + i * p);
 			    i++)
 				;
-			CHECK(i == n, "compiled batch on 3 threads = rf_predict");
+			CHECK(i == n,
+			    "compiled batch on 3 threads = rf_predict");
 			free(x);
 			free(h);
 		}
