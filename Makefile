@@ -11,14 +11,15 @@ WARN     = -std=c11 -pedantic -Wall -Wextra -Wshadow -Wundef -Wwrite-strings \
            -Wstrict-prototypes -Wmissing-prototypes -Wold-style-definition \
            -Wdouble-promotion -Wformat=2 -Wcast-qual -Wvla
 WERROR   =
-CPPFLAGS = -Ilib -DVERSION=\"$(VERSION)\"
+PARTS    = base forest engine mvem plot
+CPPFLAGS = $(PARTS:%=-Ilib/%) -DVERSION=\"$(VERSION)\"
 LDLIBS   = -lm -lpthread
 ALLCFLAGS = $(WARN) $(WERROR) $(CFLAGS)
 
 B        = build
-LIBSRC   = $(sort $(wildcard lib/*.c))
+LIBSRC   = $(sort $(wildcard lib/*/*.c))
 LIBOBJ   = $(LIBSRC:lib/%.c=$(B)/lib/%.o)
-HDR      = $(wildcard lib/*.h lib/*.def)
+HDR      = $(wildcard lib/*/*.h lib/*/*.def)
 LIB      = $(B)/libmvem.a
 TOOLS    = $(sort $(patsubst cmd/%.c,%,$(wildcard cmd/*.c)))
 BIN      = $(TOOLS:%=$(B)/bin/%)

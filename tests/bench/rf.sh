@@ -26,7 +26,7 @@ trap 'rm -rf "$work"' EXIT INT TERM
 PATH=$B/bin:$PATH
 export PATH LC_ALL=C
 
-cc -O2 -std=c11 -I"$TOP/lib" -o "$work/rfbench" "$D/rfbench.c" \
+cc -O2 -std=c11 $(for p in base forest engine mvem plot; do printf -- "-I%s/lib/%s " "$TOP" $p; done) -o "$work/rfbench" "$D/rfbench.c" \
     "$B/libmvem.a" -lm -lpthread || exit 1
 have_sk=0 have_ranger=0
 $PY -c 'import sklearn' 2>/dev/null && have_sk=1

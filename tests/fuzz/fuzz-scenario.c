@@ -1,4 +1,4 @@
-/* fuzz-scenario: the transient-scenario reader of mvem-sim (lib/mvemscn.c). */
+/* fuzz-scenario: the transient-scenario reader of mvem-sim (lib/mvem/mvemscn.c). */
 #include <stdint.h>
 #include <stdio.h>
 

@@ -11,7 +11,7 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-/* the range mvem-sim gives for an eta_i map (lib/mvemsrc.c) */
+/* the range mvem-sim gives for an eta_i map (lib/mvem/mvemsrc.c) */
 #define ZMIN 0.01
 #define ZMAX 0.99
 

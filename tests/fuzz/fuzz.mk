@@ -10,7 +10,7 @@ FZCC      = clang
 FZSAN     = -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 # IBUFSZ: the CSV reader refills its buffer every 7 bytes, so that every
 # buffer-boundary case is reached by small inputs
-FZCFLAGS  = -g -O1 -fno-omit-frame-pointer $(FZSAN) -std=c11 -Ilib \
+FZCFLAGS  = -g -O1 -fno-omit-frame-pointer $(FZSAN) -std=c11 $(PARTS:%=-Ilib/%) \
             -Itests/fuzz -DVERSION=\"$(VERSION)\" -DIBUFSZ=7
 FUZZ_RUNS = 1000000
 FUZZ_ARGS =
@@ -43,21 +43,21 @@ $(FZ)/harness.o: tests/fuzz/harness.c tests/fuzz/harness.h $(HDR)
 $(FZ)/fuzz-%: tests/fuzz/fuzz-%.c $(FZ)/harness.o $(FZLIBOBJ) tests/fuzz/harness.h $(HDR)
 	$(FZCC) $(FZCFLAGS) -o $@ $< $(FZ)/harness.o $(FZLIBOBJ) -lm -lpthread
 
-# The scenario reader is static in lib/mvemscn.c: scn.c includes that
+# The scenario reader is static in lib/mvem/mvemscn.c: scn.c includes that
 # file and exports it, and replaces mvemscn.o in this target.
-$(FZ)/scn.o: tests/fuzz/scn.c lib/mvemscn.c $(HDR)
+$(FZ)/scn.o: tests/fuzz/scn.c lib/mvem/mvemscn.c $(HDR)
 	@mkdir -p $(@D)
 	$(FZCC) $(FZCFLAGS) -c -o $@.tmp $<
 	objcopy $(FZREDEF) $@.tmp $@ && rm -f $@.tmp
 
 $(FZ)/fuzz-scenario: tests/fuzz/fuzz-scenario.c $(FZ)/harness.o $(FZ)/scn.o $(FZLIBOBJ) tests/fuzz/harness.h $(HDR)
 	$(FZCC) $(FZCFLAGS) -o $@ $< $(FZ)/harness.o $(FZ)/scn.o \
-	    $(filter-out $(FZ)/lib/mvemscn.o,$(FZLIBOBJ)) -lm -lpthread
+	    $(filter-out $(FZ)/lib/mvem/mvemscn.o,$(FZLIBOBJ)) -lm -lpthread
 
 # Seed corpus: shipped data and test inputs (tests/fuzz/seeds), then the
 # regression inputs; libFuzzer adds what it finds to $(FZ)/corpus/NAME.
 # (the model seeds are trained by rf-train, hence $(BIN))
-$(FZ)/seeds/%.stamp: tests/fuzz/seeds $(wildcard lib/*.def) $(BIN)
+$(FZ)/seeds/%.stamp: tests/fuzz/seeds $(wildcard lib/*/*.def) $(BIN)
 	@mkdir -p $(@D)
 	B=$(B) sh tests/fuzz/seeds $* $(FZ)/seeds/$* && touch $@
 

@@ -1,5 +1,5 @@
-/* scn: the static scenario reader of lib/mvemscn.c, reached by fuzz-scenario. */
-#include "../../lib/mvemscn.c"
+/* scn: the static scenario reader of lib/mvem/mvemscn.c, reached by fuzz-scenario. */
+#include "../../lib/mvem/mvemscn.c"
 
 size_t fz_scenario_read(enum mvem_load load, struct csv_reader *r,
     double *t_last);

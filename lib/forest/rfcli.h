@@ -53,7 +53,7 @@ struct rf_train_opts {
 	int skip_missing;	/* drop rows with a missing value */
 };
 
-/* Stream numbers of lib/rng.h for the hold-out and fold draws; trees use
+/* Stream numbers of lib/base/rng.h for the hold-out and fold draws; trees use
  * streams 0 .. trees-1. */
 #define RF_STREAM_HOLDOUT 0x486f6c644f757431u
 #define RF_STREAM_CV 0x43726f7373566131u

@@ -240,7 +240,7 @@ long rf_tree_root(const struct rf_model *m, size_t t, double *threshold);
  * saving is the caller's business (rf_save). */
 void rf_write(const struct rf_model *m, FILE *fp);
 
-/* Write m to path atomically (lib/ofile.h). */
+/* Write m to path atomically (lib/base/ofile.h). */
 void rf_save(const struct rf_model *m, const char *path);
 
 /* Parse a model from memory (buf[0..len), named name in messages); the
