@@ -92,3 +92,18 @@ rng_normal(struct rng *r)
 	} while (s >= 1 || s == 0);
 	return u * sqrt(-2 * log(s) / s);
 }
+
+void
+rng_shuffle(size_t *a, size_t n, uint64_t seed, uint64_t stream)
+{
+	struct rng r;
+	size_t i;
+
+	rng_seed(&r, seed, stream);
+	for (i = n; i > 1; i--) {
+		size_t j = (size_t)rng_below(&r, i), tmp = a[i - 1];
+
+		a[i - 1] = a[j];
+		a[j] = tmp;
+	}
+}

@@ -2,6 +2,7 @@
 #ifndef RNG_H
 #define RNG_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 /*
@@ -41,6 +42,10 @@ uint64_t rng_below_fixed(struct rng *r, uint64_t n, uint64_t threshold);
 
 /* A standard normal deviate (polar Box-Muller; one value per call). */
 double rng_normal(struct rng *r);
+
+/* Fisher-Yates shuffle of a[0 .. n-1] with stream `stream` of `seed`
+ * (the seeded hold-out of rf-train and mvem-fit). */
+void rng_shuffle(size_t *a, size_t n, uint64_t seed, uint64_t stream);
 
 /* splitmix64 step: advance *x and return the mixed output. */
 uint64_t rng_splitmix64(uint64_t *x);

@@ -41,7 +41,6 @@ static void read_table(const struct rf_train_opts *o, struct tab *t);
 static void parse_cols(const struct rf_train_opts *o, struct tab *t);
 static void add_row(const struct rf_train_opts *o, struct tab *t);
 static void assign(const struct rf_train_opts *o, struct tab *t);
-static void shuffle(size_t *a, size_t n, uint64_t seed, uint64_t stream);
 static void make_set(const struct tab *t, const size_t *rows, size_t n,
     struct set *s);
 static void free_set(struct set *s);
@@ -132,22 +131,6 @@ read_table(const struct rf_train_opts *o, struct tab *t)
 		die_at(csv_name(t->r), 0, "no data rows");
 }
 
-/* Fisher-Yates shuffle of a[0..n) with its own random stream. */
-static void
-shuffle(size_t *a, size_t n, uint64_t seed, uint64_t stream)
-{
-	struct rng r;
-	size_t i;
-
-	rng_seed(&r, seed, stream);
-	for (i = n; i > 1; i--) {
-		size_t j = (size_t)rng_below(&r, i), tmp = a[i - 1];
-
-		a[i - 1] = a[j];
-		a[j] = tmp;
-	}
-}
-
 /* The seeded hold-out: round(F * rows) rows, drawn by a shuffle. */
 static void
 assign(const struct rf_train_opts *o, struct tab *t)
@@ -166,7 +149,7 @@ assign(const struct rf_train_opts *o, struct tab *t)
 		ntest = 1;
 	if (ntest >= nuse)
 		die("the hold-out leaves no training rows");
-	shuffle(t->train, nuse, o->prm.seed, RF_STREAM_HOLDOUT);
+	rng_shuffle(t->train, nuse, o->prm.seed, RF_STREAM_HOLDOUT);
 	for (i = 0; i < ntest; i++)
 		t->role[t->train[i]] = ROLE_TEST;
 	t->ntrain = t->ntest = 0;
@@ -317,7 +300,7 @@ cross_validate(const struct rf_train_opts *o, const struct tab *t,
 	prm.importance = 0;
 	for (i = 0; i < n; i++)
 		pos[i] = i;
-	shuffle(pos, n, o->prm.seed, RF_STREAM_CV);
+	rng_shuffle(pos, n, o->prm.seed, RF_STREAM_CV);
 	for (k = 0; k < o->cv; k++) {
 		struct set s, q;
 		struct rf_model *m;

@@ -200,6 +200,13 @@ mvem_par_init(struct mvem_par *p, const struct eng *e)
 	    v[ENG_K_t_em_limit_c] + 273.15 : 0;
 	p->prop_k = v[ENG_K_prop_k_nm_rpm2];
 	p->gen_eff = v[ENG_K_gen_eff];
+	mvem_par_derive(p);
+	load_comp_maps(p, e);
+}
+
+void
+mvem_par_derive(struct mvem_par *p)
+{
 	p->ka = (p->g_a - 1) / p->g_a;
 	p->ke = (p->g_e - 1) / p->g_e;
 	p->kc_pimax = p->c_psi / (2 * p->cp_a * p->c_tref);
@@ -214,7 +221,6 @@ mvem_par_init(struct mvem_par *p, const struct eng *e)
 	p->k_we = p->vd_m3 / (120 * p->r_a);
 	p->k_smoke = 120 / (p->z * p->lambda_min * p->afs * p->q_r_kg);
 	p->hu_cpe = p->hu_j_kg / p->cp_e;
-	load_comp_maps(p, e);
 }
 
 void

@@ -80,6 +80,10 @@ void mvem_par_init(struct mvem_par *p, const struct eng *e);
 
 void mvem_par_free(struct mvem_par *p);
 
+/* Recompute the derived constants of p (ka .. hu_cpe) after a change of
+ * its parameters (mvem-fit sets them one by one). */
+void mvem_par_derive(struct mvem_par *p);
+
 /* Inputs held constant over one integration step. */
 struct mvem_in {
 	enum mvem_mode mode;

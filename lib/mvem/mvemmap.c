@@ -15,23 +15,21 @@
 #define PHI_STEP100 5.0
 #define PHI_N 13
 
-struct mp_point {
-	double n_rpm, pe_kw, eta_i, q_pu, phi;
-};
+#define mp_point mvem_map_point
 
 static int cmp_speed(const void *a, const void *b);
 static int cmp_phi(const void *a, const void *b);
 static void pchip_slopes(const double *x, const double *y, size_t n,
     double *d);
 static size_t read_training(const struct mvem_run_opts *o,
-    struct csv_reader *r, struct mp_point **pts);
+    struct csv_reader *r, struct mp_point **pts, int *measured);
 static void air_path_lambda(const struct mvem_run_opts *o,
     struct mp_point *pt, size_t n);
 static void pchip_line(const struct mp_point *pt, size_t n, double *out);
 
 static size_t
 read_training(const struct mvem_run_opts *o, struct csv_reader *r,
-    struct mp_point **pts)
+    struct mp_point **pts, int *measured)
 {
 	const struct mvem_par *p = o->par;
 	size_t cn = csv_col(r, MVEM_COL(o, "n_rpm", "1"));
@@ -39,8 +37,9 @@ read_training(const struct mvem_run_opts *o, struct csv_reader *r,
 	size_t cb = csv_col(r, MVEM_COL(o, "bsfc_g_kwh", "3"));
 	size_t n = 0, cap = 0;
 	long cs = csv_find(r, MVEM_COL(o, "set", "4"));
+	long cl = o->header ? csv_find(r, "lambda") : -1;
 	struct mp_point *pt = NULL, *q;
-	double bsfc;
+	double bsfc, lambda;
 
 	while (csv_read(r)) {
 		if (cs >= 0 && strcmp(csv_field(r, (size_t)cs), "train") != 0)
@@ -64,7 +63,15 @@ read_training(const struct mvem_run_opts *o, struct csv_reader *r,
 			    "efficiency %g outside (0.01, 0.99)", q->eta_i);
 		q->q_pu = bsfc * q->pe_kw / 3.6e6 * 120 /
 		    (p->z * q->n_rpm * p->q_r_kg);
+		if (cl >= 0) {
+			lambda = csv_num(r, (size_t)cl);
+			if (!(lambda >= 1 && lambda <= 20))
+				die_at(csv_name(r), csv_line(r), "lambda %g "
+				    "outside [1, 20]", lambda);
+			q->phi = 1 / lambda;
+		}
 	}
+	*measured = cl >= 0;
 	if (n == 0)
 		die_at(csv_name(r), 0, "no training rows");
 	*pts = pt;
@@ -190,13 +197,12 @@ pchip_line(const struct mp_point *pt, size_t n, double *out)
 	free(x);
 }
 
-void
-mvem_build_map(const struct mvem_run_opts *o, struct csv_reader *r,
-    FILE *out)
+struct table *
+mvem_map_from_points(struct mvem_map_point *pt, size_t n,
+    const struct mvem_run_opts *o)
 {
-	struct mp_point *pt;
 	struct table *t;
-	size_t n = read_training(o, r, &pt), a, b, nl = 0, i, k;
+	size_t a, b, nl = 0, i, k;
 	double *col = emalloc(n * PHI_N * sizeof(double));
 	double *speed = emalloc(n * sizeof(double));
 
@@ -208,27 +214,48 @@ mvem_build_map(const struct mvem_run_opts *o, struct csv_reader *r,
 			speed[nl] += pt[b].n_rpm;
 		/* the mean speed of the line, to 10 r/min */
 		speed[nl] = 10 * round(speed[nl] / (double)(b - a) / 10);
-		air_path_lambda(o, pt + a, b - a);
+		if (o != NULL)
+			air_path_lambda(o, pt + a, b - a);
 		qsort(pt + a, b - a, sizeof(*pt), cmp_phi);
 		pchip_line(pt + a, b - a, col + nl * PHI_N);
 	}
-	if (nl < 2)
-		die_at(csv_name(r), 0, "the map needs at least 2 speed lines");
-	t = table_new("phi", PHI_N, nl);
-	for (k = 0; k < PHI_N; k++)
-		t->x[k] = (PHI_LO100 + PHI_STEP100 * (double)k) / 100;
-	for (i = 0; i < nl; i++) {
-		t->y[i] = speed[i];
+	t = NULL;
+	if (nl >= 2) {
+		t = table_new("phi", PHI_N, nl);
 		for (k = 0; k < PHI_N; k++)
-			t->z[k * nl + i] = col[i * PHI_N + k];
+			t->x[k] = (PHI_LO100 + PHI_STEP100 * (double)k) / 100;
+		for (i = 0; i < nl; i++) {
+			t->y[i] = speed[i];
+			for (k = 0; k < PHI_N; k++)
+				t->z[k * nl + i] = col[i * PHI_N + k];
+		}
 	}
-	fprintf(out, "# eta_i over phi = 1/lambda (rows) and n_rpm (columns):"
-	    " Method 1 (mvem-spec 3.7)\n# built by mvem-sim --build-map from"
-	    " %zu training rows of %s\n", n, csv_name(r));
-	table_write(t, out, o->digits);
-	table_free(t);
 	free(col);
 	free(speed);
+	return t;
+}
+
+void
+mvem_build_map(const struct mvem_run_opts *o, struct csv_reader *r,
+    FILE *out)
+{
+	struct mp_point *pt;
+	struct table *t;
+	int measured;
+	size_t n = read_training(o, r, &pt, &measured);
+
+	warnx("build-map: lambda from %s", measured ? "the measured lambda "
+	    "column (the test bed's own map)" : "the engine model's air "
+	    "path at each point's speed and fuel");
+	t = mvem_map_from_points(pt, n, measured ? NULL : o);
+	if (t == NULL)
+		die_at(csv_name(r), 0, "the map needs at least 2 speed lines");
+	fprintf(out, "# eta_i over phi = 1/lambda (rows) and n_rpm (columns):"
+	    " Method 1 (mvem-spec 3.7)\n# built by mvem-sim --build-map from"
+	    " %zu training rows of %s, lambda %s\n", n, csv_name(r),
+	    measured ? "measured" : "from the engine model");
+	table_write(t, out, o->digits);
+	table_free(t);
 	free(pt);
 }
 

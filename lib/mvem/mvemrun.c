@@ -2,12 +2,13 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <threads.h>
 
+#include "cpu.h"
 #include "err.h"
 #include "mvemrun.h"
 #include "mvemsrc.h"
 #include "num.h"
+#include "thread.h"
 
 /* One measured point and its simulated steady state. */
 struct lc_point {
@@ -192,12 +193,11 @@ write_point(struct csv_writer *w, const struct mvem_run_opts *o,
 static void
 run_all(const struct mvem_run_opts *o, struct lc_point *pt, size_t npt)
 {
-	struct lc_job job[64];
-	thrd_t tid[64];
+	struct lc_job job[CPU_MAX_THREADS];
 	size_t k, nthr = o->threads < 1 ? 1 : (size_t)o->threads;
 
-	if (nthr > 64)
-		nthr = 64;
+	if (nthr > CPU_MAX_THREADS)
+		nthr = CPU_MAX_THREADS;
 	if (nthr > o->nspeeds)
 		nthr = o->nspeeds > 0 ? o->nspeeds : 1;
 	for (k = 0; k < nthr; k++) {
@@ -207,12 +207,7 @@ run_all(const struct mvem_run_opts *o, struct lc_point *pt, size_t npt)
 		job[k].first_line = k;
 		job[k].nthr = nthr;
 	}
-	for (k = 1; k < nthr; k++)
-		if (thrd_create(&tid[k], worker, &job[k]) != thrd_success)
-			die("cannot create a thread");
-	worker(&job[0]);
-	for (k = 1; k < nthr; k++)
-		thrd_join(tid[k], NULL);
+	thr_run(worker, job, sizeof(job[0]), nthr);
 }
 
 void
