@@ -20,7 +20,7 @@ static const char synopsis[] =
     "                 [--load-mode mode] [--max-time s] [file]\n"
     "       mvem-sim --load-char [-Hht] [-d delim] -e engine [--set key=value]\n"
     "                 --eta src [-j threads] [-p digits] [--speeds list]\n"
-    "                 [--speed-tol r/min] [--step s] [--window s]\n"
+    "                 [--speed-tol r/min] [--march] [--step s] [--window s]\n"
     "                 [--tol-dx x] [--tol-rate x] [--timeout s] [file]\n"
     "       mvem-sim --build-map [-Hht] [-d delim] -e engine [--set key=value]\n"
     "                 [-p digits] [file]\n"
@@ -52,6 +52,8 @@ help(void)
 "      --max-time S      longest scenario accepted (default 86400 s)\n"
 "      --speeds LIST     speed lines kept (default 800,1000,1200,1400,1500)\n"
 "      --speed-tol R     a point is on a line within R r/min (default 10)\n"
+"      --march           --load-char: march every point in time (default:\n"
+"                        Newton's method, marching only where it fails)\n"
 "      --markdown        --summary: a markdown table instead of CSV\n"
 "      --window S; --tol-dx X; --tol-rate X; --timeout S\n"
 "                        steady-state criterion (default 3, 2e-5, 1e-5, 200)\n"
@@ -112,7 +114,7 @@ main(int argc, char **argv)
 		{ "window", OPT_ARG, 6 }, { "tol-dx", OPT_ARG, 7 },
 		{ "tol-rate", OPT_ARG, 8 }, { "timeout", OPT_ARG, 9 },
 		{ "markdown", OPT_NOARG, 10 }, { "max-time", OPT_ARG, 11 },
-		{ "set", OPT_ARG, 12 },
+		{ "set", OPT_ARG, 12 }, { "march", OPT_NOARG, 13 },
 		{ NULL, 0, 0 }
 	};
 	static double speeds[64] = { 800, 1000, 1200, 1400, 1500 };
@@ -178,6 +180,7 @@ main(int argc, char **argv)
 		case 12: if (nsets == 64)
 				opt_fail("--set: at most 64 overrides");
 			sets[nsets++] = st.arg; break;
+		case 13: o.march = 1; break;
 		}
 	}
 	if (argc - st.ind > 1)

@@ -7,6 +7,7 @@
 #include "err.h"
 #include "mvemrun.h"
 #include "mvemsrc.h"
+#include "mvemss.h"
 #include "num.h"
 #include "thread.h"
 
@@ -119,7 +120,7 @@ run_line(const struct mvem_run_opts *o, struct lc_point *pt, size_t npt)
 {
 	struct mvem_in in;
 	struct mvem_sim s;
-	double x[MVEM_NX];
+	double x[MVEM_NX], xs[MVEM_NX];
 	size_t i;
 
 	memset(&in, 0, sizeof(in));
@@ -133,12 +134,21 @@ run_line(const struct mvem_run_opts *o, struct lc_point *pt, size_t npt)
 			mvem_warm_start(pt[i - 2].pe_kw, pt[i - 2].x,
 			    pt[i - 1].pe_kw, pt[i - 1].x, pt[i].pe_kw, x);
 		x[MVEM_WE] = pt[i].n_rpm * NUM_PI / 30;
-		mvem_sim_init(&s, o->par, &in, x, o->h_s, pt[i].pe_kw);
-		pt[i].converged = mvem_run_steady(&s, &o->steady);
-		pt[i].out = s.out;
-		pt[i].settle_s = s.t_s;
-		memcpy(x, s.x, sizeof(x));
-		memcpy(pt[i].x, s.x, sizeof(x));
+		pt[i].settle_s = 0;
+		memcpy(xs, x, sizeof(x));
+		if (!o->march && mvem_steady_solve(o->par, &in, xs,
+		    &pt[i].out) >= 0) {
+			/* Newton's steady state (mvemss.h) */
+			pt[i].converged = 1;
+			memcpy(x, xs, sizeof(x));
+		} else {
+			mvem_sim_init(&s, o->par, &in, x, o->h_s, pt[i].pe_kw);
+			pt[i].converged = mvem_run_steady(&s, &o->steady);
+			pt[i].out = s.out;
+			pt[i].settle_s = s.t_s;
+			memcpy(x, s.x, sizeof(x));
+		}
+		memcpy(pt[i].x, x, sizeof(x));
 	}
 }
 

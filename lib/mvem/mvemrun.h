@@ -22,6 +22,7 @@ struct mvem_run_opts {
 	const double *speeds;		/* speed lines kept [r/min] */
 	size_t nspeeds;
 	double speed_tol_rpm;		/* a point is on a line within */
+	int march;			/* 1: march every point in time */
 	/* scenarios */
 	enum mvem_load load;		/* propeller, generator (not dyno) */
 	int load_dyno;			/* dyno: the column decides */
@@ -41,9 +42,11 @@ struct mvem_run_opts {
 /*
  * Load characteristics (paper Fig. 10) with the speed imposed: read
  * measured points (columns n_rpm, pe_kw, bsfc_g_kwh and an optional
- * set) from r, keep those within speed_tol_rpm of a speed line, run each
- * to steady state with the fuel controller holding its power (ascending
- * power along a line, each point starting from the previous one), and
+ * set) from r, keep those within speed_tol_rpm of a speed line, bring
+ * each to steady state with the fuel controller holding its power
+ * (ascending power along a line, each point starting from the previous
+ * one): by Newton's method (mvem_steady_solve), or with o->march, or
+ * where Newton fails, by marching in time to the window criterion; and
  * write one row per point, by line then power.  Lines run on up to
  * `threads` threads with the same output for any count.  Dies on a bad
  * row naming file and line.

@@ -139,14 +139,21 @@ static int
 march(const struct mvem_par *p, const struct mvem_in *in, double *x)
 {
 	struct mvem_sim s;
-	double old[MVEM_NX], t_next = 3;
+	double old[MVEM_NX], t_next = 3, h = MVEM_H_STEADY;
 	int i, ok;
 
-	mvem_sim_init(&s, p, in, x, MVEM_H_STEADY, in->p_dem_kw);
+	mvem_sim_init(&s, p, in, x, h, in->p_dem_kw);
 	memcpy(old, s.x, sizeof(old));
 	while (s.t_s < SS_MARCH_S) {
-		if (mvem_step(&s) != NULL)
-			return 0;
+		if (mvem_step(&s) != NULL) {
+			/* too large a step for this engine's fastest mode:
+			 * start again with a quarter of it */
+			if ((h /= 4) < 1e-4)
+				return 0;
+			mvem_sim_init(&s, p, in, x, h, in->p_dem_kw);
+			t_next = 3;
+			continue;
+		}
 		if (s.t_s < t_next - 1e-9)
 			continue;
 		for (ok = 1, i = 1; i <= MVEM_WTC; i++)
