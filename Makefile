@@ -29,7 +29,7 @@ HELPERS  = $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/*.c))
 MAN1     = $(sort $(wildcard man/*.1))
 MAN5     = $(sort $(wildcard man/*.5))
 
-.PHONY: all check sanitize figures bench install uninstall clean help lint-man
+.PHONY: all check sanitize figures engines bench install uninstall clean help lint-man
 .DELETE_ON_ERROR:
 
 all: $(BIN)
@@ -65,6 +65,18 @@ check: $(BIN) $(UNIT) $(HELPERS)
 sanitize:
 	$(MAKE) B=build-san CFLAGS="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all" \
 	    LDFLAGS="-fsanitize=address,undefined" check
+
+# The shipped engine files, written by mvem-fit from each base file and
+# its measured points (data/engines.list); the seeded 20 % hold-out is the
+# one rf-train draws from the same rows.
+MVEMFIT  = $(B)/bin/mvem-fit
+FITOPT   = --holdout 0.2
+engines: $(MVEMFIT)
+	@grep -v '^#' data/engines.list | while read base pts out; do \
+	    echo "mvem-fit $(FITOPT) -e data/$$base data/$$pts > data/$$out"; \
+	    $(MVEMFIT) $(FITOPT) -e data/$$base data/$$pts > data/$$out.tmp && \
+	    mv data/$$out.tmp data/$$out || { rm -f data/$$out.tmp; exit 1; }; \
+	done
 
 # The paper's pipeline on the shipped data (make -j2 figures works).
 # Every stage writes $@.tmp and renames it, so a failed stage leaves nothing

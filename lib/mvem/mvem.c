@@ -179,6 +179,8 @@ mvem_par_init(struct mvem_par *p, const struct eng *e)
 		*(double *)((char *)p + fields[i].off) =
 		    v[fields[i].key] * fields[i].scale;
 	p->rc = eng_get_or(e, ENG_K_compression_ratio, 14.5);
+	p->xi_q = eng_get_or(e, ENG_K_wall_loss_load, 0);
+	p->t_kexp = eng_get_or(e, ENG_K_turb_flow_exp, 2);
 	p->wg_area = eng_get_or(e, ENG_K_wg_area_m2, 0);
 	p->wg_p_open = eng_get_or(e, ENG_K_wg_p_open_kpa, 1000) * 1e3;
 	p->wg_p_full = eng_get_or(e, ENG_K_wg_p_full_kpa,
@@ -375,33 +377,47 @@ set_fuel(const struct mvem_par *p, const struct mvem_in *in, double q,
 	    mvem_src_eta(in->src, o->lambda, o->n_rpm, NAN);
 }
 
+/* The fuel energy fraction that heats the exhaust (E10): 1 - eta_i -
+ * xi_w, the wall loss falling (xi_q < 0) or rising with the fuel q. */
+static double
+exhaust_share(const struct mvem_par *p, const struct mvem_out *o)
+{
+	return 1 - o->eta_i - p->xi_w - p->xi_q * (o->q_pu - 1);
+}
+
 /* (E10): exhaust temperature by energy balance at the current fuel. */
 static double
 t_em_of(const struct mvem_par *p, const struct mvem_out *o)
 {
-	double a = (1 - o->eta_i - p->xi_w) * p->hu_cpe;
+	double a = exhaust_share(p, o) * p->hu_cpe;
 
 	return o->t_im + a * o->mf_kg_s / (o->w_e + o->mf_kg_s + 1e-9);
 }
 
-/* (E10) and the optional exhaust-temperature limiter. */
+/* (E10) and the optional exhaust-temperature limiter: the fuel that
+ * gives T_em at its limit at this air flow, by bisection (the wall loss
+ * depends on the fuel, so T_em is not linear in it). */
 static void
 exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
     struct mvem_out *o)
 {
-	double a = (1 - o->eta_i - p->xi_w) * p->hu_cpe, r, mf;
+	double q = o->q_pu, lo = 0, hi = o->q_pu;
+	int it;
 
 	o->t_em = t_em_of(p, o);
-	if (p->t_em_lim > 0 && o->t_em > p->t_em_lim && a > 0) {
-		/* the fuel that gives T_em = limit at this air flow */
-		r = (p->t_em_lim - o->t_im) / a;
-		mf = r > 0 && r < 1 ? r * o->w_e / (1 - r) : 0;
-		if (mf < o->mf_kg_s) {
-			set_fuel(p, in, o->q_pu * mf / o->mf_kg_s, o);
-			o->limiter |= MVEM_LIM_TEM;
-		}
-		o->t_em = t_em_of(p, o);
+	if (!(p->t_em_lim > 0 && o->t_em > p->t_em_lim))
+		return;
+	for (it = 0; it < 60; it++) {
+		set_fuel(p, in, (lo + hi) / 2, o);
+		if (t_em_of(p, o) > p->t_em_lim)
+			hi = (lo + hi) / 2;
+		else
+			lo = (lo + hi) / 2;
 	}
+	set_fuel(p, in, lo, o);
+	o->t_em = t_em_of(p, o);
+	if (lo < q)
+		o->limiter |= MVEM_LIM_TEM;
 }
 
 /*
@@ -423,6 +439,14 @@ fuel_actuator(const struct mvem_par *p, const struct mvem_in *in,
 	return (o->q_cmd_pu - x[MVEM_QACT]) / p->act_tau_s;
 }
 
+double
+mvem_turb_flow(const struct mvem_par *p, double pi)
+{
+	if (p->t_kexp == 2)
+		return sqrt(1 - pi * pi);
+	return sqrt(1 - pow(pi, p->t_kexp));
+}
+
 /* (E11): turbine (ellipse flow law, linear near Pi = 1) and wastegate. */
 static void
 turbine(const struct mvem_par *p, double p_im, double p_em, double w_tc,
@@ -430,17 +454,21 @@ turbine(const struct mvem_par *p, double p_im, double p_em, double w_tc,
 {
 	double pi = p->p_es / p_em, f, fl, dh, a, uwg;
 
-	fl = sqrt(1 - p->t_pilin * p->t_pilin);
 	if (pi <= p->t_pilin)
-		f = sqrt(1 - pi * pi);
-	else
+		f = mvem_turb_flow(p, pi);
+	else {
+		fl = mvem_turb_flow(p, p->t_pilin);
 		f = pi < 1 ? fl * (1 - pi) / (1 - p->t_pilin) : 0;
+	}
 	o->pi_t = pi;
 	o->t_t = t_t;
 	a = p_em * f / sqrt(p->r_e * t_t);
 	o->w_t = p->t_area * a;
+	/* the wastegate opens smoothly over its band (a cubic, continuous
+	 * in slope at both ends: a kink would cost RK4 its order) */
 	uwg = clampd((p_im - p->wg_p_open) /
 	    (p->wg_p_full - p->wg_p_open), 0, 1);
+	uwg = uwg * uwg * (3 - 2 * uwg);
 	o->w_wg = p->wg_area > 0 ? uwg * p->wg_area * a : 0;
 	dh = pi < 1 ? p->cp_e * t_t * (1 - pow(pi, p->ke)) : 0;
 	o->bsr = p->t_r * maxd(w_tc, 0) / sqrt(2 * dh + 1e-6);

@@ -57,7 +57,7 @@ struct mvem_par {
 	double c_etamax, c_muopt, c_nopt, c_qmu, c_qn;
 	struct table *c_flow, *c_eta;	/* tabulated compressor, or NULL */
 	double cool_eff, ve0, ve1, ve2, rc;
-	double t_area, t_pilin, t_r, t_etamax, t_bsropt, t_cm, xi_w;
+	double t_area, t_pilin, t_kexp, t_r, t_etamax, t_bsropt, t_cm, xi_w, xi_q;
 	double wg_area, wg_p_open, wg_p_full;
 	const struct eng_curve *qmax;
 	double lambda_min, kp, ti_s, droop, fc_tau_s;
@@ -116,6 +116,10 @@ struct mvem_out {
  */
 void mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o);
+
+/* The turbine's flow function sqrt(1 - Pi^K) (E11) at the pressure ratio
+ * pi = p_es / p_em <= turb_pi_lin, K = turb_flow_exp (2 by default). */
+double mvem_turb_flow(const struct mvem_par *p, double pi);
 
 /* A cold start state at speed n_rpm: ambient pressures, omega_tc 2000
  * rad/s, integrator and fuel actuator q0_pu, exhaust gas at ambient. */

@@ -16,6 +16,7 @@ static int is_steady(const struct mvem_sim *s, const double *x_old,
 static void hold_eta(struct mvem_sim *s);
 static const char *domain(const struct mvem_sim *s);
 static int same_in(const struct mvem_in *a, const struct mvem_in *b);
+static int run_steady(struct mvem_sim *s, const struct mvem_steady *c);
 
 /* Evaluate the forest once for the coming step (mvem-spec 3.8). */
 static void
@@ -167,17 +168,34 @@ is_steady(const struct mvem_sim *s, const double *x_old,
 int
 mvem_run_steady(struct mvem_sim *s, const struct mvem_steady *c)
 {
-	double x_old[MVEM_NX], t0 = s->t_s, t_next;
-	const char *bad;
+	int r = run_steady(s, c);
 	char msg[400];
+
+	if (r < 0) {
+		mvem_state_text(s, s->bad, msg, sizeof(msg));
+		die("%s", msg);
+	}
+	return r;
+}
+
+int
+mvem_run_steady_quiet(struct mvem_sim *s, const struct mvem_steady *c)
+{
+	return run_steady(s, c) > 0;
+}
+
+/* mvem_run_steady without dying: -1 when the state leaves the domain
+ * (s->bad says how). */
+static int
+run_steady(struct mvem_sim *s, const struct mvem_steady *c)
+{
+	double x_old[MVEM_NX], t0 = s->t_s, t_next;
 
 	memcpy(x_old, s->x, sizeof(x_old));
 	t_next = t0 + c->window_s;
 	while (s->t_s - t0 < c->t_max_s) {
-		if ((bad = mvem_step(s)) != NULL) {
-			mvem_state_text(s, bad, msg, sizeof(msg));
-			die("%s", msg);
-		}
+		if ((s->bad = mvem_step(s)) != NULL)
+			return -1;
 		if (s->t_s >= t_next - 1e-9) {
 			if (is_steady(s, x_old, c))
 				return 1;

@@ -26,6 +26,7 @@ struct mvem_sim {
 	struct mvem_out out;	/* algebraic variables at (t_s, x) */
 	double dx[MVEM_NX];	/* derivative at (t_s, x), inputs in_dx */
 	struct mvem_in in_dx;
+	const char *bad;	/* why the state left the domain, or NULL */
 };
 
 /* Start at state x0, time 0, step h_s; evaluates out at x0.  For a
@@ -69,6 +70,10 @@ void mvem_steady_default(struct mvem_steady *c);
  * solution leaves the domain.
  */
 int mvem_run_steady(struct mvem_sim *s, const struct mvem_steady *c);
+
+/* As mvem_run_steady, but 0 (not death) when the solution leaves the
+ * domain too. */
+int mvem_run_steady_quiet(struct mvem_sim *s, const struct mvem_steady *c);
 
 /*
  * Warm start for a sweep: x = the state on the line through the steady

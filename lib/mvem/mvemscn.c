@@ -6,6 +6,7 @@
 #include "err.h"
 #include "mvemrun.h"
 #include "mvemsrc.h"
+#include "mvemss.h"
 #include "num.h"
 
 /* The scenario table: inputs at times t_s, linear in between. */
@@ -129,8 +130,22 @@ static double
 settle(const struct mvem_run_opts *o, struct mvem_in *in, double *x)
 {
 	struct mvem_sim s;
+	struct mvem_in ss = *in;
+	struct mvem_out out;
+	double dx[MVEM_NX];
 
+	/* the steady state with the speed held at the set point (Newton,
+	 * mvemss.h), so that a load the cold engine could not carry while
+	 * its turbocharger spools up does not stall the start; the march
+	 * below then settles the governor */
 	mvem_cold_state(o->par, in->n_set_rpm, 0.2, x);
+	mvem_deriv(o->par, in, x, dx, &out);
+	ss.mode = MVEM_SPEED;
+	ss.p_dem_kw = out.t_load_nm * in->n_set_rpm * NUM_PI / 30 / 1e3;
+	if (ss.p_dem_kw > 0 && mvem_steady_solve(o->par, &ss, x, &out) >= 0)
+		x[MVEM_XI] = x[MVEM_QACT] = out.q_pu;
+	else
+		mvem_cold_state(o->par, in->n_set_rpm, 0.2, x);
 	mvem_sim_init(&s, o->par, in, x, o->h_s, 0);
 	if (!mvem_run_steady(&s, &o->steady))
 		warnx("no steady state at the scenario's first row after "

@@ -225,7 +225,7 @@ mvem_steady_solve(const struct mvem_par *p, const struct mvem_in *in,
     double *x, struct mvem_out *o)
 {
 	struct ss_ctx c;
-	double z[SS_MAXU], z0[SS_MAXU], r[SS_MAXU], xm[MVEM_NX], q;
+	double z[SS_MAXU], z0[SS_MAXU], r[SS_MAXU], xm[MVEM_NX];
 	struct mvem_out o0;
 	int it, which;
 
@@ -256,6 +256,18 @@ mvem_steady_solve(const struct mvem_par *p, const struct mvem_in *in,
 	c.w_ref = o0.w_e + o0.mf_kg_s > 1e-4 ? o0.w_e + o0.mf_kg_s : 1e-4;
 	c.p_ref = o0.p_c_w > 0.01 * p->p_r_w ? o0.p_c_w : 0.01 * p->p_r_w;
 	it = newton(&c, z, o);
+	if (c.nu == 4 && (it < 0 || z[3] > fuel_limit(&c.par, o, &which))) {
+		/* the demanded power is out of reach (or Newton lost its
+		 * way chasing it): the fuel at its limit, as the model's
+		 * limiters would hold it */
+		c.limited = 1;
+		if (it < 0)
+			memcpy(z, z0, sizeof(z));
+		z[3] = fuel_limit(&c.par, o, &which);
+		it = newton(&c, z, o);
+		if (it >= 0 && z[3] < 0)
+			it = -1;
+	}
 	if (it < 0) {
 		/* march the full model from the start, then polish */
 		memcpy(xm, x, sizeof(xm));
@@ -265,22 +277,17 @@ mvem_steady_solve(const struct mvem_par *p, const struct mvem_in *in,
 		if (!march(p, in, xm))
 			return -1;
 		to_z(&c, xm, z);
+		c.limited = 0;
 		it = newton(&c, z, o);
+		if (c.nu == 4 && (it < 0 || z[3] > fuel_limit(&c.par, o,
+		    &which))) {
+			c.limited = 1;
+			to_z(&c, xm, z);
+			it = newton(&c, z, o);
+		}
 		if (it < 0)
 			return -1;
 		it += SS_ITER;
-	}
-	if (c.nu == 4) {
-		q = fuel_limit(&c.par, o, &which);
-		if (z[3] > q) {
-			/* the demanded power is out of reach: fuel at its
-			 * limit, as the model's limiters would hold it */
-			c.limited = 1;
-			z[3] = q;
-			if (newton(&c, z, o) < 0)
-				return -1;
-		} else if (z[3] < 0)
-			return -1;
 	}
 	finish(&c, z, x, o);
 	return it;

@@ -30,6 +30,10 @@ steady_point(double n_rpm, double pe_kw, double h, struct mvem_sim *s)
 	in.src = &cs;
 	mvem_cold_state(&par, n_rpm, 0.1, x);
 	mvem_steady_default(&c);
+	/* tighter than the default window criterion, whose rate bound on
+	 * the turbocharger leaves J w dw/dt of the compressor's power
+	 * unbalanced (1e-3 of it at light load with the fitted inertia) */
+	c.tol_dx = c.tol_rate = 1e-8;
 	mvem_sim_init(s, &par, &in, x, h, pe_kw);
 	return mvem_run_steady(s, &c);
 }
@@ -200,6 +204,7 @@ test_transient_step(void)
 	}
 	CHECK(a.x[MVEM_WE] * 30 / NUM_PI > 1490,
 	    "transient step: the run-up reaches 1500 r/min");
+	printf("# transient step: largest relative difference %g\n", d);
 	CHECK(d < 2e-3, "transient step: default step within 2e-3 of 0.5 ms");
 }
 
