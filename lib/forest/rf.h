@@ -143,7 +143,9 @@ double rf_predict_memo(const struct rf_model *m, const double *x,
  * max_bytes is 0 or the table would not fit.  The forest is constant on
  * the cells of the grid of its split thresholds, so the table gives
  * bit-identical predictions with one binary search per input.  Return 1
- * when m now has a table.  Not thread-safe against concurrent queries.
+ * when m now has a table.  The table's size is remembered with m, so a
+ * refusal by size or work costs nothing after the first (which sorts
+ * every threshold).  Not thread-safe against concurrent queries.
  */
 int rf_compile(struct rf_model *m, size_t max_bytes);
 

@@ -80,7 +80,8 @@ struct rf_pred_opts {
 
 /* Run rf-predict on m; return the number of rows outside the training
  * envelope (the caller reports it).  With o->compile, m gets a compiled
- * table (rf_compile) when the input runs past its first block. */
+ * table (rf_compile) when the input runs past its first block; that is
+ * decided once, a refusal stands for the rest of the input. */
 size_t rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o,
     FILE *out);
 

@@ -18,8 +18,7 @@ static int dbl_cmp(const void *a, const void *b);
 static void collect_cuts(const struct rf_model *m, double **t, size_t *n);
 static int cell_box(const struct rf_model *m, const double *x, double *lo,
     double *hi, uint32_t *k);
-static int thresholds(const struct rf_model *m, struct rf_table *t,
-    size_t max_bytes);
+static int thresholds(struct rf_model *m, struct rf_table *t);
 static size_t lower_bound(const double *t, size_t n, double x);
 static void fill_leaf(struct rf_table *tb, const struct box *b, double v,
     double inv);
@@ -67,25 +66,29 @@ collect_cuts(const struct rf_model *m, double **t, size_t *n)
 	}
 }
 
-/* The sorted distinct thresholds per input; 0 when the table would
- * exceed max_bytes. */
+/* The sorted distinct thresholds per input and the table's size, also
+ * remembered in m (SIZE_MAX when it overflows); 0 on overflow. */
 static int
-thresholds(const struct rf_model *m, struct rf_table *tb, size_t max_bytes)
+thresholds(struct rf_model *m, struct rf_table *tb)
 {
 	size_t f, cells = 1, tbytes = 0;
 
+	m->table_sorts++;
+	m->table_bytes = m->table_cells = SIZE_MAX;
 	collect_cuts(m, tb->t, tb->nt);
 	for (f = 0; f < m->p; f++)
 		tbytes += tb->nt[f] * sizeof(double);
 	for (f = m->p; f-- > 0;) {
 		tb->stride[f] = cells;
-		if (cells > max_bytes / sizeof(double) / (tb->nt[f] + 1))
+		if (cells > SIZE_MAX / sizeof(double) / (tb->nt[f] + 1))
 			return 0;
 		cells *= tb->nt[f] + 1;
 	}
-	tb->cells = cells;
-	tb->bytes = cells * sizeof(double) + tbytes;
-	return tb->bytes <= max_bytes;
+	if (cells * sizeof(double) > SIZE_MAX - tbytes)
+		return 0;
+	tb->cells = m->table_cells = cells;
+	tb->bytes = m->table_bytes = cells * sizeof(double) + tbytes;
+	return 1;
 }
 
 /* The number of thresholds below x: x lies in the cell
@@ -179,14 +182,19 @@ rf_compile_work(struct rf_model *m, size_t max_bytes, size_t max_work)
 	struct box *stack;
 	size_t t, big = 0;
 
+	m->table_tries++;
 	rf_table_free(m->table);
 	m->table = NULL;
 	if (max_bytes == 0 || m->p > RF_COMPILE_MAXDIM || m->ntrees == 0)
 		return 0;
+	/* Once the size is known, a refusal costs no sort. */
+	if (m->table_bytes > max_bytes ||
+	    (m->table_bytes != 0 && m->table_cells > max_work / m->ntrees))
+		return 0;
 	tb = ecalloc(1, sizeof(*tb));
 	tb->dim = m->p;
-	if (!thresholds(m, tb, max_bytes) ||
-	    tb->cells > max_work / (m->ntrees > 0 ? m->ntrees : 1)) {
+	if (!thresholds(m, tb) || tb->bytes > max_bytes ||
+	    tb->cells > max_work / m->ntrees) {
 		rf_table_free(tb);
 		return 0;
 	}

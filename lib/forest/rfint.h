@@ -79,6 +79,12 @@ struct rf_model {
 	size_t nhull;
 	struct rf_hull *hull;
 	struct rf_table *table;
+	size_t table_bytes;	/* what the table of these trees needs
+				   (SIZE_MAX: more than any budget), 0
+				   before rf_compile first sized it */
+	size_t table_cells;
+	size_t table_tries;	/* calls of rf_compile (tests count them) */
+	size_t table_sorts;	/* times it sorted the thresholds */
 	double **cut;		/* p sorted distinct split thresholds, or NULL
 				   before rf_build_cuts */
 	size_t *ncut;

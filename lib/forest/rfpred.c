@@ -168,6 +168,7 @@ rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o, FILE *out)
 	size_t nall = 0, cap = 0;
 	double *h = NULL, *yall = NULL;
 	int more = 1, nth = o->nthreads > 1 ? o->nthreads : 1;
+	int decided = !o->compile;
 
 	memset(&recs, 0, sizeof(recs));
 	memset(&b, 0, sizeof(b));
@@ -199,9 +200,11 @@ rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o, FILE *out)
 			else
 				rf_recs_add(&recs, r);
 		}
-		/* A long input pays for the compiled table (bit-identical). */
-		if (more && o->compile && rf_compiled_bytes(m) == 0)
+		/* A long input pays for the compiled table (bit-identical),
+		 * decided once: a refusal stands for the rest. */
+		if (more && !decided && rf_compiled_bytes(m) == 0)
 			rf_compile(m, RF_COMPILE_BYTES);
+		decided |= more;
 		run_block(&b, nth);
 		for (i = 0; i < b.n; i++)
 			outside += b.out[i];

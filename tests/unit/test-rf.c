@@ -7,6 +7,7 @@
 
 #include "err.h"
 #include "rf.h"
+#include "rfcli.h"
 #include "rfint.h"
 #include "rng.h"
 #include "unit.h"
@@ -30,6 +31,8 @@ static void test_threads(void);
 static void test_roundtrip(void);
 static void test_compiled(void);
 static void test_box_memo(void);
+static void test_compile_once(void);
+static size_t predict_file(struct rf_model *m, const char *path);
 static void test_quantiles(void);
 static void test_envelope(void);
 static void test_leaf_rules(void);
@@ -475,6 +478,65 @@ test_box_memo(void)
 	free_ds(&s);
 }
 
+/* rf-predict's path over path (header a,b,c); the compile attempts it
+ * made and the sorts of thresholds they cost, as tries * 10 + sorts. */
+static size_t
+predict_file(struct rf_model *m, const char *path)
+{
+	struct rf_pred_opts o;
+	size_t tries = m->table_tries, sorts = m->table_sorts;
+	FILE *out = tmpfile();
+
+	memset(&o, 0, sizeof(o));
+	o.input = path;
+	o.delim = ',';
+	o.header = 1;
+	o.compile = 1;
+	o.nthreads = 1;
+	rf_predict_run(m, &o, out);
+	fclose(out);
+	return (m->table_tries - tries) * 10 + m->table_sorts - sorts;
+}
+
+/* A long input decides about the compiled table once: a table that does
+ * not fit is refused without sorting the thresholds again, per block or
+ * per run; one that fits is built once. */
+static void
+test_compile_once(void)
+{
+	char path[] = "/tmp/test-rf-once.csv";
+	struct ds s3, s2;
+	struct rf_params prm;
+	struct rf_model *big, *small;
+	FILE *fp = fopen(path, "w");
+	size_t i;
+
+	fprintf(fp, "a,b,c\n");
+	for (i = 0; i < 5 * 4096; i++)
+		fprintf(fp, "%g,%g,%g\n", (double)(i % 97) / 9.7,
+		    (double)(i % 89) / 8.9, (double)(i % 83) / 8.3);
+	fclose(fp);
+	make_ds(&s3, 2000, 3, 41, 0);
+	make_ds(&s2, 200, 2, 43, 0);
+	rf_params_default(&prm);
+	prm.ntrees = 10;
+	big = rf_train(&s3.d, &prm, NULL);
+	small = rf_train(&s2.d, &prm, NULL);
+	CHECK(predict_file(big, path) == 11 && rf_compiled_bytes(big) == 0,
+	    "a table too large is tried and sized once over five blocks");
+	CHECK(big->table_bytes > RF_COMPILE_BYTES &&
+	    big->table_bytes != SIZE_MAX, "the refused table's size is kept");
+	CHECK(predict_file(big, path) == 10 && rf_compiled_bytes(big) == 0,
+	    "a second run's one try remembers the refusal (no sort)");
+	CHECK(predict_file(small, path) == 11 && rf_compiled_bytes(small) > 0,
+	    "a table that fits is built once");
+	remove(path);
+	rf_free(big);
+	rf_free(small);
+	free_ds(&s3);
+	free_ds(&s2);
+}
+
 static void
 test_quantiles(void)
 {
@@ -695,6 +757,7 @@ main(int argc, char **argv)
 	test_roundtrip();
 	test_compiled();
 	test_box_memo();
+	test_compile_once();
 	test_quantiles();
 	test_envelope();
 	test_leaf_rules();
