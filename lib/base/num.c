@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dec.h"
 #include "num.h"
 
 static int is_missing_token(const char *s, size_t n);
@@ -124,8 +125,6 @@ num_parse_long(const char *s, long min, long max, long *out)
 char *
 num_format(char *buf, double x, int digits)
 {
-	int prec;
-
 	if (isnan(x))
 		return strcpy(buf, "NaN");
 	if (isinf(x))
@@ -136,13 +135,7 @@ num_format(char *buf, double x, int digits)
 		snprintf(buf, NUM_BUFSZ, "%.*g", digits > 17 ? 17 : digits, x);
 		return buf;
 	}
-	for (prec = 15; prec < 17; prec++) {
-		snprintf(buf, NUM_BUFSZ, "%.*g", prec, x);
-		if (strtod(buf, NULL) == x)
-			return buf;
-	}
-	snprintf(buf, NUM_BUFSZ, "%.17g", x);
-	return buf;
+	return dec_format(buf, x);
 }
 
 int

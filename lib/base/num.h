@@ -33,8 +33,9 @@ int num_parse_long(const char *s, long min, long max, long *out);
 /*
  * Write x into buf (at least NUM_BUFSZ bytes) and return buf.  digits 0:
  * the shortest of %.15g, %.16g and %.17g that reads back to the same
- * double; digits 1..17: %.<digits>g.  NaN is written "NaN", infinities
- * "inf" and "-inf", negative zero "0"; none of them goes through printf.
+ * double, converted exactly without printf (dec_format); digits 1..17:
+ * %.<digits>g.  NaN is written "NaN", infinities "inf" and "-inf",
+ * negative zero "0"; none of them goes through printf.
  */
 char *num_format(char *buf, double x, int digits);
 

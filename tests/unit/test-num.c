@@ -4,8 +4,19 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "dec.h"
 #include "num.h"
+#include "numref.h"
+#include "rng.h"
 #include "unit.h"
+
+/* Random samples against the reference printer and strtod. */
+#define NSAMPLE 100000
+#define NEXACT 20000	/* of them also through dec_format_exact */
+
+static void same(double x, long *bad, long *badback);
+static void test_samples(void);
+static void test_edges(void);
 
 static void
 roundtrip(double x, const char *name)
@@ -15,6 +26,122 @@ roundtrip(double x, const char *name)
 
 	num_format(buf, x, 0);
 	CHECK(num_parse(buf, &back) == NUM_OK && back == x, name);
+}
+
+/* Count x (finite, nonzero; others are skipped) in bad when num_format
+ * differs from the reference (either sign) or dec_format_exact from num_format, in badback when the text
+ * does not read back. */
+static void
+same(double x, long *bad, long *badback)
+{
+	char a[NUM_BUFSZ], b[NUM_BUFSZ], c[NUM_BUFSZ];
+	int k;
+
+	if (x == 0 || isinf(x))
+		return;
+	for (k = 0; k < 2; k++, x = -x) {
+		numref_format(a, x);
+		num_format(b, x, 0);
+		dec_format_exact(c, x);
+		*bad += strcmp(a, b) != 0 || strcmp(b, c) != 0;
+		*badback += strtod(b, NULL) != x;
+	}
+}
+
+static void
+test_samples(void)
+{
+	char a[NUM_BUFSZ], b[NUM_BUFSZ], c[NUM_BUFSZ];
+	struct rng r;
+	long i, bad = 0, badback = 0, badexact = 0;
+	double x, back;
+
+	rng_seed(&r, 13, 0);
+	for (i = 0; i < NSAMPLE; i++) {
+		x = numref_sample(&r, (uint64_t)i);
+		numref_format(a, x);
+		num_format(b, x, 0);
+		bad += strcmp(a, b) != 0;
+		badback += num_parse(b, &back) != NUM_OK || back != x ||
+		    strtod(b, NULL) != x;
+		if (i < NEXACT)
+			badexact += strcmp(dec_format_exact(c, x), b) != 0;
+	}
+	CHECK(bad == 0, "100,000 random doubles print as %.15g..%.17g did");
+	CHECK(badback == 0, "100,000 random doubles read back exactly");
+	CHECK(badexact == 0, "20,000 of them alike in exact arithmetic");
+}
+
+/* Powers of two and of ten with their neighbours, subnormals, the
+ * ends of the range, integers near 2^53, halfway cases. */
+static void
+test_edges(void)
+{
+	char buf[NUM_BUFSZ], s[32];
+	long bad = 0, badback = 0, k;
+	int e;
+	double x;
+
+	for (e = -1074; e <= 1023; e++) {
+		x = ldexp(1, e);
+		same(x, &bad, &badback);
+		same(nextafter(x, INFINITY), &bad, &badback);
+		same(3 * x, &bad, &badback);
+		if (e > -1074)
+			same(nextafter(x, 0), &bad, &badback);
+	}
+	CHECK(bad == 0 && badback == 0, "powers of two and neighbours");
+	for (e = -323; e <= 308; e++)
+		for (k = 1; k <= 9; k++) {
+			snprintf(s, sizeof s, "%lde%d", k, e);
+			x = strtod(s, NULL);
+			same(x, &bad, &badback);
+			same(nextafter(x, 0), &bad, &badback);
+			if (x < DBL_MAX)
+				same(nextafter(x, INFINITY), &bad, &badback);
+		}
+	CHECK(bad == 0 && badback == 0, "k * 10^e and neighbours");
+	for (k = 1; k <= 20000; k++) {
+		same(ldexp((double)k, -1074), &bad, &badback);
+		same(DBL_MIN - ldexp((double)k, -1074), &bad, &badback);
+		same(9007199254740992.0 + (double)(2 * k - 20000), &bad,
+		    &badback);
+		/* y's last digit 5 and nothing after: ties to even */
+		same(8388608.0 + (double)k / 1024, &bad, &badback);
+		same(134217728.0 + (double)k / 1024, &bad, &badback);
+		same((double)k / 1000, &bad, &badback);
+	}
+	CHECK(bad == 0 && badback == 0,
+	    "subnormals, integers near 2^53, halfway cases, k / 1000");
+	CHECK_STR(num_format(buf, DBL_MAX, 0), "1.7976931348623157e+308",
+	    "DBL_MAX");
+	CHECK_STR(num_format(buf, -DBL_MAX, 0), "-1.7976931348623157e+308",
+	    "-DBL_MAX");
+	CHECK_STR(num_format(buf, DBL_MIN, 0), "2.2250738585072014e-308",
+	    "DBL_MIN");
+	CHECK_STR(num_format(buf, DBL_TRUE_MIN, 0), "4.94065645841247e-324",
+	    "DBL_TRUE_MIN: 15 digits read back");
+	CHECK_STR(num_format(buf, nextafter(DBL_MIN, 0), 0),
+	    "2.225073858507201e-308", "the largest subnormal");
+	CHECK_STR(num_format(buf, 9007199254740993.0, 0), "9007199254740992",
+	    "2^53 + 1 is 2^53");
+	CHECK_STR(num_format(buf, 9007199254740991.0, 0), "9007199254740991",
+	    "2^53 - 1");
+	CHECK_STR(num_format(buf, 9007199254740994.0, 0), "9007199254740994",
+	    "2^53 + 2");
+	CHECK_STR(num_format(buf, 1e15, 0), "1e+15", "1e15 at 15 digits");
+	CHECK_STR(num_format(buf, 1e16, 0), "1e+16", "1e16");
+	CHECK_STR(num_format(buf, 1e-5, 0), "1e-05", "1e-5, two exponent digits");
+	CHECK_STR(num_format(buf, 1.0 / 3 * 1e-300, 0),
+	    "3.3333333333333334e-301", "three exponent digits");
+	CHECK_STR(num_format(buf, 0.0001, 0), "0.0001", "1e-4 is fixed");
+	CHECK_STR(num_format(buf, 123456789012345.6, 0), "123456789012345.6",
+	    "16 digits, fixed");
+	CHECK_STR(num_format(buf, 8388609.0009765625, 0), "8388609.000976562",
+	    "a tie rounds to even");
+	CHECK_STR(num_format(buf, 1e23, 0), "1e+23", "1e23");
+	CHECK_STR(num_format(buf, 5e-324, 0), "4.94065645841247e-324",
+	    "5e-324");
 }
 
 int
@@ -52,6 +179,8 @@ main(void)
 	CHECK_STR(num_format(buf, 123456789, 0), "123456789", "no exponent");
 	CHECK_STR(num_format(buf, 3.14159265, 3), "3.14", "-p 3");
 	CHECK_STR(num_format(buf, 1e21, 0), "1e+21", "large exponent");
+	test_samples();
+	test_edges();
 	for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
 		snprintf(name, sizeof name, "rejects '%s'", bad[i]);
 		CHECK(num_parse(bad[i], &v) == NUM_BAD, name);
