@@ -4,6 +4,7 @@
 #include <float.h>
 #include <limits.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,24 +37,47 @@ is_missing_token(const char *s, size_t n)
 /*
  * Check the syntax of s[0..n) ourselves (sign, digits, one '.', exponent),
  * so that no locale radix, hex or inf/nan spelling can get through, then
- * let strtod do the correctly rounded conversion.  The C library's
- * strtod reads '.' as the radix because no tool calls setlocale().
+ * convert: a decimal of at most 15 significant digits and a power of ten
+ * up to 22 either way is w * 10^k or w / 10^k in one correctly rounded
+ * operation on exact operands (Clinger 1990, the fast path), anything
+ * else goes to strtod.  The C library's strtod reads '.' as the radix
+ * because no tool calls setlocale().
  */
 static double
 parse_decimal(const char *s, size_t n, int *ok)
 {
+	static const double p10[] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7,
+		1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17,
+		1e18, 1e19, 1e20, 1e21, 1e22 };
 	char small[64], *buf, *end;
-	size_t i = 0, digits = 0;
+	size_t i = 0, digits = 0, sig = 0;
+	uint64_t w = 0;
+	long e10 = 0, ex = 0;
+	int neg = 0, exneg = 0;
 	double v;
 
 	*ok = 0;
 	if (i < n && (s[i] == '+' || s[i] == '-'))
-		i++;
-	while (i < n && isdigit((unsigned char)s[i]))
-		i++, digits++;
+		neg = s[i++] == '-';
+	for (; i < n && isdigit((unsigned char)s[i]); i++, digits++) {
+		if (sig == 0 && s[i] == '0')
+			continue;
+		if (sig++ < 19)
+			w = w * 10 + (uint64_t)(s[i] - '0');
+		else
+			e10++;
+	}
 	if (i < n && s[i] == '.')
-		for (i++; i < n && isdigit((unsigned char)s[i]); i++)
-			digits++;
+		for (i++; i < n && isdigit((unsigned char)s[i]); i++, digits++) {
+			if (sig == 0 && s[i] == '0') {
+				e10--;
+				continue;
+			}
+			if (sig++ < 19) {
+				w = w * 10 + (uint64_t)(s[i] - '0');
+				e10--;
+			}
+		}
 	if (digits == 0)
 		return 0;
 	if (i < n && (s[i] == 'e' || s[i] == 'E')) {
@@ -61,14 +85,21 @@ parse_decimal(const char *s, size_t n, int *ok)
 
 		i++;
 		if (i < n && (s[i] == '+' || s[i] == '-'))
-			i++;
-		for (; i < n && isdigit((unsigned char)s[i]); i++)
-			expdigits++;
+			exneg = s[i++] == '-';
+		for (; i < n && isdigit((unsigned char)s[i]); i++, expdigits++)
+			if (ex < 100000)
+				ex = ex * 10 + (s[i] - '0');
 		if (expdigits == 0)
 			return 0;
 	}
 	if (i != n)
 		return 0;
+	e10 += exneg ? -ex : ex;
+	if (FLT_EVAL_METHOD == 0 && sig <= 15 && e10 >= -22 && e10 <= 22) {
+		v = e10 < 0 ? (double)w / p10[-e10] : (double)w * p10[e10];
+		*ok = 1;
+		return neg ? -v : v;
+	}
 	buf = n < sizeof small ? small : malloc(n + 1);
 	if (buf == NULL)
 		return 0;

@@ -17,6 +17,7 @@
 static void same(double x, long *bad, long *badback);
 static void test_samples(void);
 static void test_edges(void);
+static void test_parse(void);
 
 static void
 roundtrip(double x, const char *name)
@@ -144,6 +145,50 @@ test_edges(void)
 	    "5e-324");
 }
 
+/* Random short decimals (num_parse's fast path and its edges) read
+ * bit for bit as strtod reads them. */
+static void
+test_parse(void)
+{
+	static const char *const fixed[] = { "-0", "0.000", "-0e5", "1e22",
+		"1e23", "9007199254740993", "900719925474099.3e-22",
+		"123456789012345", "1234567890123456", "0.1e-22", "1e-23",
+		"00000000000000000000001.5", "1.000000000000000000001",
+		"4.9e-324", "1.7976931348623157e308", "1e+0022", "5e-0" };
+	struct rng r;
+	char s[64];
+	double a, b;
+	long i, bad = 0;
+	size_t k, n, len, point;
+
+	for (k = 0; k < sizeof fixed / sizeof fixed[0]; k++) {
+		b = strtod(fixed[k], NULL);
+		bad += num_parse(fixed[k], &a) != NUM_OK ||
+		    memcmp(&a, &b, sizeof(a)) != 0;
+	}
+	rng_seed(&r, 14, 0);
+	for (i = 0; i < NSAMPLE; i++) {
+		n = 0;
+		if (rng_below(&r, 2))
+			s[n++] = rng_below(&r, 2) ? '-' : '+';
+		len = 1 + (size_t)rng_below(&r, 18);
+		point = (size_t)rng_below(&r, len + 1);
+		for (k = 0; k < len; k++) {
+			if (k == point)
+				s[n++] = '.';
+			s[n++] = (char)('0' + rng_below(&r, k < 2 ? 3 : 10));
+		}
+		if (rng_below(&r, 2))
+			n += (size_t)sprintf(s + n, "e%d",
+			    (int)rng_below(&r, 61) - 30);
+		s[n] = '\0';
+		b = strtod(s, NULL);
+		bad += num_parse(s, &a) != NUM_OK ||
+		    memcmp(&a, &b, sizeof(a)) != 0;
+	}
+	CHECK(bad == 0, "100,000 short decimals read as strtod reads them");
+}
+
 int
 main(void)
 {
@@ -181,6 +226,7 @@ main(void)
 	CHECK_STR(num_format(buf, 1e21, 0), "1e+21", "large exponent");
 	test_samples();
 	test_edges();
+	test_parse();
 	for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
 		snprintf(name, sizeof name, "rejects '%s'", bad[i]);
 		CHECK(num_parse(bad[i], &v) == NUM_BAD, name);
