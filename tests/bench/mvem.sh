@@ -1,7 +1,8 @@
 #!/bin/sh
 # Benchmark of mvem-sim: real-time factor (simulated s per wall s) at the
-# default step with the map and with the forest, the whole load-
-# characteristic sweep of both methods, and a profile when perf exists.
+# default step with the map and with the forest, a 600 s scenario from
+# the command line, the whole load-characteristic sweep of both methods,
+# and a profile when perf exists.
 # usage: sh tests/bench/mvem.sh (from tests/bench/run: $B, $TOP set)
 set -u
 : "${B:=build}" "${TOP:=$(cd "$(dirname "$0")/../.." && pwd)}"
@@ -51,6 +52,26 @@ for s in $srcs; do
 	    if (dc <= 0) dc = 1e-3
 	    printf "%-6s %9.3f %9.3f %9.3f %9.3f %9.0f %9.0f\n", $1, $2, $3,
 	        $4, $5, 2000 / dw, 2000 / dc }'
+done
+
+# The whole command for 600 s (process start, model load, output): the
+# issue's measure, medians of 3.
+awk 'BEGIN { print "t_s,n_set_rpm,load_kw"
+	for (i = 0; i <= 60; i++) printf "%d,1500,%g\n", 10 * i,
+	    150 + 300 * ((i * 37) % 11) / 10 }' > "$w/600.csv"
+echo
+echo "600 s of generator load steps from the command line (medians of 3)"
+printf '%-6s %9s %9s %9s %9s\n' source wall_s cpu_s rtf_wall rtf_cpu
+for s in $srcs; do
+	for k in 1 2 3; do
+		wall mvem-sim -e "$E" --eta "$s" --load-mode generator "$w/600.csv"
+		echo
+	done > "$w/t600"
+	wm=$(cut -d' ' -f1 "$w/t600" | sort -n | sed -n 2p)
+	cm=$(cut -d' ' -f2 "$w/t600" | sort -n | sed -n 2p)
+	echo "${s%%:*} $wm $cm" | awk '{ w = $2 > 0 ? $2 : 1e-3
+	    c = $3 > 0 ? $3 : 1e-3
+	    printf "%-6s %9.3f %9.3f %9.0f %9.0f\n", $1, $2, $3, 600 / w, 600 / c }'
 done
 
 echo
