@@ -8,14 +8,19 @@
 
 /*
  * x = m 2^e2 is scaled to y = x 10^-s in [10^16, 10^17), so that the
- * p-digit rounding of x is the rounding of y to a multiple of 10^(17-p).
- * y and the half gap mu to the next double (scaled alike) are held in
- * fixed point with 64 fraction bits, from a table of 10^-s as 128-bit
- * mantissas (the method of Adams 2018, Ryu, section 3, and Giulietti
- * 2020, Schubfach: one wide multiplication per number).  The table
- * entry is within one unit of its 128-bit mantissa, so y and mu are
- * within 2 units of 2^-64; a comparison closer than MARGIN units to its
- * boundary is taken again by exact_cmp on integers of up to 1100 bits.
+ * p-digit rounding of x is the rounding of y to a multiple of 10^(17-p),
+ * and it reads back when it lies within mu, half the gap to x's
+ * neighbour (scaled alike), of y.  y and mu are held in fixed point with
+ * 64 fraction bits, from a table of 10^-s as 128-bit mantissas: one wide
+ * multiplication per number, the scaling of Ryu (Adams 2018, section 3)
+ * and Schubfach (Giulietti 2020).  Their shortest digits are not what
+ * num_format has always written (%.15g can be longer: 4.94065645841247e-324
+ * for 5e-324), so the three precisions are rounded and tested in turn.
+ * The table entry is within one unit of its 128-bit mantissa, so y and
+ * mu are within 2 units of 2^-64; as in Grisu3 (Loitsch 2010), a
+ * decision closer than MARGIN units to its boundary is not trusted to the
+ * fixed point but taken again, here by exact_cmp on integers of up to
+ * 1100 bits (a tie, a midpoint between doubles).
  */
 #define S_MIN (-342)	/* 10^-s for s in [S_MIN, S_MAX] */
 #define S_MAX 294

@@ -78,7 +78,7 @@ test_samples(void)
 static void
 test_edges(void)
 {
-	char buf[NUM_BUFSZ], s[32];
+	char buf[NUM_BUFSZ], s[48];
 	long bad = 0, badback = 0, k;
 	int e;
 	double x;
