@@ -271,7 +271,7 @@ help:
 	@echo "make figures      run the paper's pipeline on data/ into out/ (figures, report)"
 	@echo "make check        run the test suite (T=tool for one tool's cases)"
 	@echo "make sanitize     run the test suite under ASan and UBSan"
-	@echo "make bench        speed and memory benchmarks against the references (BENCH=name for one)"
+	@echo "make bench        benchmarks against the references (BENCH=rf, smooth, ... for one)"
 	@echo "make fuzz         run every fuzz target for a fixed number of runs"
 	@echo "make install      install tools and man pages under PREFIX=$(PREFIX) (DESTDIR too)"
 	@echo "make uninstall    remove what install put there"

@@ -89,6 +89,11 @@ main(int argc, char **argv)
 	if (model == NULL)
 		opt_fail("a model is required (-m file)");
 	m = rf_load(model);
+	if (rf_model_params(m)->smooth != RF_SMOOTH_NONE &&
+	    (o.spread || o.nq > 0))
+		opt_fail("--spread and --quantiles describe a plain forest's "
+		    "trees; %s is a smooth forest (%s)", model,
+		    rf_smooth_name(rf_model_params(m)->smooth));
 	if (!o.compile)
 		rf_compile(m, 0);
 	outside = rf_predict_run(m, &o, stdout);

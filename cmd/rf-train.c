@@ -1,4 +1,5 @@
 /* rf-train: grow a random forest on a table; write the model and a report. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,7 +16,22 @@ static const char synopsis[] =
     "                [--sweep param=a:b[:step]] [--split-out file]\n"
     "                [--max-depth n] [--mse-stop x] [--sample-fraction f]\n"
     "                [--no-replace] [--leaf-rule draws|rows] [--no-normalize]\n"
-    "                [--no-importance] [--skip-missing] [--progress] [file]";
+    "                [--no-importance] [--skip-missing] [--progress]\n"
+    "                [--smooth] [--local linear|quadratic]\n"
+    "                [--leaf constant|linear] [--penalty x|inf] [file]";
+
+/* The value of an option that takes one of two words. */
+static int
+choose(const char *name, const char *arg, const char *a, int va,
+    const char *b, int vb)
+{
+	if (strcmp(arg, a) == 0)
+		return va;
+	if (strcmp(arg, b) != 0)
+		opt_fail("%s: expected '%s' or '%s', not '%s'", name, a, b,
+		    arg);
+	return vb;
+}
 
 static void
 help(void)
@@ -46,6 +62,11 @@ help(void)
 "      --no-importance     skip the OOB permutation importance\n"
 "      --skip-missing      drop rows with a missing value\n"
 "      --progress          show progress on stderr\n"
+"      --smooth            smooth forest: local linear or quadratic, on OOB\n"
+"      --local K           local regression on the forest weights: linear,\n"
+"                          quadratic (the penalty chosen on OOB)\n"
+"      --leaf K            leaf model: constant (default) or linear\n"
+"      --penalty X         the smoothing's ridge penalty (>= 0 or inf)\n"
 "  -d, --delimiter C; -t, --tsv; -H, --no-header; -p, --precision N\n"
 "  -h, --help; --version\n", stdout);
 }
@@ -69,11 +90,14 @@ main(int argc, char **argv)
 		{ "no-normalize", OPT_NOARG, 12 },
 		{ "no-importance", OPT_NOARG, 13 },
 		{ "skip-missing", OPT_NOARG, 14 }, { "progress", OPT_NOARG, 15 },
+		{ "smooth", OPT_NOARG, 16 }, { "local", OPT_ARG, 17 },
+		{ "leaf", OPT_ARG, 18 }, { "penalty", OPT_ARG, 19 },
 		{ NULL, 0, 0 }
 	};
 	struct opt_state st = { 1, NULL, NULL, 0, "" };
 	struct rf_train_opts o;
-	int c;
+	unsigned local = 0, leaf = 0;
+	int c, smooth = 0;
 
 	err_init("rf-train");
 	opt_set_usage(synopsis);
@@ -81,6 +105,7 @@ main(int argc, char **argv)
 	o.delim = ',';
 	o.header = 1;
 	rf_params_default(&o.prm);
+	o.penalty = NAN;
 	while ((c = opt_next(&st, argc, argv, "Hhtd:p:x:y:n:l:s:j:o:",
 	    longopts)) != -1) {
 		switch (c) {
@@ -129,6 +154,14 @@ main(int argc, char **argv)
 		case 13: o.prm.importance = 0; break;
 		case 14: o.skip_missing = 1; break;
 		case 15: o.prm.progress = 1; break;
+		case 16: smooth = 1; break;
+		case 17: local = 1u << choose(st.name, st.arg, "linear",
+			    RF_SMOOTH_LINEAR, "quadratic", RF_SMOOTH_QUADRATIC);
+			break;
+		case 18: leaf = choose(st.name, st.arg, "constant", 0,
+			    "linear", 1) ? 1u << RF_SMOOTH_LEAF : 0; break;
+		case 19: o.penalty = strcmp(st.arg, "inf") == 0 ? HUGE_VAL :
+			    opt_num_arg(st.name, st.arg, 0, 1e300); break;
 		}
 	}
 	if (argc - st.ind > 1)
@@ -141,6 +174,17 @@ main(int argc, char **argv)
 	    o.split_out != NULL || o.cv > 0))
 		opt_fail("--sweep goes alone (no --oob-curve, -o, --split-out, "
 		    "--cv)");
+	if (local != 0 && leaf != 0)
+		opt_fail("--local and --leaf linear do not go together");
+	o.smooth = local | leaf;
+	if (o.smooth == 0 && smooth)
+		o.smooth = 1u << RF_SMOOTH_LINEAR | 1u << RF_SMOOTH_QUADRATIC;
+	if (o.smooth == 0 && !isnan(o.penalty))
+		opt_fail("--penalty needs a smooth forest (--smooth, --local, "
+		    "--leaf linear)");
+	if (o.smooth != 0 && o.oob_curve)
+		opt_fail("--oob-curve is the plain forest's; it does not go "
+		    "with a smooth forest");
 	if (o.oob_curve && o.cv > 0)
 		opt_fail("--oob-curve and --cv do not go together");
 	rf_train_run(&o, stdout);

@@ -186,6 +186,8 @@ rf_predict(const struct rf_model *m, const double *x)
 		return NAN;
 	if (m->table != NULL)
 		return rf_table_lookup(m->table, x);
+	if (m->prm.smooth != RF_SMOOTH_NONE)
+		return rf_smooth_predict(m, x);
 	/* TGROUP trees walked in lockstep, so that their node loads
 	 * overlap; the mean still adds the trees in order */
 	for (t = 0; t < m->ntrees; t += TGROUP) {
@@ -422,7 +424,8 @@ rf_predict_rows_mt(const struct rf_model *m, const double *x, size_t n,
 	 * table goes row by row); threads take the blocks in turn, and
 	 * every row's result is computed alone, so who took which changes
 	 * nothing. */
-	if (m->table == NULL && m->ntrees > 0)
+	if (m->table == NULL && m->ntrees > 0 &&
+	    m->prm.smooth == RF_SMOOTH_NONE)
 		idx = zorder(m, x, n);
 	nt = nthreads < 1 ? 1 : nthreads > RF_MAXTHREADS ? RF_MAXTHREADS :
 	    (size_t)nthreads;
@@ -555,6 +558,7 @@ rf_free(struct rf_model *m)
 		free(m->cut[i]);
 	free(m->cut);
 	free(m->ncut);
+	free(m->zs);
 	free(m);
 }
 

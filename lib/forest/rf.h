@@ -174,7 +174,40 @@ struct rf_params {
 	int keep_inbag;		/* keep the bootstrap counts (tests) */
 	int oob_curve;		/* fill rf_fit's oob_curve (0: NULL) */
 	int progress;		/* progress on stderr */
+	int smooth;		/* RF_SMOOTH_NONE (the paper's forest) .. */
+	double penalty;		/* its ridge penalty, >= 0 or HUGE_VAL */
 };
+
+/*
+ * What a smooth forest does with the trees' leaves (rf_smooth_choose):
+ * NONE, the paper's mean of the leaf means; LINEAR and QUADRATIC, a
+ * local linear (or quadratic) ridge regression weighted by the forest's
+ * weights alpha_i(x) (Friedberg et al. 2020); LEAF, a linear ridge
+ * regression in each leaf, the trees' mean.  Smooth forests take at most
+ * RF_SMOOTH_MAXP inputs.
+ */
+enum { RF_SMOOTH_NONE, RF_SMOOTH_LINEAR, RF_SMOOTH_QUADRATIC,
+	RF_SMOOTH_LEAF };
+#define RF_SMOOTH_MAXP 8
+
+/* The name of a kind ("none", "local-linear", "local-quadratic",
+ * "leaf-linear"), and the kind of a name (-1: none such). */
+const char *rf_smooth_name(int kind);
+int rf_smooth_kind(const char *s);
+
+/*
+ * Make m a smooth forest, chosen on OOB error: for every kind k with bit
+ * (1 << k) set in kinds and every penalty of a fixed grid (0 to 3 and
+ * infinity; only `penalty` when it is not NaN), each training row's
+ * prediction from the trees that did not draw it; the candidate of least
+ * OOB MSE wins (ties: the first, kinds in enum order, penalties
+ * ascending).  Sets m's smooth, penalty and oob_mse; oob (nrows, or
+ * NULL) gets the winner's OOB predictions (NaN for a row no tree left
+ * out).  The same for any nthreads.  Dies when m has more than
+ * RF_SMOOTH_MAXP inputs.
+ */
+void rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
+    int nthreads, double *oob);
 
 /* The defaults above. */
 void rf_params_default(struct rf_params *p);
@@ -201,6 +234,8 @@ struct rf_fit {
 	double *oob_pred;	/* n: OOB prediction, running mean in tree order */
 	double *train_pred;	/* n: the forest's prediction (= rf_predict) */
 	double oob_mse;		/* over rows with an OOB prediction (PE*) */
+	double oob_mse_plain;	/* the same of the plain forest (rf_train
+				   sets both; smoothing changes oob_mse) */
 	size_t oob_n;		/* rows with an OOB prediction */
 	double *oob_curve;	/* ntrees: OOB MSE using trees 0..t, or NULL
 				   (unless rf_params' oob_curve) */

@@ -51,6 +51,8 @@ struct rf_train_opts {
 	const char *model_out;	/* -o FILE, or NULL */
 	const char *split_out;	/* --split-out FILE, or NULL */
 	int skip_missing;	/* drop rows with a missing value */
+	unsigned smooth;	/* kinds for rf_smooth_choose, 0: plain */
+	double penalty;		/* smoothing penalty, NaN: chosen on OOB */
 };
 
 /* Stream numbers of lib/base/rng.h for the hold-out and fold draws; trees use

@@ -181,7 +181,8 @@ rf_compile_work(struct rf_model *m, size_t max_bytes, size_t max_work)
 
 	rf_table_free(m->table);
 	m->table = NULL;
-	if (max_bytes == 0 || m->p > RF_COMPILE_MAXDIM || m->ntrees == 0)
+	if (max_bytes == 0 || m->p > RF_COMPILE_MAXDIM || m->ntrees == 0 ||
+	    m->prm.smooth != RF_SMOOTH_NONE)	/* not constant on cells */
 		return 0;
 	tb = ecalloc(1, sizeof(*tb));
 	tb->dim = m->p;
@@ -250,6 +251,14 @@ double
 rf_predict_box(const struct rf_model *m, const double *x, double *lo,
     double *hi)
 {
+	size_t f;
+
+	if (m->prm.smooth != RF_SMOOTH_NONE) {
+		/* not constant on a cell: an empty box */
+		for (f = 0; f < m->p; f++)
+			lo[f] = hi[f] = NAN;
+		return rf_predict(m, x);
+	}
 	cell_box(m, x, lo, hi, NULL);
 	return rf_predict(m, x);
 }
@@ -273,7 +282,7 @@ rf_predict_memo(const struct rf_model *m, const double *x, double *lo,
 	size_t f, slot;
 
 	if (memo == NULL || m->p > RF_COMPILE_MAXDIM ||
-	    !cell_box(m, x, lo, hi, k))
+	    m->prm.smooth != RF_SMOOTH_NONE || !cell_box(m, x, lo, hi, k))
 		return rf_predict_box(m, x, lo, hi);
 	for (f = 0; f < m->p; f++)
 		h = (h ^ k[f]) * 0x9e3779b97f4a7c15u;

@@ -82,7 +82,15 @@ struct rf_model {
 	double **cut;		/* p sorted distinct split thresholds, or NULL
 				   before rf_build_cuts */
 	size_t *ncut;
+	double *zs;		/* smooth forests: nrows * p training inputs
+				   in Eq. 5's units, else NULL */
 };
+
+/* A smooth forest's prediction at x (rfsmooth.c); needs zs. */
+double rf_smooth_predict(const struct rf_model *m, const double *x);
+
+/* Fill m->zs from the training values and ranks. */
+void rf_smooth_prepare(struct rf_model *m);
 
 /* Most threads any rf function uses. */
 #define RF_MAXTHREADS 64
@@ -93,7 +101,9 @@ void rf_parallel(int (*fn)(void *), void *args, size_t size, size_t n);
 
 /* Format identification (man/rf-model.5). */
 #define RF_MAGIC "mvem-rf-model"
-#define RF_VERSION 2
+/* 3: a smooth forest (smooth, penalty); plain forests are written as 2 */
+#define RF_VERSION 3
+#define RF_VERSION_PLAIN 2
 
 /* The tree's sample as counts over the n rows: draws with replacement
  * from r, or without (perm: n scratch entries); shared by training and

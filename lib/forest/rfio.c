@@ -51,9 +51,10 @@ static char *r_name_line(struct rin *r, const char *key, double *min,
     double *max);
 static uint64_t r_varint(struct rin *r, uint64_t max, const char *what);
 static double r_double(struct rin *r);
-static void r_header(struct rin *r, struct rf_model *m, size_t *nodes,
+static void r_header(struct rin *r, struct rf_model *m, long ver, size_t *nodes,
     size_t *leaves, size_t *nbin);
-static void r_params(struct rin *r, struct rf_model *m);
+static void r_smooth(struct rin *r, struct rf_params *p);
+static void r_params(struct rin *r, struct rf_model *m, long ver);
 static void r_hulls(struct rin *r, struct rf_model *m);
 struct regrow;
 static void r_tree(struct rin *r, struct rf_model *m, struct rf_tree *t,
@@ -180,7 +181,9 @@ w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 	char buf[64];
 	size_t i, k, leaves = 0;
 
-	snprintf(buf, sizeof(buf), "%s %d\n", RF_MAGIC, RF_VERSION);
+	/* a plain forest keeps version 2, which older tools read */
+	snprintf(buf, sizeof(buf), "%s %d\n", RF_MAGIC, p->smooth !=
+	    RF_SMOOTH_NONE ? RF_VERSION : RF_VERSION_PLAIN);
 	w_text(w, buf);
 	w_key(w, "inputs", (double)m->p);
 	for (i = 0; i < m->p; i++)
@@ -197,6 +200,15 @@ w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 	w_key(w, "normalize", p->normalize);
 	snprintf(buf, sizeof(buf), "seed %llu\n", (unsigned long long)p->seed);
 	w_text(w, buf);
+	if (p->smooth != RF_SMOOTH_NONE) {
+		w_text(w, "smooth ");
+		w_text(w, rf_smooth_name(p->smooth));
+		w_text(w, "\n");
+		if (isinf(p->penalty))
+			w_text(w, "penalty inf\n");
+		else
+			w_key(w, "penalty", p->penalty);
+	}
 	w_key(w, "oob_mse", m->oob_mse);
 	w_key(w, "rows", (double)m->nrows);
 	w_key(w, "nodes", (double)rf_nnodes(m));
@@ -377,8 +389,27 @@ r_name_line(struct rin *r, const char *key, double *min, double *max)
 	return estrdup(s);
 }
 
+/* Version 3: the smoothing and its penalty. */
 static void
-r_params(struct rin *r, struct rf_model *m)
+r_smooth(struct rin *r, struct rf_params *p)
+{
+	char *s = r_line(r);
+
+	if (strncmp(s, "smooth ", 7) != 0 ||
+	    (p->smooth = rf_smooth_kind(s + 7)) <= RF_SMOOTH_NONE)
+		bad(r, "damaged model file (expected 'smooth')");
+	s = r_line(r);
+	if (strcmp(s, "penalty inf") == 0) {
+		p->penalty = HUGE_VAL;
+		return;
+	}
+	if (strncmp(s, "penalty ", 8) != 0 || num_parse(s + 8, &p->penalty)
+	    != NUM_OK || !(p->penalty >= 0))
+		bad(r, "damaged model file (expected 'penalty')");
+}
+
+static void
+r_params(struct rin *r, struct rf_model *m, long ver)
 {
 	struct rf_params *p = &m->prm;
 	long seed;
@@ -404,6 +435,8 @@ r_params(struct rin *r, struct rf_model *m)
 	    0x7fffffffffffffffL, &seed) != 0)
 		bad(r, "damaged model file (expected 'seed')");
 	p->seed = (uint64_t)seed;
+	if (ver >= 3)
+		r_smooth(r, p);
 	if (m->ntrees < 1 || p->mtry < 1 || p->minleaf < 1 ||
 	    !(p->sample_fraction > 0 && p->sample_fraction <= 1) ||
 	    !(p->mse_stop >= 0))
@@ -435,8 +468,8 @@ r_hulls(struct rin *r, struct rf_model *m)
 }
 
 static void
-r_header(struct rin *r, struct rf_model *m, size_t *nodes, size_t *leaves,
-    size_t *nbin)
+r_header(struct rin *r, struct rf_model *m, long ver, size_t *nodes,
+    size_t *leaves, size_t *nbin)
 {
 	size_t i;
 
@@ -449,7 +482,7 @@ r_header(struct rin *r, struct rf_model *m, size_t *nodes, size_t *leaves,
 	for (i = 0; i < m->p; i++)
 		m->names[i] = r_name_line(r, "input", m->xmin + i, m->xmax + i);
 	m->target = r_name_line(r, "target", &m->ymin, &m->ymax);
-	r_params(r, m);
+	r_params(r, m, ver);
 	m->oob_mse = r_key_num(r, "oob_mse", 1);
 	m->nrows = r_key_count(r, "rows", 0x7fffffff);
 	*nodes = r_key_count(r, "nodes", 0x7fffffff);
@@ -744,10 +777,11 @@ rf_parse(unsigned char *buf, size_t len, const char *name)
 		bad(&r, "damaged model file (checksum mismatch)");
 	r.end = len - ENDLEN;
 	s = r_line(&r) + strlen(magic);
-	if (num_parse_long(s, 0, 1000000, &ver) != 0 || ver != RF_VERSION)
+	if (num_parse_long(s, 0, 1000000, &ver) != 0 || (ver != RF_VERSION && ver !=
+	    RF_VERSION_PLAIN))
 		die_at(name, 0, "unsupported model version '%s'", s);
 	m = ecalloc(1, sizeof(*m));
-	r_header(&r, m, &nodes, &leaves, &nbin);
+	r_header(&r, m, ver, &nodes, &leaves, &nbin);
 	/* refuse counts the data cannot hold before allocating for them: a
 	 * row's target takes 8 bytes, a tree at least 2 */
 	if (m->nrows > nbin / 8 || m->ntrees > nbin / 2)
@@ -761,6 +795,8 @@ rf_parse(unsigned char *buf, size_t len, const char *name)
 	if (sn != nodes || sl != leaves)
 		bad(&r, "damaged model file (counts do not match the trees)");
 	rf_finish(m);
+	if (m->prm.smooth != RF_SMOOTH_NONE)
+		rf_smooth_prepare(m);
 	return m;
 }
 

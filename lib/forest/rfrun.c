@@ -59,6 +59,9 @@ static void sweep(const struct rf_train_opts *o, const struct tab *t,
 static void split_out(const struct rf_train_opts *o, const struct tab *t,
     const double *oob, const double *test);
 static double norm_mse(double mse, double ymin, double ymax);
+static struct rf_model *train(const struct rf_train_opts *o,
+    const struct rf_data *d, const struct rf_params *prm,
+    struct rf_fit *fit);
 
 static void
 parse_cols(const struct rf_train_opts *o, struct tab *t)
@@ -224,6 +227,33 @@ put_params(struct csv_writer *w, const struct tab *t,
 	rf_put_kv(w, "replace", NULL, prm->replace);
 	rf_put_kv(w, "normalize", NULL, prm->normalize);
 	rf_put_kv(w, "seed", buf, 0);
+	if (prm->smooth == RF_SMOOTH_NONE)
+		return;
+	rf_put_kv(w, "smooth", rf_smooth_name(prm->smooth), 0);
+	if (isinf(prm->penalty))
+		rf_put_kv(w, "penalty", "inf", 0);
+	else
+		rf_put_kv(w, "penalty", NULL, prm->penalty);
+}
+
+/* Grow the forest, then make it smooth when asked (rf_smooth_choose):
+ * fit's OOB and training predictions become the smooth forest's. */
+static struct rf_model *
+train(const struct rf_train_opts *o, const struct rf_data *d,
+    const struct rf_params *prm, struct rf_fit *fit)
+{
+	struct rf_model *m = rf_train(d, prm, fit);
+
+	if (o->smooth == 0)
+		return m;
+	rf_smooth_choose(m, o->smooth, o->penalty, prm->nthreads,
+	    fit != NULL ? fit->oob_pred : NULL);
+	if (fit != NULL) {
+		fit->oob_mse = rf_oob_mse(m);
+		rf_predict_rows_mt(m, d->x, d->n, fit->train_pred,
+		    prm->nthreads);
+	}
+	return m;
 }
 
 static double
@@ -256,6 +286,8 @@ report(const struct rf_train_opts *o, const struct tab *t,
 	h = ereallocarray(NULL, t->ntrain + t->ntest + 1, sizeof(*h));
 	rf_put_metrics(&w, "train", fit->train_pred, tr->y, tr->d.n, ymin, ymax);
 	rf_put_metrics(&w, "oob", fit->oob_pred, tr->y, tr->d.n, ymin, ymax);
+	if (o->smooth != 0)
+		rf_put_kv(&w, "oob_mse_plain", NULL, fit->oob_mse_plain);
 	if (t->ntest > 0) {
 		struct set ts;
 
@@ -332,7 +364,7 @@ cross_validate(const struct rf_train_opts *o, const struct tab *t,
 			if (i % o->cv == k)
 				rows[nq++] = t->train[pos[i]];
 		make_set(t, rows, nq, &q);
-		m = rf_train(&s.d, &prm, NULL);
+		m = train(o, &s.d, &prm, NULL);
 		h = ereallocarray(NULL, nq + 1, sizeof(*h));
 		rf_predict_rows(m, q.x, nq, h);
 		for (i = 0, nq = 0; i < n; i++)
@@ -376,6 +408,9 @@ sweep(const struct rf_train_opts *o, const struct tab *t,
 	    (strcmp(name, "mtry") == 0 && (size_t)b > t->p))
 		opt_fail("--sweep: bad range '%s'", eq + 1);
 	trees = strcmp(name, "trees") == 0;
+	if (trees && o->smooth != 0)
+		opt_fail("--sweep trees reads the plain forest's OOB curve; "
+		    "it does not go with a smooth forest");
 	prm.importance = 0;
 	prm.oob_curve = trees;
 	csv_writer_init(&w, out, o->delim, o->digits);
@@ -385,7 +420,7 @@ sweep(const struct rf_train_opts *o, const struct tab *t,
 	csv_end_row(&w);
 	if (trees) {
 		prm.ntrees = (size_t)(a + (b - a) / s * s);
-		m = rf_train(&tr->d, &prm, &fit);
+		m = train(o, &tr->d, &prm, &fit);
 	}
 	for (v = a; v <= b; v += s) {
 		double mse, ymin, ymax;
@@ -395,7 +430,7 @@ sweep(const struct rf_train_opts *o, const struct tab *t,
 				prm.minleaf = (size_t)v;
 			else
 				prm.mtry = (size_t)v;
-			m = rf_train(&tr->d, &prm, &fit);
+			m = train(o, &tr->d, &prm, &fit);
 		}
 		mse = trees ? fit.oob_curve[v - 1] : fit.oob_mse;
 		rf_target_range(m, &ymin, &ymax);
@@ -467,7 +502,7 @@ rf_train_run(const struct rf_train_opts *o, FILE *out)
 	if (o->sweep != NULL)
 		sweep(o, &t, &tr, out);
 	else {
-		m = rf_train(&tr.d, &o->prm, &fit);
+		m = train(o, &tr.d, &o->prm, &fit);
 		if (o->oob_curve)
 			curve(o, m, &fit, out);
 		else

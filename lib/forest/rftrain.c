@@ -905,7 +905,7 @@ rf_train(const struct rf_data *d, const struct rf_params *prm,
 	mtx_destroy(&c.mu);
 	c.m->oob_mse = oob_mse_now(&c);
 	if (fit != NULL) {
-		fit->oob_mse = c.m->oob_mse;
+		fit->oob_mse = fit->oob_mse_plain = c.m->oob_mse;
 		fit->oob_pred = c.oob_sum;
 		fit->train_pred = c.train_sum;
 		for (i = 0; i < d->n; i++)

@@ -1,0 +1,264 @@
+/* test-rfsmooth: the smooth forests' invariants (lib/forest/rfsmooth.c). */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "err.h"
+#include "rf.h"
+#include "rng.h"
+#include "unit.h"
+
+#define ALL (1u << RF_SMOOTH_LINEAR | 1u << RF_SMOOTH_QUADRATIC | \
+	1u << RF_SMOOTH_LEAF)
+
+/* n rows of two inputs on a map-like box; y linear in them, or curved
+ * with noise. */
+struct map {
+	size_t n;
+	double *x, *y;
+	char *names[2];
+	struct rf_data d;
+};
+
+static void
+make_map(struct map *s, size_t n, int linear, uint64_t seed)
+{
+	static char a[] = "n_rpm", b[] = "pe_kw";
+	struct rng r;
+	size_t i;
+
+	rng_seed(&r, seed, 7);
+	s->n = n;
+	s->x = malloc(2 * n * sizeof(double));
+	s->y = malloc(n * sizeof(double));
+	for (i = 0; i < n; i++) {
+		double u = 600 + 1400 * rng_uniform(&r);
+		double v = 10 + 300 * rng_uniform(&r);
+
+		s->x[2 * i] = u;
+		s->x[2 * i + 1] = v;
+		s->y[i] = linear ? 0.3 + 2e-5 * u - 1e-4 * v :
+		    0.45 + 0.05 * sin(u / 400) * cos(v / 150) +
+		    0.002 * rng_normal(&r);
+	}
+	s->names[0] = a;
+	s->names[1] = b;
+	s->d.n = n;
+	s->d.p = 2;
+	s->d.x = s->x;
+	s->d.y = s->y;
+	s->d.names = s->names;
+	s->d.target = "eta_i";
+}
+
+static void
+free_map(struct map *s)
+{
+	free(s->x);
+	free(s->y);
+}
+
+/* Largest relative difference of two models' predictions at n points. */
+static double
+worst(const struct rf_model *a, const struct rf_model *b, const double *x,
+    size_t n)
+{
+	double w = 0;
+	size_t i;
+
+	for (i = 0; i < n; i++) {
+		double u = rf_predict(a, x + 2 * i), v = rf_predict(b, x + 2 * i);
+		double d = fabs(u - v) / fabs(v);
+
+		w = d > w || isnan(d) ? d : w;
+	}
+	return w;
+}
+
+/* The largest relative error of m against an exactly linear target at
+ * the training rows. */
+static double
+linear_error(const struct rf_model *m, const struct map *s)
+{
+	double w = 0;
+	size_t i;
+
+	for (i = 0; i < s->n; i++) {
+		double d = fabs(rf_predict(m, s->x + 2 * i) - s->y[i]) / s->y[i];
+
+		w = d > w || isnan(d) ? d : w;
+	}
+	return w;
+}
+
+/* A forest of one tree with linear leaves (every row once, leaves of at
+ * least 10 rows), and a local linear forest, both unpenalised,
+ * reproduce an exactly linear target. */
+static void
+test_linear_target(void)
+{
+	struct map s;
+	struct rf_params prm;
+	struct rf_model *m;
+
+	make_map(&s, 200, 1, 1);
+	rf_params_default(&prm);
+	prm.ntrees = 1;
+	prm.minleaf = 10;
+	prm.leaf_rows = 1;
+	prm.replace = 0;
+	prm.mtry = 2;
+	prm.importance = 0;
+	m = rf_train(&s.d, &prm, NULL);
+	CHECK(linear_error(m, &s) > 1e-3, "one constant-leaf tree misses a "
+	    "linear target");
+	rf_smooth_choose(m, 1u << RF_SMOOTH_LEAF, 0, 1, NULL);
+	CHECK(linear_error(m, &s) < 1e-12, "one tree with linear leaves "
+	    "reproduces a linear target");
+	rf_free(m);
+	rf_params_default(&prm);
+	prm.importance = 0;
+	m = rf_train(&s.d, &prm, NULL);
+	rf_smooth_choose(m, 1u << RF_SMOOTH_LINEAR, 0, 1, NULL);
+	CHECK(linear_error(m, &s) < 1e-12, "a local linear forest "
+	    "reproduces a linear target");
+	rf_free(m);
+	free_map(&s);
+}
+
+/* An infinite penalty leaves the intercept alone: the plain forest, to
+ * rounding, for every kind. */
+static void
+test_infinite_penalty(void)
+{
+	struct map s;
+	struct rf_params prm;
+	struct rf_model *plain, *m;
+	int kind, bad = 0;
+
+	make_map(&s, 150, 0, 2);
+	rf_params_default(&prm);
+	prm.importance = 0;
+	plain = rf_train(&s.d, &prm, NULL);
+	for (kind = RF_SMOOTH_LINEAR; kind <= RF_SMOOTH_LEAF; kind++) {
+		m = rf_train(&s.d, &prm, NULL);
+		rf_smooth_choose(m, 1u << kind, HUGE_VAL, 1, NULL);
+		bad += worst(m, plain, s.x, s.n) > 1e-13;
+		bad += !(fabs(rf_oob_mse(m) - rf_oob_mse(plain)) <=
+		    1e-12 * rf_oob_mse(plain));
+		rf_free(m);
+	}
+	CHECK(bad == 0, "penalty infinity = the plain forest (predictions "
+	    "and OOB error)");
+	rf_free(plain);
+	free_map(&s);
+}
+
+/* The OOB choice and its OOB predictions are the same for 1 and 3
+ * threads; a finite penalty wins on a curved map. */
+static void
+test_choice_threads(void)
+{
+	struct map s;
+	struct rf_params prm;
+	struct rf_model *a, *b;
+	double *oa, *ob;
+
+	make_map(&s, 120, 0, 3);
+	rf_params_default(&prm);
+	prm.importance = 0;
+	oa = malloc(s.n * sizeof(double));
+	ob = malloc(s.n * sizeof(double));
+	a = rf_train(&s.d, &prm, NULL);
+	prm.nthreads = 3;
+	b = rf_train(&s.d, &prm, NULL);
+	rf_smooth_choose(a, ALL, NAN, 1, oa);
+	rf_smooth_choose(b, ALL, NAN, 3, ob);
+	CHECK(rf_model_params(a)->smooth == rf_model_params(b)->smooth &&
+	    rf_model_params(a)->penalty == rf_model_params(b)->penalty &&
+	    rf_oob_mse(a) == rf_oob_mse(b) &&
+	    memcmp(oa, ob, s.n * sizeof(double)) == 0,
+	    "OOB choice identical for -j 1 and -j 3");
+	CHECK(rf_model_params(a)->smooth != RF_SMOOTH_NONE &&
+	    !isinf(rf_model_params(a)->penalty), "a curved map chooses a "
+	    "finite penalty");
+	rf_free(a);
+	rf_free(b);
+	free(oa);
+	free(ob);
+	free_map(&s);
+}
+
+/* A smooth forest survives its file (version 3), is never compiled,
+ * reports an empty cell box, and predicts rows as it predicts one; a
+ * plain forest is still written as version 2. */
+static void
+test_file(void)
+{
+	struct map s;
+	struct rf_params prm;
+	struct rf_model *m, *l;
+	char path[] = "/tmp/test-rfsmooth.rf", line[32] = "";
+	double lo[2], hi[2], *h;
+	size_t i, bad = 0;
+	FILE *fp;
+
+	make_map(&s, 100, 0, 4);
+	rf_params_default(&prm);
+	prm.importance = 0;
+	m = rf_train(&s.d, &prm, NULL);
+	rf_save(m, path);
+	fp = fopen(path, "r");
+	CHECK(fp != NULL && fgets(line, sizeof(line), fp) != NULL &&
+	    strcmp(line, "mvem-rf-model 2\n") == 0, "a plain forest is "
+	    "written as version 2");
+	if (fp != NULL)
+		fclose(fp);
+	rf_smooth_choose(m, 1u << RF_SMOOTH_QUADRATIC, NAN, 1, NULL);
+	rf_save(m, path);
+	l = rf_load(path);
+	CHECK(worst(l, m, s.x, s.n) == 0 && rf_model_params(l)->smooth ==
+	    RF_SMOOTH_QUADRATIC && rf_model_params(l)->penalty ==
+	    rf_model_params(m)->penalty && rf_oob_mse(l) == rf_oob_mse(m),
+	    "a smooth forest survives its file");
+	CHECK(rf_compiled_bytes(l) == 0 && rf_compile(l, (size_t)1 << 30)
+	    == 0, "a smooth forest is not compiled");
+	rf_build_cuts(l);
+	CHECK(rf_predict_box(l, s.x, lo, hi) == rf_predict(l, s.x) &&
+	    isnan(lo[0]) && isnan(hi[1]), "a smooth forest's box is empty");
+	h = malloc(s.n * sizeof(double));
+	rf_predict_rows_mt(l, s.x, s.n, h, 2);
+	for (i = 0; i < s.n; i++)
+		bad += h[i] != rf_predict(l, s.x + 2 * i);
+	CHECK(bad == 0, "rows on 2 threads = rf_predict row by row");
+	free(h);
+	remove(path);
+	rf_free(m);
+	rf_free(l);
+	free_map(&s);
+}
+
+static void
+test_names(void)
+{
+	int k, bad = 0;
+
+	for (k = RF_SMOOTH_NONE; k <= RF_SMOOTH_LEAF; k++)
+		bad += rf_smooth_kind(rf_smooth_name(k)) != k;
+	CHECK(bad == 0 && rf_smooth_kind("cubic") == -1, "kind names round "
+	    "trip");
+}
+
+int
+main(void)
+{
+	err_init("test-rfsmooth");
+	test_linear_target();
+	test_infinite_penalty();
+	test_choice_threads();
+	test_file();
+	test_names();
+	return unit_done();
+}
