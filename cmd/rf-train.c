@@ -18,7 +18,7 @@ static const char synopsis[] =
     "                [--no-replace] [--leaf-rule draws|rows] [--no-normalize]\n"
     "                [--no-importance] [--skip-missing] [--progress]\n"
     "                [--smooth] [--local linear|quadratic]\n"
-    "                [--leaf constant|linear] [--penalty x|inf] [file]";
+    "                [--leaf constant|linear] [--penalty x[,y]] [file]";
 
 /* The value of an option that takes one of two words. */
 static int
@@ -31,6 +31,27 @@ choose(const char *name, const char *arg, const char *a, int va,
 		opt_fail("%s: expected '%s' or '%s', not '%s'", name, a, b,
 		    arg);
 	return vb;
+}
+
+/* --penalty X[,Y]: numbers >= 0 or inf; Y defaults to X. */
+static void
+penalties(const char *name, const char *arg, double *x, double *y)
+{
+	char *s = estrdup(arg), *c = strchr(s, ',');
+	const char *v[2];
+	double *out[2];
+	int k;
+
+	v[0] = s;
+	v[1] = c != NULL ? c + 1 : s;
+	out[0] = x;
+	out[1] = y;
+	if (c != NULL)
+		*c = '\0';
+	for (k = 0; k < 2; k++)
+		*out[k] = strcmp(v[k], "inf") == 0 ? HUGE_VAL :
+		    opt_num_arg(name, v[k], 0, 1e300);
+	free(s);
 }
 
 static void
@@ -66,7 +87,8 @@ help(void)
 "      --local K           local regression on the forest weights: linear,\n"
 "                          quadratic (the penalty chosen on OOB)\n"
 "      --leaf K            leaf model: constant (default) or linear\n"
-"      --penalty X         the smoothing's ridge penalty (>= 0 or inf)\n"
+"      --penalty X[,Y]     the smoothing's ridge penalty on slopes (and\n"
+"                          quadratic terms, default X): >= 0 or inf\n"
 "  -d, --delimiter C; -t, --tsv; -H, --no-header; -p, --precision N\n"
 "  -h, --help; --version\n", stdout);
 }
@@ -160,8 +182,8 @@ main(int argc, char **argv)
 			break;
 		case 18: leaf = choose(st.name, st.arg, "constant", 0,
 			    "linear", 1) ? 1u << RF_SMOOTH_LEAF : 0; break;
-		case 19: o.penalty = strcmp(st.arg, "inf") == 0 ? HUGE_VAL :
-			    opt_num_arg(st.name, st.arg, 0, 1e300); break;
+		case 19: penalties(st.name, st.arg, &o.penalty, &o.penalty2);
+			break;
 		}
 	}
 	if (argc - st.ind > 1)

@@ -175,7 +175,9 @@ struct rf_params {
 	int oob_curve;		/* fill rf_fit's oob_curve (0: NULL) */
 	int progress;		/* progress on stderr */
 	int smooth;		/* RF_SMOOTH_NONE (the paper's forest) .. */
-	double penalty;		/* its ridge penalty, >= 0 or HUGE_VAL */
+	double penalty;		/* its slopes' ridge penalty, >= 0 or
+				   HUGE_VAL */
+	double penalty2;	/* local-quadratic's quadratic terms' */
 };
 
 /*
@@ -198,16 +200,17 @@ int rf_smooth_kind(const char *s);
 /*
  * Make m a smooth forest, chosen on OOB error: for every kind k with bit
  * (1 << k) set in kinds and every penalty of a fixed grid (0 to 3 and
- * infinity; only `penalty` when it is not NaN), each training row's
- * prediction from the trees that did not draw it; the candidate of least
- * OOB MSE wins (ties: the first, kinds in enum order, penalties
- * ascending).  Sets m's smooth, penalty and oob_mse; oob (nrows, or
- * NULL) gets the winner's OOB predictions (NaN for a row no tree left
- * out).  The same for any nthreads.  Dies when m has more than
- * RF_SMOOTH_MAXP inputs.
+ * infinity; for QUADRATIC the quadratic terms get 100 times the slopes'
+ * penalty; only penalty and penalty2 when penalty is not NaN), each
+ * training row's prediction from the trees that did not draw it; the
+ * candidate of least OOB MSE wins (ties: the first, kinds in enum order,
+ * penalties ascending).  Sets m's smooth, penalty, penalty2 and oob_mse;
+ * oob (nrows, or NULL) gets the winner's OOB predictions (NaN for a row
+ * no tree left out).  The same for any nthreads.  Dies when m has more
+ * than RF_SMOOTH_MAXP inputs.
  */
 void rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
-    int nthreads, double *oob);
+    double penalty2, int nthreads, double *oob);
 
 /* The defaults above. */
 void rf_params_default(struct rf_params *p);

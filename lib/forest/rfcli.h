@@ -53,6 +53,7 @@ struct rf_train_opts {
 	int skip_missing;	/* drop rows with a missing value */
 	unsigned smooth;	/* kinds for rf_smooth_choose, 0: plain */
 	double penalty;		/* smoothing penalty, NaN: chosen on OOB */
+	double penalty2;	/* quadratic terms' (with penalty) */
 };
 
 /* Stream numbers of lib/base/rng.h for the hold-out and fold draws; trees use

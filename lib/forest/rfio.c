@@ -34,6 +34,8 @@ static void w_flush(struct wout *w);
 static void w_text(struct wout *w, const char *s);
 static void w_key(struct wout *w, const char *key, double x);
 static void w_varint(struct wout *w, uint64_t v);
+static void w_penalty(struct wout *w, const char *key, double x);
+static double r_penalty(struct rin *r, const char *key);
 static void w_double(struct wout *w, double x);
 static void w_header(struct wout *w, const struct rf_model *m,
     size_t nbin);
@@ -126,6 +128,18 @@ w_key(struct wout *w, const char *key, double x)
 	w_text(w, "\n");
 }
 
+/* A penalty: a number, or inf. */
+static void
+w_penalty(struct wout *w, const char *key, double x)
+{
+	if (!isinf(x)) {
+		w_key(w, key, x);
+		return;
+	}
+	w_text(w, key);
+	w_text(w, " inf\n");
+}
+
 static void
 w_varint(struct wout *w, uint64_t v)
 {
@@ -204,10 +218,8 @@ w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 		w_text(w, "smooth ");
 		w_text(w, rf_smooth_name(p->smooth));
 		w_text(w, "\n");
-		if (isinf(p->penalty))
-			w_text(w, "penalty inf\n");
-		else
-			w_key(w, "penalty", p->penalty);
+		w_penalty(w, "penalty", p->penalty);
+		w_penalty(w, "penalty2", p->penalty2);
 	}
 	w_key(w, "oob_mse", m->oob_mse);
 	w_key(w, "rows", (double)m->nrows);
@@ -398,14 +410,26 @@ r_smooth(struct rin *r, struct rf_params *p)
 	if (strncmp(s, "smooth ", 7) != 0 ||
 	    (p->smooth = rf_smooth_kind(s + 7)) <= RF_SMOOTH_NONE)
 		bad(r, "damaged model file (expected 'smooth')");
-	s = r_line(r);
-	if (strcmp(s, "penalty inf") == 0) {
-		p->penalty = HUGE_VAL;
-		return;
-	}
-	if (strncmp(s, "penalty ", 8) != 0 || num_parse(s + 8, &p->penalty)
-	    != NUM_OK || !(p->penalty >= 0))
-		bad(r, "damaged model file (expected 'penalty')");
+	p->penalty = r_penalty(r, "penalty");
+	p->penalty2 = r_penalty(r, "penalty2");
+}
+
+static double
+r_penalty(struct rin *r, const char *key)
+{
+	char *s = r_line(r), *v;
+	double x;
+
+	if (strcmp(r_field(r, &s), key) != 0 || s == NULL)
+		bad(r, "damaged model file (expected a penalty)");
+	v = r_field(r, &s);
+	if (strcmp(v, "inf") == 0)
+		x = HUGE_VAL;
+	else if (num_parse(v, &x) != NUM_OK || !(x >= 0))
+		bad(r, "damaged model file (a penalty is not valid)");
+	if (s != NULL)
+		bad(r, "damaged model file (trailing text in the header)");
+	return x;
 }
 
 static void

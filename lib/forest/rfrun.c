@@ -59,6 +59,7 @@ static void sweep(const struct rf_train_opts *o, const struct tab *t,
 static void split_out(const struct rf_train_opts *o, const struct tab *t,
     const double *oob, const double *test);
 static double norm_mse(double mse, double ymin, double ymax);
+static void put_penalty(struct csv_writer *w, const char *key, double x);
 static struct rf_model *train(const struct rf_train_opts *o,
     const struct rf_data *d, const struct rf_params *prm,
     struct rf_fit *fit);
@@ -230,10 +231,18 @@ put_params(struct csv_writer *w, const struct tab *t,
 	if (prm->smooth == RF_SMOOTH_NONE)
 		return;
 	rf_put_kv(w, "smooth", rf_smooth_name(prm->smooth), 0);
-	if (isinf(prm->penalty))
-		rf_put_kv(w, "penalty", "inf", 0);
+	put_penalty(w, "penalty", prm->penalty);
+	if (prm->smooth == RF_SMOOTH_QUADRATIC)
+		put_penalty(w, "penalty2", prm->penalty2);
+}
+
+static void
+put_penalty(struct csv_writer *w, const char *key, double x)
+{
+	if (isinf(x))
+		rf_put_kv(w, key, "inf", 0);
 	else
-		rf_put_kv(w, "penalty", NULL, prm->penalty);
+		rf_put_kv(w, key, NULL, x);
 }
 
 /* Grow the forest, then make it smooth when asked (rf_smooth_choose):
@@ -246,7 +255,7 @@ train(const struct rf_train_opts *o, const struct rf_data *d,
 
 	if (o->smooth == 0)
 		return m;
-	rf_smooth_choose(m, o->smooth, o->penalty, prm->nthreads,
+	rf_smooth_choose(m, o->smooth, o->penalty, o->penalty2, prm->nthreads,
 	    fit != NULL ? fit->oob_pred : NULL);
 	if (fit != NULL) {
 		fit->oob_mse = rf_oob_mse(m);

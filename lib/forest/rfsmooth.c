@@ -22,6 +22,13 @@ static const double grid[] = {
 	0, 1e-4, 1e-3, 3e-3, 0.01, 0.03, 0.1, 0.3, 1, 3, HUGE_VAL
 };
 #define NGRID (sizeof(grid) / sizeof(grid[0]))
+/* A local quadratic fit's quadratic terms get this many times the slopes'
+ * penalty.  Measured in 5 x 5-fold CV on the four shipped maps (make
+ * bench BENCH=smooth): with the same penalty on every term the held-out
+ * error of --smooth is 2 to 6 % larger on each map; with a second
+ * penalty chosen on OOB too it is 1 to 2 % smaller on two maps and 3 to
+ * 7 % larger on the other two (121 candidates overfit the OOB rows). */
+#define QUAD_FACTOR 100
 
 /* Weighted moments of the basis around a point x0: the upper triangle of
  * M = sum w phi phi' and v = sum w phi y. */
@@ -36,7 +43,8 @@ static void basis(const struct rf_model *m, int kind, const double *z0,
 static void mom_add_leaf(const struct rf_model *m, int kind,
     const double *z0, const struct rf_leafrow *e, size_t k,
     struct mom *a, int scale);
-static double ridge0(const struct mom *a, size_t nb, double lambda);
+static double ridge0(const struct mom *a, size_t nb, size_t p,
+    double l1, double l2);
 static void normalise(const struct rf_model *m, const double *x,
     double *z);
 static double clamp_leaf(const struct rf_model *m, double v,
@@ -145,14 +153,16 @@ mom_add_leaf(const struct rf_model *m, int kind, const double *z0,
 
 /*
  * The intercept of the ridge regression on the first nb terms of a:
- * argmin sum w (y - phi' b)^2 + lambda sum_{j >= 1} M_jj b_j^2 (the
+ * argmin sum w (y - phi' b)^2 + sum_{j >= 1} lambda_j M_jj b_j^2, where
+ * lambda_j is l1 for the p slopes and l2 for the quadratic terms (the
  * intercept unpenalised; Friedberg et al. 2020 Eq. 5 with the penalty
  * scaled per term).  Gaussian elimination of the symmetric system; a
- * term whose pivot vanishes (too few distinct rows) is dropped, which
- * sets its coefficient to 0.  lambda infinite: the weighted mean.
+ * term whose pivot vanishes (too few distinct rows) or whose penalty is
+ * infinite is dropped, which sets its coefficient to 0: both infinite
+ * give the weighted mean.
  */
 static double
-ridge0(const struct mom *a, size_t nb, double lambda)
+ridge0(const struct mom *a, size_t nb, size_t p, double l1, double l2)
 {
 	double A[MAXB][MAXB], b[MAXB], x[MAXB];
 	int drop[MAXB];
@@ -160,18 +170,21 @@ ridge0(const struct mom *a, size_t nb, double lambda)
 
 	if (!(a->M[0] > 0))
 		return NAN;
-	if (isinf(lambda) || nb == 1)
-		return a->v[0] / a->M[0];
 	for (i = 0; i < nb; i++) {
 		for (j = i; j < nb; j++)
 			A[i][j] = A[j][i] = a->M[i * MAXB + j];
 		b[i] = a->v[i];
 	}
-	for (i = 1; i < nb; i++)
-		A[i][i] *= 1 + lambda;
 	for (k = 0; k < nb; k++) {
-		drop[k] = !(A[k][k] > PIVOT_EPS * a->M[k * MAXB + k]) ||
-		    !(a->M[k * MAXB + k] > 0);
+		double l = k == 0 ? 0 : k <= p ? l1 : l2;
+
+		drop[k] = isinf(l);
+		if (!drop[k])
+			A[k][k] *= 1 + l;
+	}
+	for (k = 0; k < nb; k++) {
+		drop[k] = drop[k] || !(A[k][k] > PIVOT_EPS *
+		    a->M[k * MAXB + k]) || !(a->M[k * MAXB + k] > 0);
 		if (drop[k])
 			continue;
 		for (i = k + 1; i < nb; i++) {
@@ -216,10 +229,10 @@ clamp_leaf(const struct rf_model *m, double v, const struct rf_leafrow *e,
 }
 
 /* The smooth prediction at x (z0 in Eq. 5's units), for kind and
- * penalty lambda. */
+ * penalties l1 (slopes) and l2 (quadratic terms). */
 static double
 smooth_at(const struct rf_model *m, const double *x, const double *z0,
-    int kind, double lambda)
+    int kind, double l1, double l2)
 {
 	struct mom a;
 	double mean = 0;
@@ -241,14 +254,14 @@ smooth_at(const struct rf_model *m, const double *x, const double *z0,
 			memset(a.M, 0, sizeof(a.M));
 			memset(a.v, 0, sizeof(a.v));
 			mom_add_leaf(m, kind, z0, e, k, &a, 0);
-			mean += (clamp_leaf(m, ridge0(&a, a.nb, lambda), e, k) -
-			    mean) / (double)++nt;
+			mean += (clamp_leaf(m, ridge0(&a, a.nb, m->p, l1, l2), e,
+			    k) - mean) / (double)++nt;
 		} else
 			mom_add_leaf(m, kind, z0, e, k, &a, 1);
 	}
 	if (kind == RF_SMOOTH_LEAF)
 		return nt > 0 ? mean : (double)NAN;
-	return ridge0(&a, a.nb, lambda);
+	return ridge0(&a, a.nb, m->p, l1, l2);
 }
 
 double
@@ -257,7 +270,8 @@ rf_smooth_predict(const struct rf_model *m, const double *x)
 	double z0[RF_SMOOTH_MAXP];
 
 	normalise(m, x, z0);
-	return smooth_at(m, x, z0, m->prm.smooth, m->prm.penalty);
+	return smooth_at(m, x, z0, m->prm.smooth, m->prm.penalty,
+	    m->prm.penalty2);
 }
 
 /* The OOB choice's shared state; threads take CHUNK rows in turn. */
@@ -265,7 +279,7 @@ struct choice {
 	const struct rf_model *m;
 	const unsigned char *inbag;	/* ntrees * n: row drawn by tree */
 	const int *ckind;		/* kind of candidate c */
-	const double *clam;		/* penalty of candidate c */
+	const double *clam;		/* penalties of candidate c: 2 c, 2 c + 1 */
 	size_t ncand, next;
 	double *pred;			/* n * ncand */
 	mtx_t mu;
@@ -313,8 +327,9 @@ oob_row(struct choice *c, size_t i, unsigned char *skip, double *x,
 		for (k = 0; k < c->ncand; k++)
 			if (c->ckind[k] == RF_SMOOTH_LEAF)
 				lmean[k] += (clamp_leaf(m, ridge0(&l, l.nb,
-				    c->clam[k]), e, (size_t)-nd->feat) -
-				    lmean[k]) / (double)++nt[k];
+				    p, c->clam[2 * k], c->clam[2 * k + 1]), e,
+				    (size_t)-nd->feat) - lmean[k]) /
+				    (double)++nt[k];
 	}
 	for (k = 0; k < c->ncand; k++) {
 		double *o = c->pred + i * c->ncand + k;
@@ -324,7 +339,8 @@ oob_row(struct choice *c, size_t i, unsigned char *skip, double *x,
 		else if (c->ckind[k] == RF_SMOOTH_LEAF)
 			*o = lmean[k];
 		else
-			*o = ridge0(&a, nbasis(c->ckind[k], p), c->clam[k]);
+			*o = ridge0(&a, nbasis(c->ckind[k], p), p,
+			    c->clam[2 * k], c->clam[2 * k + 1]);
 	}
 }
 
@@ -370,32 +386,45 @@ inbag_of(const struct rf_model *m)
 	return b;
 }
 
+/* The candidates of rf_smooth_choose: the kinds in kinds, each with
+ * each slopes' penalty of the grid (the quadratic terms' QUAD_FACTOR
+ * times it), or just (l1, l2) when l1 is not NaN; return their number. */
+static size_t
+candidates(unsigned kinds, double l1, double l2, int *ckind, double *clam)
+{
+	size_t n = 0, g, ng = isnan(l1) ? NGRID : 1;
+	int kind;
+
+	for (kind = RF_SMOOTH_LINEAR; kind <= RF_SMOOTH_LEAF; kind++) {
+		if (!(kinds & (1u << kind)))
+			continue;
+		for (g = 0; g < ng; g++) {
+			ckind[n] = kind;
+			clam[2 * n] = isnan(l1) ? grid[g] : l1;
+			clam[2 * n + 1] = !isnan(l1) ? l2 :
+			    kind != RF_SMOOTH_QUADRATIC ? grid[g] :
+			    grid[g] * QUAD_FACTOR;
+			n++;
+		}
+	}
+	return n;
+}
+
 void
 rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
-    int nthreads, double *oob)
+    double penalty2, int nthreads, double *oob)
 {
 	struct choice c, *arg[RF_MAXTHREADS];
 	int ckind[3 * NGRID];
-	double clam[3 * NGRID], best = HUGE_VAL;
-	size_t k, g, i, nt, n = m->nrows, bestk = 0;
+	double clam[2 * 3 * NGRID], best = HUGE_VAL;
+	size_t k, i, nt, n = m->nrows, bestk = 0;
 	unsigned char *inbag;
-	int kind;
 
 	if (m->p > RF_SMOOTH_MAXP)
 		die("a smooth forest takes at most %d inputs, not %zu",
 		    RF_SMOOTH_MAXP, m->p);
 	rf_smooth_prepare(m);
-	c.ncand = 0;
-	for (kind = RF_SMOOTH_LINEAR; kind <= RF_SMOOTH_LEAF; kind++) {
-		if (!(kinds & (1u << kind)))
-			continue;
-		for (g = 0; g < NGRID; g++) {
-			if (!isnan(penalty) && g > 0)
-				break;
-			ckind[c.ncand] = kind;
-			clam[c.ncand++] = isnan(penalty) ? grid[g] : penalty;
-		}
-	}
+	c.ncand = candidates(kinds, penalty, penalty2, ckind, clam);
 	if (c.ncand == 0)
 		die("no smooth forest to choose from");
 	c.m = m;
@@ -433,7 +462,8 @@ rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
 		}
 	}
 	m->prm.smooth = ckind[bestk];
-	m->prm.penalty = clam[bestk];
+	m->prm.penalty = clam[2 * bestk];
+	m->prm.penalty2 = clam[2 * bestk + 1];
 	m->oob_mse = best < HUGE_VAL ? best : (double)NAN;
 	if (oob != NULL)
 		for (i = 0; i < n; i++)

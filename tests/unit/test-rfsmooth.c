@@ -114,14 +114,14 @@ test_linear_target(void)
 	m = rf_train(&s.d, &prm, NULL);
 	CHECK(linear_error(m, &s) > 1e-3, "one constant-leaf tree misses a "
 	    "linear target");
-	rf_smooth_choose(m, 1u << RF_SMOOTH_LEAF, 0, 1, NULL);
+	rf_smooth_choose(m, 1u << RF_SMOOTH_LEAF, 0, 0, 1, NULL);
 	CHECK(linear_error(m, &s) < 1e-12, "one tree with linear leaves "
 	    "reproduces a linear target");
 	rf_free(m);
 	rf_params_default(&prm);
 	prm.importance = 0;
 	m = rf_train(&s.d, &prm, NULL);
-	rf_smooth_choose(m, 1u << RF_SMOOTH_LINEAR, 0, 1, NULL);
+	rf_smooth_choose(m, 1u << RF_SMOOTH_LINEAR, 0, 0, 1, NULL);
 	CHECK(linear_error(m, &s) < 1e-12, "a local linear forest "
 	    "reproduces a linear target");
 	rf_free(m);
@@ -144,7 +144,7 @@ test_infinite_penalty(void)
 	plain = rf_train(&s.d, &prm, NULL);
 	for (kind = RF_SMOOTH_LINEAR; kind <= RF_SMOOTH_LEAF; kind++) {
 		m = rf_train(&s.d, &prm, NULL);
-		rf_smooth_choose(m, 1u << kind, HUGE_VAL, 1, NULL);
+		rf_smooth_choose(m, 1u << kind, HUGE_VAL, HUGE_VAL, 1, NULL);
 		bad += worst(m, plain, s.x, s.n) > 1e-13;
 		bad += !(fabs(rf_oob_mse(m) - rf_oob_mse(plain)) <=
 		    1e-12 * rf_oob_mse(plain));
@@ -174,8 +174,8 @@ test_choice_threads(void)
 	a = rf_train(&s.d, &prm, NULL);
 	prm.nthreads = 3;
 	b = rf_train(&s.d, &prm, NULL);
-	rf_smooth_choose(a, ALL, NAN, 1, oa);
-	rf_smooth_choose(b, ALL, NAN, 3, ob);
+	rf_smooth_choose(a, ALL, NAN, NAN, 1, oa);
+	rf_smooth_choose(b, ALL, NAN, NAN, 3, ob);
 	CHECK(rf_model_params(a)->smooth == rf_model_params(b)->smooth &&
 	    rf_model_params(a)->penalty == rf_model_params(b)->penalty &&
 	    rf_oob_mse(a) == rf_oob_mse(b) &&
@@ -216,7 +216,7 @@ test_file(void)
 	    "written as version 2");
 	if (fp != NULL)
 		fclose(fp);
-	rf_smooth_choose(m, 1u << RF_SMOOTH_QUADRATIC, NAN, 1, NULL);
+	rf_smooth_choose(m, 1u << RF_SMOOTH_QUADRATIC, NAN, NAN, 1, NULL);
 	rf_save(m, path);
 	l = rf_load(path);
 	CHECK(worst(l, m, s.x, s.n) == 0 && rf_model_params(l)->smooth ==
