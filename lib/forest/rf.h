@@ -206,10 +206,12 @@ int rf_smooth_kind(const char *s);
  * candidate of least OOB MSE wins (ties: the first, kinds in enum order,
  * penalties ascending).  Sets m's smooth, penalty, penalty2 and oob_mse;
  * oob (nrows, or NULL) gets the winner's OOB predictions (NaN for a row
- * no tree left out).  The same for any nthreads.  Dies when m has more
- * than RF_SMOOTH_MAXP inputs.
+ * no tree left out); return 1.  When the penalties were chosen and
+ * infinite ones won (the plain forest, to rounding: so on large noisy
+ * sets), m and oob are left alone and the return is 0.  The same for
+ * any nthreads.  Dies when m has more than RF_SMOOTH_MAXP inputs.
  */
-void rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
+int rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
     double penalty2, int nthreads, double *oob);
 
 /* The defaults above. */

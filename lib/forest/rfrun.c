@@ -46,7 +46,7 @@ static void make_set(const struct tab *t, const size_t *rows, size_t n,
     struct set *s);
 static void free_set(struct set *s);
 static void put_params(struct csv_writer *w, const struct tab *t,
-    const struct rf_params *prm);
+    const struct rf_params *prm, int smooth);
 static void report(const struct rf_train_opts *o, const struct tab *t,
     const struct set *tr, const struct rf_model *m,
     const struct rf_fit *fit, FILE *out);
@@ -211,7 +211,7 @@ free_set(struct set *s)
 
 static void
 put_params(struct csv_writer *w, const struct tab *t,
-    const struct rf_params *prm)
+    const struct rf_params *prm, int smooth)
 {
 	char buf[32];
 
@@ -228,9 +228,11 @@ put_params(struct csv_writer *w, const struct tab *t,
 	rf_put_kv(w, "replace", NULL, prm->replace);
 	rf_put_kv(w, "normalize", NULL, prm->normalize);
 	rf_put_kv(w, "seed", buf, 0);
-	if (prm->smooth == RF_SMOOTH_NONE)
+	if (!smooth)
 		return;
 	rf_put_kv(w, "smooth", rf_smooth_name(prm->smooth), 0);
+	if (prm->smooth == RF_SMOOTH_NONE)
+		return;
 	put_penalty(w, "penalty", prm->penalty);
 	if (prm->smooth == RF_SMOOTH_QUADRATIC)
 		put_penalty(w, "penalty2", prm->penalty2);
@@ -246,7 +248,8 @@ put_penalty(struct csv_writer *w, const char *key, double x)
 }
 
 /* Grow the forest, then make it smooth when asked (rf_smooth_choose):
- * fit's OOB and training predictions become the smooth forest's. */
+ * fit's OOB and training predictions become the smooth forest's (unless
+ * the plain forest won). */
 static struct rf_model *
 train(const struct rf_train_opts *o, const struct rf_data *d,
     const struct rf_params *prm, struct rf_fit *fit)
@@ -255,9 +258,8 @@ train(const struct rf_train_opts *o, const struct rf_data *d,
 
 	if (o->smooth == 0)
 		return m;
-	rf_smooth_choose(m, o->smooth, o->penalty, o->penalty2, prm->nthreads,
-	    fit != NULL ? fit->oob_pred : NULL);
-	if (fit != NULL) {
+	if (rf_smooth_choose(m, o->smooth, o->penalty, o->penalty2,
+	    prm->nthreads, fit != NULL ? fit->oob_pred : NULL) && fit != NULL) {
 		fit->oob_mse = rf_oob_mse(m);
 		rf_predict_rows_mt(m, d->x, d->n, fit->train_pred,
 		    prm->nthreads);
@@ -285,7 +287,7 @@ report(const struct rf_train_opts *o, const struct tab *t,
 	rf_target_range(m, &ymin, &ymax);
 	csv_writer_init(&w, out, o->delim, o->digits);
 	rf_put_kv(&w, "key", "value", 0);
-	put_params(&w, t, rf_model_params(m));
+	put_params(&w, t, rf_model_params(m), o->smooth != 0);
 	rf_put_kv(&w, "rows", NULL, (double)t->n);
 	rf_put_kv(&w, "train_rows", NULL, (double)t->ntrain);
 	rf_put_kv(&w, "test_rows", NULL, (double)t->ntest);

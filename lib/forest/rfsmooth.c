@@ -280,6 +280,7 @@ struct choice {
 	const unsigned char *inbag;	/* ntrees * n: row drawn by tree */
 	const int *ckind;		/* kind of candidate c */
 	const double *clam;		/* penalties of candidate c: 2 c, 2 c + 1 */
+	const uint32_t *order;		/* the rows in Z-order */
 	size_t ncand, next;
 	double *pred;			/* n * ncand */
 	mtx_t mu;
@@ -363,14 +364,31 @@ choice_run(void *arg)
 		mtx_unlock(&c->mu);
 		if (b >= m->nrows)
 			break;
+		/* neighbours in turn: their walks share the cache */
 		for (i = b; i < b + CHUNK && i < m->nrows; i++)
-			oob_row(c, i, skip, x, lmean, nt);
+			oob_row(c, c->order[i], skip, x, lmean, nt);
 	}
 	free(skip);
 	free(x);
 	free(lmean);
 	free(nt);
 	return 0;
+}
+
+/* The training rows in Z-order of their inputs. */
+static uint32_t *
+train_zorder(const struct rf_model *m)
+{
+	size_t i, f, p = m->p;
+	double *x = ereallocarray(NULL, m->nrows, p * sizeof(*x));
+	uint32_t *o;
+
+	for (i = 0; i < m->nrows; i++)
+		for (f = 0; f < p; f++)
+			x[i * p + f] = m->vals[f][m->rank[i * p + f]];
+	o = rf_zorder(m, x, m->nrows);
+	free(x);
+	return o;
 }
 
 /* Which rows each tree drew: those in its leaves. */
@@ -410,7 +428,7 @@ candidates(unsigned kinds, double l1, double l2, int *ckind, double *clam)
 	return n;
 }
 
-void
+int
 rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
     double penalty2, int nthreads, double *oob)
 {
@@ -419,6 +437,8 @@ rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
 	double clam[2 * 3 * NGRID], best = HUGE_VAL;
 	size_t k, i, nt, n = m->nrows, bestk = 0;
 	unsigned char *inbag;
+	uint32_t *order;
+	int plain;
 
 	if (m->p > RF_SMOOTH_MAXP)
 		die("a smooth forest takes at most %d inputs, not %zu",
@@ -429,6 +449,7 @@ rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
 		die("no smooth forest to choose from");
 	c.m = m;
 	c.inbag = inbag = inbag_of(m);
+	c.order = order = train_zorder(m);
 	c.ckind = ckind;
 	c.clam = clam;
 	c.next = 0;
@@ -461,13 +482,23 @@ rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
 			bestk = k;
 		}
 	}
-	m->prm.smooth = ckind[bestk];
-	m->prm.penalty = clam[2 * bestk];
-	m->prm.penalty2 = clam[2 * bestk + 1];
-	m->oob_mse = best < HUGE_VAL ? best : (double)NAN;
-	if (oob != NULL)
-		for (i = 0; i < n; i++)
+	/* infinite penalties won: the plain forest, left as it is (with
+	 * its compiled table and its faster walks) */
+	plain = isnan(penalty) && isinf(clam[2 * bestk]) &&
+	    (ckind[bestk] != RF_SMOOTH_QUADRATIC || isinf(clam[2 * bestk + 1]));
+	if (!plain) {
+		m->prm.smooth = ckind[bestk];
+		m->prm.penalty = clam[2 * bestk];
+		m->prm.penalty2 = clam[2 * bestk + 1];
+		m->oob_mse = best < HUGE_VAL ? best : (double)NAN;
+		for (i = 0; oob != NULL && i < n; i++)
 			oob[i] = c.pred[i * c.ncand + bestk];
+	} else {
+		free(m->zs);
+		m->zs = NULL;
+	}
 	free(c.pred);
 	free(inbag);
+	free(order);
+	return !plain;
 }

@@ -240,6 +240,32 @@ test_file(void)
 	free_map(&s);
 }
 
+/* On a step the leaves' means are right and every slope is wrong: the
+ * choice keeps the plain forest, untouched. */
+static void
+test_step(void)
+{
+	struct map s;
+	struct rf_params prm;
+	struct rf_model *m;
+	double before, x[2] = { 1000, 100 };
+	size_t i;
+	int r;
+
+	make_map(&s, 200, 1, 5);
+	for (i = 0; i < s.n; i++)
+		s.y[i] = s.x[2 * i] > 1300 ? 0.45 : 0.40;
+	rf_params_default(&prm);
+	prm.importance = 0;
+	m = rf_train(&s.d, &prm, NULL);
+	before = rf_predict(m, x);
+	r = rf_smooth_choose(m, ALL, NAN, NAN, 1, NULL);
+	CHECK(r == 0 && rf_model_params(m)->smooth == RF_SMOOTH_NONE &&
+	    rf_predict(m, x) == before, "a step keeps the plain forest");
+	rf_free(m);
+	free_map(&s);
+}
+
 static void
 test_names(void)
 {
@@ -259,6 +285,7 @@ main(void)
 	test_infinite_penalty();
 	test_choice_threads();
 	test_file();
+	test_step();
 	test_names();
 	return unit_done();
 }
