@@ -281,6 +281,7 @@ struct choice {
 	const int *ckind;		/* kind of candidate c */
 	const double *clam;		/* penalties of candidate c: 2 c, 2 c + 1 */
 	const uint32_t *order;		/* the rows in Z-order */
+	int leaf;			/* a leaf-linear candidate is among them */
 	size_t ncand, next;
 	double *pred;			/* n * ncand */
 	mtx_t mu;
@@ -321,6 +322,8 @@ oob_row(struct choice *c, size_t i, unsigned char *skip, double *x,
 		e = m->tree[t].leaf + nd->right;
 		mom_add_leaf(m, RF_SMOOTH_QUADRATIC, z0, e, (size_t)-nd->feat,
 		    &a, 1);
+		if (!c->leaf)
+			continue;
 		memset(l.M, 0, sizeof(l.M));
 		memset(l.v, 0, sizeof(l.v));
 		mom_add_leaf(m, RF_SMOOTH_LEAF, z0, e, (size_t)-nd->feat, &l,
@@ -448,6 +451,7 @@ rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
 	if (c.ncand == 0)
 		die("no smooth forest to choose from");
 	c.m = m;
+	c.leaf = (kinds & 1u << RF_SMOOTH_LEAF) != 0;
 	c.inbag = inbag = inbag_of(m);
 	c.order = order = train_zorder(m);
 	c.ckind = ckind;

@@ -1,0 +1,180 @@
+/* smoothcv: 5 x 5-fold cross-validation of forest variants on one map
+ * (bench helper, not part of the product).
+ * usage: smoothcv data folds-out spec...
+ * data: lines "x1 x2 y"; folds-out: gets "row rep fold" lines, the folds
+ * every method shares; writes "spec,rep,row,pred" lines to stdout.
+ * spec: plain | smooth (as rf-train --smooth) | local-linear |
+ * local-quadratic | leaf-linear,
+ * then optional ":l=N" (min leaf), ":f=F" (sample fraction without
+ * replacement), ":L" (min leaf chosen on OOB from 1, 3, 5, 10). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "err.h"
+#include "rf.h"
+#include "rng.h"
+
+#define REPS 5
+#define FOLDS 5
+
+struct spec {
+	unsigned kinds;
+	int autoleaf;
+	struct rf_params prm;
+};
+
+static void
+parse_spec(const char *s, struct spec *sp)
+{
+	char buf[256], *tok, *save = buf;
+	int k;
+
+	rf_params_default(&sp->prm);
+	sp->prm.importance = 0;
+	sp->kinds = 0;
+	sp->autoleaf = 0;
+	snprintf(buf, sizeof(buf), "%s", s);
+	tok = strtok(save, ":");
+	if (strcmp(tok, "plain") == 0)
+		sp->kinds = 0;
+	else if (strcmp(tok, "smooth") == 0)
+		sp->kinds = 1u << RF_SMOOTH_LINEAR | 1u << RF_SMOOTH_QUADRATIC;
+	else if ((k = rf_smooth_kind(tok)) > 0)
+		sp->kinds = 1u << k;
+	else
+		die("bad spec %s", s);
+	while ((tok = strtok(NULL, ":")) != NULL) {
+		if (strncmp(tok, "l=", 2) == 0)
+			sp->prm.minleaf = (size_t)atol(tok + 2);
+		else if (strncmp(tok, "f=", 2) == 0) {
+			sp->prm.sample_fraction = atof(tok + 2);
+			sp->prm.replace = 0;
+		} else if (strncmp(tok, "n=", 2) == 0)
+			sp->prm.ntrees = (size_t)atol(tok + 2);
+		else if (strncmp(tok, "m=", 2) == 0)
+			sp->prm.mtry = (size_t)atol(tok + 2);
+		else if (strcmp(tok, "L") == 0)
+			sp->autoleaf = 1;
+		else
+			die("bad spec %s", s);
+	}
+}
+
+static struct rf_model *
+fit(const struct rf_data *d, const struct spec *sp)
+{
+	static const size_t leaves[] = { 1, 3, 5, 10 };
+	struct rf_model *best = NULL;
+	size_t i, nl = sp->autoleaf ? 4 : 1;
+
+	for (i = 0; i < nl; i++) {
+		struct rf_params prm = sp->prm;
+		struct rf_model *m;
+
+		if (sp->autoleaf)
+			prm.minleaf = leaves[i];
+		m = rf_train(d, &prm, NULL);
+		if (sp->kinds != 0)
+			rf_smooth_choose(m, sp->kinds, NAN, NAN, 1, NULL);
+		if (best == NULL || rf_oob_mse(m) < rf_oob_mse(best)) {
+			rf_free(best);
+			best = m;
+		} else
+			rf_free(m);
+	}
+	if (getenv("SMOOTHCV_VERBOSE") != NULL)
+		fprintf(stderr, "%s l=%zu pen=%g oob=%g\n",
+		    rf_smooth_name(rf_model_params(best)->smooth),
+		    rf_model_params(best)->minleaf,
+		    rf_model_params(best)->penalty, rf_oob_mse(best));
+	return best;
+}
+
+int
+main(int argc, char **argv)
+{
+	static char xn[] = "n_rpm", pn[] = "pe_kw";
+	char *names[2] = { xn, pn };
+	double *x = NULL, *y = NULL, a, b, c, *tx, *ty;
+	size_t n = 0, i, r, f, s, *perm, *fold;
+	FILE *fp, *fo;
+
+	err_init("smoothcv");
+	if (argc < 4)
+		die("usage: smoothcv data folds-out spec...");
+	if ((fp = fopen(argv[1], "r")) == NULL)
+		die("%s: cannot open", argv[1]);
+	while (fscanf(fp, "%lf %lf %lf", &a, &b, &c) == 3) {
+		x = ereallocarray(x, n + 1, 2 * sizeof(*x));
+		y = ereallocarray(y, n + 1, sizeof(*y));
+		x[2 * n] = a;
+		x[2 * n + 1] = b;
+		y[n++] = c;
+	}
+	fclose(fp);
+	perm = ereallocarray(NULL, n, sizeof(*perm));
+	fold = ereallocarray(NULL, REPS * n, sizeof(*fold));
+	tx = ereallocarray(NULL, n, 2 * sizeof(*tx));
+	ty = ereallocarray(NULL, n, sizeof(*ty));
+	if ((fo = fopen(argv[2], "w")) == NULL)
+		die("%s: cannot open", argv[2]);
+	for (r = 0; r < REPS; r++) {
+		struct rng g;
+
+		rng_seed(&g, 12345 + r, 0x536d6f6f7468u);
+		for (i = 0; i < n; i++)
+			perm[i] = i;
+		for (i = n; i > 1; i--) {
+			size_t j = (size_t)rng_below(&g, i), t = perm[i - 1];
+
+			perm[i - 1] = perm[j];
+			perm[j] = t;
+		}
+		for (i = 0; i < n; i++)
+			fold[r * n + perm[i]] = i % FOLDS;
+		for (i = 0; i < n; i++)
+			fprintf(fo, "%zu %zu %zu\n", i, r, fold[r * n + i]);
+	}
+	fclose(fo);
+	for (s = 3; s < (size_t)argc; s++) {
+		struct spec sp;
+
+		parse_spec(argv[s], &sp);
+		for (r = 0; r < REPS; r++)
+			for (f = 0; f < FOLDS; f++) {
+				struct rf_data d;
+				struct rf_model *m;
+				size_t k = 0;
+
+				for (i = 0; i < n; i++)
+					if (fold[r * n + i] != f) {
+						tx[2 * k] = x[2 * i];
+						tx[2 * k + 1] = x[2 * i + 1];
+						ty[k++] = y[i];
+					}
+				d.n = k;
+				d.p = 2;
+				d.x = tx;
+				d.y = ty;
+				d.names = names;
+				d.target = "eta_i";
+				sp.prm.seed = 1000 + r * FOLDS + f;
+				m = fit(&d, &sp);
+				for (i = 0; i < n; i++)
+					if (fold[r * n + i] == f)
+						printf("%s,%zu,%zu,%.17g\n",
+						    argv[s], r, i,
+						    rf_predict(m, x + 2 * i));
+				rf_free(m);
+			}
+	}
+	free(x);
+	free(y);
+	free(perm);
+	free(fold);
+	free(tx);
+	free(ty);
+	return 0;
+}
