@@ -124,7 +124,7 @@ basis(const struct rf_model *m, int kind, const double *z0, uint32_t row,
 /*
  * Add a leaf's rows to the moments, row r weighted by its count over the
  * leaf's total count (scale 1: one tree's share of the forest weights
- * alpha_i(x), Friedberg et al. 2020 Eq. 3) or by its count (scale 0).
+ * alpha_i(x) of Friedberg et al. 2020) or by its count (scale 0).
  */
 static void
 mom_add_leaf(const struct rf_model *m, int kind, const double *z0,
@@ -155,7 +155,7 @@ mom_add_leaf(const struct rf_model *m, int kind, const double *z0,
  * The intercept of the ridge regression on the first nb terms of a:
  * argmin sum w (y - phi' b)^2 + sum_{j >= 1} lambda_j M_jj b_j^2, where
  * lambda_j is l1 for the p slopes and l2 for the quadratic terms (the
- * intercept unpenalised; Friedberg et al. 2020 Eq. 5 with the penalty
+ * intercept unpenalised, as in Friedberg et al. 2020, with the penalty
  * scaled per term).  Gaussian elimination of the symmetric system; a
  * term whose pivot vanishes (too few distinct rows) or whose penalty is
  * infinite is dropped, which sets its coefficient to 0: both infinite
