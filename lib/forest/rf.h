@@ -176,7 +176,45 @@ struct rf_params {
 	int keep_inbag;		/* keep the bootstrap counts (tests) */
 	int oob_curve;		/* fill rf_fit's oob_curve (0: NULL) */
 	int progress;		/* progress on stderr */
+	int smooth;		/* RF_SMOOTH_NONE (the paper's forest) .. */
+	double penalty;		/* its slopes' ridge penalty, >= 0 or
+				   HUGE_VAL */
+	double penalty2;	/* local-quadratic's quadratic terms' */
 };
+
+/*
+ * What a smooth forest does with the trees' leaves (rf_smooth_choose):
+ * NONE, the paper's mean of the leaf means; LINEAR and QUADRATIC, a
+ * local linear (or quadratic) ridge regression weighted by the forest's
+ * weights alpha_i(x) (Friedberg et al. 2020); LEAF, a linear ridge
+ * regression in each leaf, the trees' mean.  Smooth forests take at most
+ * RF_SMOOTH_MAXP inputs.
+ */
+enum { RF_SMOOTH_NONE, RF_SMOOTH_LINEAR, RF_SMOOTH_QUADRATIC,
+	RF_SMOOTH_LEAF };
+#define RF_SMOOTH_MAXP 8
+
+/* The name of a kind ("none", "local-linear", "local-quadratic",
+ * "leaf-linear"), and the kind of a name (-1: none such). */
+const char *rf_smooth_name(int kind);
+int rf_smooth_kind(const char *s);
+
+/*
+ * Make m a smooth forest, chosen on OOB error: for every kind k with bit
+ * (1 << k) set in kinds and every penalty of a fixed grid (0 to 3 and
+ * infinity; for QUADRATIC the quadratic terms get 100 times the slopes'
+ * penalty; only penalty and penalty2 when penalty is not NaN), each
+ * training row's prediction from the trees that did not draw it; the
+ * candidate of least OOB MSE wins (ties: the first, kinds in enum order,
+ * penalties ascending).  Sets m's smooth, penalty, penalty2 and oob_mse;
+ * oob (nrows, or NULL) gets the winner's OOB predictions (NaN for a row
+ * no tree left out); return 1.  When the penalties were chosen and
+ * infinite ones won (the plain forest, to rounding: so on large noisy
+ * sets), m and oob are left alone and the return is 0.  The same for
+ * any nthreads.  Dies when m has more than RF_SMOOTH_MAXP inputs.
+ */
+int rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
+    double penalty2, int nthreads, double *oob);
 
 /* The defaults above. */
 void rf_params_default(struct rf_params *p);
@@ -203,6 +241,8 @@ struct rf_fit {
 	double *oob_pred;	/* n: OOB prediction, running mean in tree order */
 	double *train_pred;	/* n: the forest's prediction (= rf_predict) */
 	double oob_mse;		/* over rows with an OOB prediction (PE*) */
+	double oob_mse_plain;	/* the same of the plain forest (rf_train
+				   sets both; smoothing changes oob_mse) */
 	size_t oob_n;		/* rows with an OOB prediction */
 	double *oob_curve;	/* ntrees: OOB MSE using trees 0..t, or NULL
 				   (unless rf_params' oob_curve) */

@@ -45,7 +45,7 @@ static void make_set(const struct tab *t, const size_t *rows, size_t n,
     struct set *s);
 static void free_set(struct set *s);
 static void put_params(struct csv_writer *w, const struct tab *t,
-    const struct rf_params *prm);
+    const struct rf_params *prm, int smooth);
 static void report(const struct rf_train_opts *o, const struct tab *t,
     const struct set *tr, const struct rf_model *m,
     const struct rf_fit *fit, FILE *out);
@@ -58,6 +58,10 @@ static void sweep(const struct rf_train_opts *o, const struct tab *t,
 static void split_out(const struct rf_train_opts *o, const struct tab *t,
     const double *oob, const double *test);
 static double norm_mse(double mse, double ymin, double ymax);
+static void put_penalty(struct csv_writer *w, const char *key, double x);
+static struct rf_model *train(const struct rf_train_opts *o,
+    const struct rf_data *d, const struct rf_params *prm,
+    struct rf_fit *fit);
 
 static void
 parse_cols(const struct rf_train_opts *o, struct tab *t)
@@ -190,7 +194,7 @@ free_set(struct set *s)
 
 static void
 put_params(struct csv_writer *w, const struct tab *t,
-    const struct rf_params *prm)
+    const struct rf_params *prm, int smooth)
 {
 	char buf[32];
 
@@ -207,6 +211,43 @@ put_params(struct csv_writer *w, const struct tab *t,
 	rf_put_kv(w, "replace", NULL, prm->replace);
 	rf_put_kv(w, "normalize", NULL, prm->normalize);
 	rf_put_kv(w, "seed", buf, 0);
+	if (!smooth)
+		return;
+	rf_put_kv(w, "smooth", rf_smooth_name(prm->smooth), 0);
+	if (prm->smooth == RF_SMOOTH_NONE)
+		return;
+	put_penalty(w, "penalty", prm->penalty);
+	if (prm->smooth == RF_SMOOTH_QUADRATIC)
+		put_penalty(w, "penalty2", prm->penalty2);
+}
+
+static void
+put_penalty(struct csv_writer *w, const char *key, double x)
+{
+	if (isinf(x))
+		rf_put_kv(w, key, "inf", 0);
+	else
+		rf_put_kv(w, key, NULL, x);
+}
+
+/* Grow the forest, then make it smooth when asked (rf_smooth_choose):
+ * fit's OOB and training predictions become the smooth forest's (unless
+ * the plain forest won). */
+static struct rf_model *
+train(const struct rf_train_opts *o, const struct rf_data *d,
+    const struct rf_params *prm, struct rf_fit *fit)
+{
+	struct rf_model *m = rf_train(d, prm, fit);
+
+	if (o->smooth == 0)
+		return m;
+	if (rf_smooth_choose(m, o->smooth, o->penalty, o->penalty2,
+	    prm->nthreads, fit != NULL ? fit->oob_pred : NULL) && fit != NULL) {
+		fit->oob_mse = rf_oob_mse(m);
+		rf_predict_rows_mt(m, d->x, d->n, fit->train_pred,
+		    prm->nthreads);
+	}
+	return m;
 }
 
 static double
@@ -229,7 +270,7 @@ report(const struct rf_train_opts *o, const struct tab *t,
 	rf_target_range(m, &ymin, &ymax);
 	csv_writer_init(&w, out, o->delim, o->digits);
 	rf_put_kv(&w, "key", "value", 0);
-	put_params(&w, t, rf_model_params(m));
+	put_params(&w, t, rf_model_params(m), o->smooth != 0);
 	rf_put_kv(&w, "rows", NULL, (double)t->n);
 	rf_put_kv(&w, "train_rows", NULL, (double)t->ntrain);
 	rf_put_kv(&w, "test_rows", NULL, (double)t->ntest);
@@ -239,6 +280,8 @@ report(const struct rf_train_opts *o, const struct tab *t,
 	h = ereallocarray(NULL, t->ntrain + t->ntest + 1, sizeof(*h));
 	rf_put_metrics(&w, "train", fit->train_pred, tr->y, tr->d.n, ymin, ymax);
 	rf_put_metrics(&w, "oob", fit->oob_pred, tr->y, tr->d.n, ymin, ymax);
+	if (o->smooth != 0)
+		rf_put_kv(&w, "oob_mse_plain", NULL, fit->oob_mse_plain);
 	if (t->ntest > 0) {
 		struct set ts;
 
@@ -315,7 +358,7 @@ cross_validate(const struct rf_train_opts *o, const struct tab *t,
 			if (i % o->cv == k)
 				rows[nq++] = t->train[pos[i]];
 		make_set(t, rows, nq, &q);
-		m = rf_train(&s.d, &prm, NULL);
+		m = train(o, &s.d, &prm, NULL);
 		h = ereallocarray(NULL, nq + 1, sizeof(*h));
 		rf_predict_rows(m, q.x, nq, h);
 		for (i = 0, nq = 0; i < n; i++)
@@ -359,6 +402,9 @@ sweep(const struct rf_train_opts *o, const struct tab *t,
 	    (strcmp(name, "mtry") == 0 && (size_t)b > t->p))
 		opt_fail("--sweep: bad range '%s'", eq + 1);
 	trees = strcmp(name, "trees") == 0;
+	if (trees && o->smooth != 0)
+		opt_fail("--sweep trees reads the plain forest's OOB curve; "
+		    "it does not go with a smooth forest");
 	prm.importance = 0;
 	prm.oob_curve = trees;
 	csv_writer_init(&w, out, o->delim, o->digits);
@@ -368,7 +414,7 @@ sweep(const struct rf_train_opts *o, const struct tab *t,
 	csv_end_row(&w);
 	if (trees) {
 		prm.ntrees = (size_t)(a + (b - a) / s * s);
-		m = rf_train(&tr->d, &prm, &fit);
+		m = train(o, &tr->d, &prm, &fit);
 	}
 	for (v = a; v <= b; v += s) {
 		double mse, ymin, ymax;
@@ -378,7 +424,7 @@ sweep(const struct rf_train_opts *o, const struct tab *t,
 				prm.minleaf = (size_t)v;
 			else
 				prm.mtry = (size_t)v;
-			m = rf_train(&tr->d, &prm, &fit);
+			m = train(o, &tr->d, &prm, &fit);
 		}
 		mse = trees ? fit.oob_curve[v - 1] : fit.oob_mse;
 		rf_target_range(m, &ymin, &ymax);
@@ -450,7 +496,7 @@ rf_train_run(const struct rf_train_opts *o, FILE *out)
 	if (o->sweep != NULL)
 		sweep(o, &t, &tr, out);
 	else {
-		m = rf_train(&tr.d, &o->prm, &fit);
+		m = train(o, &tr.d, &o->prm, &fit);
 		if (o->oob_curve)
 			curve(o, m, &fit, out);
 		else
