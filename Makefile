@@ -14,7 +14,10 @@ WERROR   =
 PARTS    = base forest engine mvem plot
 CPPFLAGS = $(PARTS:%=-Ilib/%) -DVERSION=\"$(VERSION)\"
 LDLIBS   = -lm -lpthread
-ALLCFLAGS = $(WARN) $(WERROR) $(CFLAGS)
+# No fused multiply-add behind the code's back: golden outputs are byte-exact
+# (gcc's ISO mode already contracts nothing; clang would, on FMA machines).
+FPFLAGS  = -ffp-contract=off
+ALLCFLAGS = $(WARN) $(WERROR) $(FPFLAGS) $(CFLAGS)
 
 B        = build
 LIBSRC   = $(sort $(wildcard lib/*/*.c))
@@ -264,7 +267,7 @@ uninstall:
 	for m in $(MAN5); do rm -f $(DESTDIR)$(MANDIR)/man5/$${m#man/}; done
 
 clean:
-	rm -rf build build-san build-fuzz out
+	rm -rf build build-clang build-san build-fuzz out
 
 help:
 	@echo "make              build the tools into $(B)/bin"

@@ -128,7 +128,7 @@ main(int argc, char **argv)
 	opt_set_usage(synopsis);
 	memset(&o, 0, sizeof o);
 	o.delim = ',';
-	o.prop_k = NAN;
+	o.prop_k = NUM_NAN;
 	while ((c = opt_next(&st, argc, argv, "htd:p:e:m:", longopts)) != -1) {
 		switch (c) {
 		case 'h': help(); efclose(stdout, "<stdout>"); return 0;

@@ -21,6 +21,9 @@ err_init(const char *prog)
 	err_prog = prog;
 }
 
+static void vmessage(const char *file, long line, const char *fmt,
+    va_list ap) ERR_PRINTF(3, 0);
+
 /* Print one message; errno is read before anything can change it. */
 static void
 vmessage(const char *file, long line, const char *fmt, va_list ap)

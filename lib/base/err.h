@@ -5,6 +5,13 @@
 #include <stddef.h>
 #include <stdio.h>
 
+/* printf-style checking of a format and its arguments (GCC, clang). */
+#ifdef __GNUC__
+#define ERR_PRINTF(fmt, first) __attribute__((format(printf, fmt, first)))
+#else
+#define ERR_PRINTF(fmt, first)
+#endif
+
 /* The fixed program name used as the prefix of every message ("eta-calc"). */
 extern const char *err_prog;
 
@@ -18,16 +25,18 @@ void err_init(const char *prog);
  * the process ends with _Exit(1) (no atexit handlers: safe from a worker
  * thread).
  */
-_Noreturn void die(const char *fmt, ...);
+_Noreturn void die(const char *fmt, ...) ERR_PRINTF(1, 2);
 
 /* As die(), with "FILE:LINE: " before the message (line 0 omits it). */
-_Noreturn void die_at(const char *file, long line, const char *fmt, ...);
+_Noreturn void die_at(const char *file, long line, const char *fmt, ...)
+    ERR_PRINTF(3, 4);
 
 /* Print "prog: message" on stderr and return (warnings, counts). */
-void warnx(const char *fmt, ...);
+void warnx(const char *fmt, ...) ERR_PRINTF(1, 2);
 
 /* As warnx(), with "FILE:LINE: " before the message. */
-void warn_at(const char *file, long line, const char *fmt, ...);
+void warn_at(const char *file, long line, const char *fmt, ...)
+    ERR_PRINTF(3, 4);
 
 /*
  * Register fn to run when die() exits (at most 8), for instance to remove

@@ -154,5 +154,5 @@ num_is_missing(double x)
 double
 num_missing(void)
 {
-	return NAN;
+	return NUM_NAN;
 }

@@ -2,9 +2,17 @@
 #ifndef NUM_H
 #define NUM_H
 
+#include <math.h>
 #include <stddef.h>
 
 #define NUM_PI 3.14159265358979323846
+
+/*
+ * NaN and infinity as doubles: <math.h>'s NAN and INFINITY may be floats
+ * (glibc's are), whose conversion draws clang's -Wdouble-promotion.
+ */
+#define NUM_NAN ((double)NAN)
+#define NUM_INF HUGE_VAL
 
 /* Longest text num_format() writes, with the terminating NUL. */
 #define NUM_BUFSZ 40

@@ -2,6 +2,8 @@
 #ifndef OPT_H
 #define OPT_H
 
+#include "err.h"	/* ERR_PRINTF */
+
 enum { OPT_NOARG, OPT_ARG };
 
 /* One long option: --name or --name=value / --name value. */
@@ -39,7 +41,7 @@ int opt_next(struct opt_state *st, int argc, char **argv,
 void opt_set_usage(const char *synopsis);
 
 /* Print "prog: message" then "usage: prog synopsis" on stderr; exit 2. */
-_Noreturn void opt_fail(const char *fmt, ...);
+_Noreturn void opt_fail(const char *fmt, ...) ERR_PRINTF(1, 2);
 
 /* Print the usage line on stderr and exit 2. */
 _Noreturn void opt_usage(void);

@@ -39,7 +39,7 @@ stats_metrics(const double *h, const double *y, size_t n,
 		}
 	m->n = k;
 	if (k == 0) {
-		m->mse = m->rmse = m->r2 = m->mae = m->rel_mae = NAN;
+		m->mse = m->rmse = m->r2 = m->mae = m->rel_mae = NUM_NAN;
 		return;
 	}
 	mean = stats_sum_get(&sy) / (double)k;
@@ -117,7 +117,7 @@ stats_minmax(const double *x, size_t n, double *min, double *max)
 {
 	size_t i;
 
-	*min = *max = NAN;
+	*min = *max = NUM_NAN;
 	for (i = 0; i < n; i++) {
 		if (isnan(x[i]))
 			continue;

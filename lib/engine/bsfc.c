@@ -190,7 +190,7 @@ line_at(const struct bsfc_lines *l, size_t k, double p)
 	size_t n = l->count[k];
 
 	if (p < x[0] || p > x[n - 1])
-		return NAN;
+		return NUM_NAN;
 	return stats_interp(x, y, n, p);
 }
 
@@ -209,7 +209,7 @@ bsfc_lines_at(const struct bsfc_lines *l, double n_rpm, double pe_kw)
 	    n_rpm <= l->speed[l->nlines - 1] + l->gap / 2)
 		n_rpm = l->speed[l->nlines - 1];
 	if (n_rpm < l->speed[0] || n_rpm > l->speed[l->nlines - 1])
-		return NAN;
+		return NUM_NAN;
 	k = stats_bracket(l->speed, l->nlines, n_rpm);
 	t = (n_rpm - l->speed[k]) / (l->speed[k + 1] - l->speed[k]);
 	return (1 - t) * line_at(l, k, pe_kw) + t * line_at(l, k + 1, pe_kw);
@@ -237,7 +237,7 @@ bsfc_point(const struct bsfc_opts *o, double n_rpm, double pe_kw,
 		bsfc = eng_bsfc(o->eng, n_rpm, pe_kw, y);
 	}
 	if (!(*eta_i > 0 && *eta_i < 1) || !(bsfc > 0))
-		return NAN;
+		return NUM_NAN;
 	return bsfc;
 }
 
@@ -290,10 +290,10 @@ double
 bsfc_full_load_kw(const struct bsfc_opts *o, double n_rpm)
 {
 	if (o->nfl == 0)
-		return INFINITY;	/* --no-envelope */
+		return NUM_INF;	/* --no-envelope */
 	if (n_rpm < o->fl_n[0] * (1 - ENVELOPE_TOL) ||
 	    n_rpm > o->fl_n[o->nfl - 1] * (1 + ENVELOPE_TOL))
-		return NAN;
+		return NUM_NAN;
 	return stats_interp(o->fl_n, o->fl_pe, o->nfl, n_rpm);
 }
 
@@ -411,7 +411,7 @@ run_matrix(const struct bsfc_opts *o, struct csv_writer *w)
 		for (j = 0; j < np; j++) {
 			p = range_at(&o->power, j);
 			if (!is_inside(o, n, p)) {
-				csv_put_num(w, NAN);
+				csv_put_num(w, NUM_NAN);
 				continue;
 			}
 			csv_put_num(w, bsfc_point(o, n, p, &eta));
@@ -433,7 +433,7 @@ run_optimum(const struct bsfc_opts *o, struct csv_writer *w)
 	put_point_header(o, w, 1);
 	for (j = 0; j < np; j++) {
 		p = range_at(&o->power, j);
-		best = best_n = best_eta = NAN;
+		best = best_n = best_eta = NUM_NAN;
 		for (i = 0; i < ns; i++) {
 			n = range_at(&o->speed, i);
 			if (!is_inside(o, n, p))

@@ -383,7 +383,7 @@ eng_full_load_kw(const struct eng *e, double n_rpm)
 	const struct eng_curve *fl = &e->full_load;
 
 	if (fl->n == 0 || n_rpm < fl->x[0] || n_rpm > fl->x[fl->n - 1])
-		return NAN;
+		return NUM_NAN;
 	return eng_power_kw(stats_interp(fl->x, fl->y, fl->n, n_rpm), n_rpm);
 }
 

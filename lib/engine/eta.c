@@ -51,8 +51,8 @@ eta_compute(const struct eng *e, int inverse, double n_rpm, double pe_kw,
 	row->pe_kw = pe_kw;
 	row->torque_nm = eng_torque_nm(pe_kw, n_rpm);
 	if (isnan(n_rpm) || isnan(pe_kw) || isnan(x)) {
-		row->pf_kw = row->fmep_bar = row->bmep_bar = NAN;
-		row->eta_m = row->eta_e = row->eta_i = row->bsfc_g_kwh = NAN;
+		row->pf_kw = row->fmep_bar = row->bmep_bar = NUM_NAN;
+		row->eta_m = row->eta_e = row->eta_i = row->bsfc_g_kwh = NUM_NAN;
 		return NULL;
 	}
 	if (n_rpm <= 0)

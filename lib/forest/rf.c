@@ -5,6 +5,7 @@
 #include <threads.h>
 
 #include "err.h"
+#include "num.h"
 #include "rf.h"
 #include "rfint.h"
 #include "rng.h"
@@ -183,7 +184,7 @@ rf_predict(const struct rf_model *m, const double *x)
 	size_t t;
 
 	if (any_nan(m, x))
-		return NAN;
+		return NUM_NAN;
 	if (m->table != NULL)
 		return rf_table_lookup(m->table, x);
 	/* TGROUP trees walked in lockstep, so that their node loads
@@ -450,8 +451,8 @@ rf_spread(const struct rf_model *m, const double *x, double *sd)
 	size_t t;
 
 	if (any_nan(m, x)) {
-		*sd = NAN;
-		return NAN;
+		*sd = NUM_NAN;
+		return NUM_NAN;
 	}
 	for (t = 0; t < m->ntrees; t++) {
 		double v = rf_walk(m->tree[t].node, x)->v;
@@ -490,7 +491,7 @@ rf_quantiles(const struct rf_model *m, const double *x, const double *q,
 
 	if (any_nan(m, x)) {
 		for (k = 0; k < nq; k++)
-			out[k] = NAN;
+			out[k] = NUM_NAN;
 		return;
 	}
 	for (t = 0; t < m->ntrees; t++) {

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "err.h"
+#include "num.h"
 #include "rf.h"
 #include "rfint.h"
 
@@ -233,7 +234,7 @@ cell_box(const struct rf_model *m, const double *x, double *lo, double *hi,
 
 	for (f = 0; f < m->p; f++) {
 		if (!ok || isnan(x[f])) {
-			lo[f] = hi[f] = NAN;
+			lo[f] = hi[f] = NUM_NAN;
 			ok = 0;
 			continue;
 		}
@@ -261,7 +262,7 @@ rf_memo_clear(struct rf_memo *c)
 
 	memset(c->key, 0, sizeof(c->key));
 	for (i = 0; i < RF_MEMO_SIZE; i++)
-		c->val[i] = NAN;
+		c->val[i] = NUM_NAN;
 }
 
 double

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "err.h"
+#include "num.h"
 #include "rf.h"
 #include "rfint.h"
 
@@ -72,8 +73,8 @@ build_hull(struct rf_model *m, struct rf_hull *h, const double *x,
 	double *hi = ereallocarray(NULL, nv, sizeof(*hi));
 
 	for (k = 0; k < nv; k++) {
-		lo[k] = INFINITY;
-		hi[k] = -INFINITY;
+		lo[k] = NUM_INF;
+		hi[k] = -NUM_INF;
 	}
 	for (r = 0; r < n; r++) {
 		double v = x[r * m->p + h->j];

@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "err.h"
+#include "num.h"
 #include "rf.h"
 #include "rfint.h"
 #include "rng.h"
@@ -881,7 +882,7 @@ rf_train(const struct rf_data *d, const struct rf_params *prm,
 	c.out = ecalloc(prm->ntrees, sizeof(*c.out));
 	c.oob_sum = ereallocarray(NULL, d->n, sizeof(*c.oob_sum));
 	for (i = 0; i < d->n; i++)
-		c.oob_sum[i] = NAN;
+		c.oob_sum[i] = NUM_NAN;
 	c.oob_k = ecalloc(d->n, sizeof(*c.oob_k));
 	c.train_sum = fit != NULL ? ecalloc(d->n, sizeof(*c.train_sum)) : NULL;
 	c.imp_sum = ecalloc(d->p, sizeof(*c.imp_sum));

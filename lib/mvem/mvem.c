@@ -366,7 +366,7 @@ set_fuel(const struct mvem_par *p, const struct mvem_in *in, double q,
 	o->lambda = o->mf_kg_s > 0 ?
 	    mind(o->w_e / (p->afs * o->mf_kg_s), LAMBDA_CAP) : LAMBDA_CAP;
 	o->eta_i = mvem_src_uses_power(in->src) ? in->eta_hold :
-	    mvem_src_eta(in->src, o->lambda, o->n_rpm, NAN);
+	    mvem_src_eta(in->src, o->lambda, o->n_rpm, NUM_NAN);
 }
 
 /* (E10): exhaust temperature by energy balance at the current fuel. */

@@ -67,7 +67,7 @@ mvem_sim_init(struct mvem_sim *s, const struct mvem_par *p,
 	memcpy(s->x, x, sizeof(s->x));
 	s->h_s = h_s;
 	s->pe_prev_kw = pe_hint_kw;
-	s->eta_lo[0] = s->eta_lo[1] = s->eta_hi[0] = s->eta_hi[1] = NAN;
+	s->eta_lo[0] = s->eta_lo[1] = s->eta_hi[0] = s->eta_hi[1] = NUM_NAN;
 	rf_memo_clear(&s->memo);
 	hold_eta(s);
 	mvem_deriv(p, &s->in, s->x, s->dx, &s->out);

@@ -329,7 +329,7 @@ mvem_summary(struct csv_reader *r, FILE *out, int digits, int markdown,
 		if (cell[1][0] == '\0')
 			cell[1] = "all";
 		sm_add(sm_find(&g, &ng, line, cell[1]), err);
-		sm_add(sm_find(&g, &ng, INFINITY, cell[1]), err);
+		sm_add(sm_find(&g, &ng, NUM_INF, cell[1]), err);
 	}
 	qsort(g, ng, sizeof(*g), cmp_group);
 	csv_writer_init(&w, out, csv_delim(r), digits);

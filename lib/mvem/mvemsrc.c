@@ -111,8 +111,8 @@ mvem_src_eta_box(const struct mvem_src *s, double n_rpm, double pe_kw,
 	double x[2];
 
 	if (s->kind != MVEM_SRC_RF) {
-		lo[0] = lo[1] = hi[0] = hi[1] = NAN;
-		return mvem_src_eta(s, NAN, n_rpm, pe_kw);
+		lo[0] = lo[1] = hi[0] = hi[1] = NUM_NAN;
+		return mvem_src_eta(s, NUM_NAN, n_rpm, pe_kw);
 	}
 	x[0] = n_rpm;
 	x[1] = pe_kw;

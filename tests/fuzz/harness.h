@@ -5,6 +5,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "err.h"	/* ERR_PRINTF */
+
 /*
  * The library ends the program through die() on every data error.  A fuzz
  * target must survive that, so fz_try runs fn(arg) with a cleanup that
@@ -31,6 +33,6 @@ char *fz_strndup(const uint8_t *data, size_t n);
 void fz_free_copy(char *s);
 
 /* Abort with a message: a broken invariant is a finding. */
-_Noreturn void fz_fail(const char *fmt, ...);
+_Noreturn void fz_fail(const char *fmt, ...) ERR_PRINTF(1, 2);
 
 #endif

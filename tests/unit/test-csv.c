@@ -97,7 +97,7 @@ test_writer(void)
 	csv_put_str(&w, "plain");
 	csv_put_str(&w, "a,b");
 	csv_put_str(&w, "say \"hi\"");
-	csv_put_num(&w, NAN);
+	csv_put_num(&w, NUM_NAN);
 	csv_end_row(&w);
 	rewind(fp);
 	len = fread(buf, 1, sizeof buf - 1, fp);

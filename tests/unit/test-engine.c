@@ -73,7 +73,7 @@ test_paper_engine(void)
 	    "eta_i above 1 is impossible");
 	CHECK(eta_compute(e, 1, 1500, 647, 1.2, &row) != NULL,
 	    "inverse: eta_i above 1 is impossible");
-	CHECK(eta_compute(e, 0, NAN, 647, 206.5, &row) == NULL &&
+	CHECK(eta_compute(e, 0, NUM_NAN, 647, 206.5, &row) == NULL &&
 	    isnan(row.eta_i), "missing input gives NaN results");
 	CHECK(e->set[ENG_K_q_max_curve] && e->curve[ENG_K_q_max_curve].n == 6,
 	    "curve values are read");

@@ -221,7 +221,7 @@ test_domain(void)
 	CHECK(strncmp(msg, "t = 2.505 s: stall (n = ", 24) == 0 &&
 	    strstr(msg, "p_im = ") != NULL && strstr(msg, "x_I = ") != NULL,
 	    "domain: the message names the time and the state");
-	s.x[MVEM_WTC] = NAN;
+	s.x[MVEM_WTC] = NUM_NAN;
 	CHECK(mvem_step(&s) != NULL, "domain: a NaN state is caught");
 }
 

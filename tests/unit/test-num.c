@@ -45,10 +45,10 @@ main(void)
 	    "1/3 needs 16 digits");
 	CHECK_STR(num_format(buf, 647, 0), "647", "integers without .0");
 	CHECK_STR(num_format(buf, -0.0, 0), "0", "negative zero prints 0");
-	CHECK_STR(num_format(buf, NAN, 0), "NaN", "NaN token");
-	CHECK_STR(num_format(buf, -NAN, 0), "NaN", "negative NaN token");
-	CHECK_STR(num_format(buf, INFINITY, 0), "inf", "inf token");
-	CHECK_STR(num_format(buf, -INFINITY, 0), "-inf", "-inf token");
+	CHECK_STR(num_format(buf, NUM_NAN, 0), "NaN", "NaN token");
+	CHECK_STR(num_format(buf, -NUM_NAN, 0), "NaN", "negative NaN token");
+	CHECK_STR(num_format(buf, NUM_INF, 0), "inf", "inf token");
+	CHECK_STR(num_format(buf, -NUM_INF, 0), "-inf", "-inf token");
 	CHECK_STR(num_format(buf, 123456789, 0), "123456789", "no exponent");
 	CHECK_STR(num_format(buf, 3.14159265, 3), "3.14", "-p 3");
 	CHECK_STR(num_format(buf, 1e21, 0), "1e+21", "large exponent");

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "err.h"
+#include "num.h"
 #include "rf.h"
 #include "rfint.h"
 #include "rng.h"
@@ -116,7 +117,7 @@ test_root_split(void)
 	struct rf_params prm;
 	struct rf_model *m;
 	size_t f, i, j, n = 200, bestf = 0;
-	double best = INFINITY, bthr = 0, thr;
+	double best = NUM_INF, bthr = 0, thr;
 	long feat;
 
 	make_ds(&s, n, 3, 11, 0);
@@ -464,7 +465,7 @@ test_box_memo(void)
 	CHECK(inside == n, "the cell box holds the query");
 	CHECK(same == n, "the forest is constant on the cell box");
 	CHECK(memo_ok == n, "the cell memo answers as the trees do");
-	x[0] = NAN;
+	x[0] = NUM_NAN;
 	{
 		double lo[2], hi[2];
 
@@ -507,7 +508,7 @@ test_envelope(void)
 	struct rf_params prm;
 	struct rf_model *m;
 	size_t i, bad = 0;
-	double out1[2] = { -5, 3 }, out2[2] = { 0.2, 10.8 }, nan2[2] = { 1, NAN };
+	double out1[2] = { -5, 3 }, out2[2] = { 0.2, 10.8 }, nan2[2] = { 1, NUM_NAN };
 
 	make_ds(&s, 200, 2, 29, 0);
 	rf_params_default(&prm);

@@ -2,13 +2,14 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "num.h"
 #include "stats.h"
 #include "unit.h"
 
 int
 main(void)
 {
-	double h[] = { 1.1, 1.9, 3.2, NAN }, y[] = { 1, 2, 3, 4 };
+	double h[] = { 1.1, 1.9, 3.2, NUM_NAN }, y[] = { 1, 2, 3, 4 };
 	double x[] = { 0, 1, 3 }, f[] = { 10, 20, 0 }, mn, mx;
 	struct stats_metrics m;
 	struct stats_sum s = { 0, 0 };
