@@ -32,7 +32,7 @@ HELPERS  = $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/*.c))
 MAN1     = $(sort $(wildcard man/*.1))
 MAN5     = $(sort $(wildcard man/*.5))
 
-.PHONY: all check sanitize figures bench install uninstall clean help lint-man
+.PHONY: all check regen sanitize figures bench install uninstall clean help lint-man
 .DELETE_ON_ERROR:
 
 all: $(BIN)
@@ -59,9 +59,13 @@ $(B)/tests/%: tests/%.c $(LIB) $(HDR)
 	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -o $@ $< $(LIB) $(LDFLAGS) $(LDLIBS)
 
 # The whole suite: unit tests, tool cases, man-page lint and examples.
-# T=tool runs one tool's cases only.
+# T=tool runs one tool's cases only, T=tool/case one case (tests/README).
 check: $(BIN) $(UNIT) $(HELPERS)
 	@sh tests/run -b $(B) $(T)
+
+# Rewrite the expected out, err and status of the case T=tool/case.
+regen: $(BIN) $(HELPERS)
+	@sh tests/run -b $(B) -r $(T)
 
 # The suite again under AddressSanitizer and UndefinedBehaviorSanitizer,
 # in a build tree of its own.
@@ -272,7 +276,8 @@ clean:
 help:
 	@echo "make              build the tools into $(B)/bin"
 	@echo "make figures      run the paper's pipeline on data/ into out/ (figures, report)"
-	@echo "make check        run the test suite (T=tool for one tool's cases)"
+	@echo "make check        run the test suite (T=tool or T=tool/case for part of it)"
+	@echo "make regen        rewrite the expected files of the case T=tool/case"
 	@echo "make sanitize     run the test suite under ASan and UBSan"
 	@echo "make bench        speed and memory benchmarks against the references (BENCH=name for one)"
 	@echo "make fuzz         run every fuzz target for a fixed number of runs"
