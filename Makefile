@@ -1,5 +1,10 @@
 # mvem toolchain: one static library under small CSV/TSV filters.
-# GNU make.  `make help` lists the targets.
+# GNU make 4.3 or later (the figures rules use grouped targets, &:).
+# `make help` lists the targets.
+
+ifeq ($(filter grouped-target,$(.FEATURES)),)
+$(error GNU make 4.3 or later is needed (grouped targets); this is make $(MAKE_VERSION))
+endif
 
 VERSION  = 0.1.0
 PREFIX   = /usr/local
@@ -13,6 +18,8 @@ WARN     = -std=c11 -pedantic -Wall -Wextra -Wshadow -Wundef -Wwrite-strings \
 WERROR   =
 PARTS    = base forest engine mvem plot
 CPPFLAGS = $(PARTS:%=-Ilib/%) -DVERSION=\"$(VERSION)\"
+# -lpthread: C11 <threads.h> is in glibc's libpthread before glibc 2.34
+# (in libc from 2.34, where -lpthread names an empty library; musl: libc).
 LDLIBS   = -lm -lpthread
 # No fused multiply-add behind the code's back: golden outputs are byte-exact
 # (gcc's ISO mode already contracts nothing; clang would, on FMA machines).

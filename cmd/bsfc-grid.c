@@ -47,7 +47,7 @@ help(void)
 "      --propeller         BSFC along P = k n^3 (k through the rated point)\n"
 "      --propeller-k K     the propeller constant k in kW/(r/min)^3\n"
 "  -t, -d C, -p N          TSV, delimiter, significant digits\n"
-"  -h, --help; --version\n", stdout);
+"  -h, --help; -V, --version\n", stdout);
 }
 
 /* Parse "from:to:step". */

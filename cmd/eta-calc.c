@@ -33,7 +33,7 @@ help(void)
 "      --norm-out FILE   write the normalisation constants (column,min,max)\n"
 "      --speed/--power/--torque/--bsfc/--eta COL  input column names\n"
 "      --suffix TEXT     append TEXT to every output column name\n"
-"  -h, --help; --version\n", stdout);
+"  -h, --help; -V, --version\n", stdout);
 }
 
 int

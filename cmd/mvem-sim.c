@@ -55,7 +55,7 @@ help(void)
 "      --markdown        --summary: a markdown table instead of CSV\n"
 "      --window S; --tol-dx X; --tol-rate X; --timeout S\n"
 "                        steady-state criterion (default 3, 2e-5, 1e-5, 200)\n"
-"  -h, --help; --version\n", stdout);
+"  -h, --help; -V, --version\n", stdout);
 }
 
 /* Parse a comma list of positive speeds into sp (at most max). */

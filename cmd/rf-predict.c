@@ -29,7 +29,7 @@ help(void)
 "      --no-compile        walk the trees even when a lookup table fits\n"
 "  -j, --threads N         threads (1); the output does not depend on N\n"
 "  -d, --delimiter C; -t, --tsv; -H, --no-header; -p, --precision N\n"
-"  -h, --help; --version\n", stdout);
+"  -h, --help; -V, --version\n", stdout);
 }
 
 int

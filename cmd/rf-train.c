@@ -47,7 +47,7 @@ help(void)
 "      --skip-missing      drop rows with a missing value\n"
 "      --progress          show progress on stderr\n"
 "  -d, --delimiter C; -t, --tsv; -H, --no-header; -p, --precision N\n"
-"  -h, --help; --version\n", stdout);
+"  -h, --help; -V, --version\n", stdout);
 }
 
 int

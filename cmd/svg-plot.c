@@ -60,7 +60,7 @@ help(void)
 "  --title, --caption, --xlabel, --ylabel, --zlabel TEXT\n"
 "  --legend WHERE      auto, none, right, ne, nw, se or sw\n"
 "  --width, --height PX  page size\n"
-"  -d, --delimiter C; -t, --tsv; -H, --no-header; -h, --help; --version\n",
+"  -d, --delimiter C; -t, --tsv; -H, --no-header; -h, --help; -V, --version\n",
 	    stdout);
 }
 

@@ -102,6 +102,8 @@ short_option(struct opt_state *st, int argc, char **argv,
 	st->shortname[2] = '\0';
 	st->name = st->shortname;
 	st->arg = NULL;
+	if (c == 'V')		/* every tool's -V, beside its --version */
+		opt_version();
 	if (spec == NULL || c == ' ')
 		opt_fail("unknown option '-%c'", c);
 	st->pos++;

@@ -30,9 +30,10 @@ struct opt_state {
  * which is consumed, at "-" or the first operand).  shortopts is as for
  * getopt ("Ht d:"; a ':' after a letter takes an argument).  Short
  * options may be grouped (-Ht) and take attached or separate arguments
- * (-d';', -d ';').  Long options must be spelled in full.  An unknown
- * option or a missing argument prints the message and the usage line and
- * exits 2 (see opt_usage).
+ * (-d';', -d ';').  -V in any tool prints the version and exits 0
+ * (opt_version), as the tools' --version does.  Long options must be
+ * spelled in full.  An unknown option or a missing argument prints the
+ * message and the usage line and exits 2 (see opt_usage).
  */
 int opt_next(struct opt_state *st, int argc, char **argv,
     const char *shortopts, const struct opt_long *longopts);
