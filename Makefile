@@ -38,6 +38,7 @@ UNIT     = $(UNITSRC:tests/unit/%.c=$(B)/tests/%)
 HELPERS  = $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/*.c))
 MAN1     = $(sort $(wildcard man/*.1))
 MAN5     = $(sort $(wildcard man/*.5))
+MAN7     = $(sort $(wildcard man/*.7))
 
 .PHONY: all check regen sanitize figures bench install uninstall clean help lint-man
 .DELETE_ON_ERROR:
@@ -264,18 +265,22 @@ bench: $(BIN)
 -include tests/fuzz/fuzz.mk
 
 install: $(BIN)
-	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
+	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 \
+	    $(DESTDIR)$(MANDIR)/man7
 	for t in $(TOOLS); do cp -f $(B)/bin/$$t $(DESTDIR)$(BINDIR)/$$t && \
 	    chmod 755 $(DESTDIR)$(BINDIR)/$$t; done
 	for m in $(MAN1); do cp -f $$m $(DESTDIR)$(MANDIR)/man1/ && \
 	    chmod 644 $(DESTDIR)$(MANDIR)/man1/$${m#man/}; done
 	for m in $(MAN5); do cp -f $$m $(DESTDIR)$(MANDIR)/man5/ && \
 	    chmod 644 $(DESTDIR)$(MANDIR)/man5/$${m#man/}; done
+	for m in $(MAN7); do cp -f $$m $(DESTDIR)$(MANDIR)/man7/ && \
+	    chmod 644 $(DESTDIR)$(MANDIR)/man7/$${m#man/}; done
 
 uninstall:
 	for t in $(TOOLS); do rm -f $(DESTDIR)$(BINDIR)/$$t; done
 	for m in $(MAN1); do rm -f $(DESTDIR)$(MANDIR)/man1/$${m#man/}; done
 	for m in $(MAN5); do rm -f $(DESTDIR)$(MANDIR)/man5/$${m#man/}; done
+	for m in $(MAN7); do rm -f $(DESTDIR)$(MANDIR)/man7/$${m#man/}; done
 
 clean:
 	rm -rf build build-clang build-san build-fuzz out
