@@ -1,5 +1,10 @@
 # mvem toolchain: one static library under small CSV/TSV filters.
-# GNU make.  `make help` lists the targets.
+# GNU make 4.3 or later (the figures rules use grouped targets, &:).
+# `make help` lists the targets.
+
+ifeq ($(filter grouped-target,$(.FEATURES)),)
+$(error GNU make 4.3 or later is needed (grouped targets); this is make $(MAKE_VERSION))
+endif
 
 VERSION  = 0.1.0
 PREFIX   = /usr/local
@@ -13,8 +18,13 @@ WARN     = -std=c11 -pedantic -Wall -Wextra -Wshadow -Wundef -Wwrite-strings \
 WERROR   =
 PARTS    = base forest engine mvem plot
 CPPFLAGS = $(PARTS:%=-Ilib/%) -DVERSION=\"$(VERSION)\"
+# -lpthread: C11 <threads.h> is in glibc's libpthread before glibc 2.34
+# (in libc from 2.34, where -lpthread names an empty library; musl: libc).
 LDLIBS   = -lm -lpthread
-ALLCFLAGS = $(WARN) $(WERROR) $(CFLAGS)
+# No fused multiply-add behind the code's back: golden outputs are byte-exact
+# (gcc's ISO mode already contracts nothing; clang would, on FMA machines).
+FPFLAGS  = -ffp-contract=off
+ALLCFLAGS = $(WARN) $(WERROR) $(FPFLAGS) $(CFLAGS)
 
 B        = build
 LIBSRC   = $(sort $(wildcard lib/*/*.c))
@@ -28,8 +38,9 @@ UNIT     = $(UNITSRC:tests/unit/%.c=$(B)/tests/%)
 HELPERS  = $(patsubst tests/%.c,$(B)/tests/%,$(wildcard tests/*.c))
 MAN1     = $(sort $(wildcard man/*.1))
 MAN5     = $(sort $(wildcard man/*.5))
+MAN7     = $(sort $(wildcard man/*.7))
 
-.PHONY: all check sanitize figures engines bench install uninstall clean help lint-man
+.PHONY: all check regen sanitize figures engines bench install uninstall clean help lint-man
 .DELETE_ON_ERROR:
 
 all: $(BIN)
@@ -56,9 +67,13 @@ $(B)/tests/%: tests/%.c $(LIB) $(HDR)
 	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -o $@ $< $(LIB) $(LDFLAGS) $(LDLIBS)
 
 # The whole suite: unit tests, tool cases, man-page lint and examples.
-# T=tool runs one tool's cases only.
+# T=tool runs one tool's cases only, T=tool/case one case (tests/README).
 check: $(BIN) $(UNIT) $(HELPERS)
 	@sh tests/run -b $(B) $(T)
+
+# Rewrite the expected out, err and status of the case T=tool/case.
+regen: $(BIN) $(HELPERS)
+	@sh tests/run -b $(B) -r $(T)
 
 # The suite again under AddressSanitizer and UndefinedBehaviorSanitizer,
 # in a build tree of its own.
@@ -262,26 +277,31 @@ bench: $(BIN)
 -include tests/fuzz/fuzz.mk
 
 install: $(BIN)
-	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
+	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 \
+	    $(DESTDIR)$(MANDIR)/man7
 	for t in $(TOOLS); do cp -f $(B)/bin/$$t $(DESTDIR)$(BINDIR)/$$t && \
 	    chmod 755 $(DESTDIR)$(BINDIR)/$$t; done
 	for m in $(MAN1); do cp -f $$m $(DESTDIR)$(MANDIR)/man1/ && \
 	    chmod 644 $(DESTDIR)$(MANDIR)/man1/$${m#man/}; done
 	for m in $(MAN5); do cp -f $$m $(DESTDIR)$(MANDIR)/man5/ && \
 	    chmod 644 $(DESTDIR)$(MANDIR)/man5/$${m#man/}; done
+	for m in $(MAN7); do cp -f $$m $(DESTDIR)$(MANDIR)/man7/ && \
+	    chmod 644 $(DESTDIR)$(MANDIR)/man7/$${m#man/}; done
 
 uninstall:
 	for t in $(TOOLS); do rm -f $(DESTDIR)$(BINDIR)/$$t; done
 	for m in $(MAN1); do rm -f $(DESTDIR)$(MANDIR)/man1/$${m#man/}; done
 	for m in $(MAN5); do rm -f $(DESTDIR)$(MANDIR)/man5/$${m#man/}; done
+	for m in $(MAN7); do rm -f $(DESTDIR)$(MANDIR)/man7/$${m#man/}; done
 
 clean:
-	rm -rf build build-san build-fuzz out
+	rm -rf build build-clang build-san build-fuzz out
 
 help:
 	@echo "make              build the tools into $(B)/bin"
 	@echo "make figures      run the paper's pipeline on data/ into out/ (figures, report)"
-	@echo "make check        run the test suite (T=tool for one tool's cases)"
+	@echo "make check        run the test suite (T=tool or T=tool/case for part of it)"
+	@echo "make regen        rewrite the expected files of the case T=tool/case"
 	@echo "make sanitize     run the test suite under ASan and UBSan"
 	@echo "make bench        benchmarks against the references (BENCH=rf, smooth, ... for one)"
 	@echo "make fuzz         run every fuzz target for a fixed number of runs"

@@ -47,7 +47,7 @@ help(void)
 "      --propeller         BSFC along P = k n^3 (k through the rated point)\n"
 "      --propeller-k K     the propeller constant k in kW/(r/min)^3\n"
 "  -t, -d C, -p N          TSV, delimiter, significant digits\n"
-"  -h, --help; --version\n", stdout);
+"  -h, --help; -V, --version\n", stdout);
 }
 
 /* Parse "from:to:step". */
@@ -128,7 +128,7 @@ main(int argc, char **argv)
 	opt_set_usage(synopsis);
 	memset(&o, 0, sizeof o);
 	o.delim = ',';
-	o.prop_k = NAN;
+	o.prop_k = NUM_NAN;
 	while ((c = opt_next(&st, argc, argv, "htd:p:e:m:", longopts)) != -1) {
 		switch (c) {
 		case 'h': help(); efclose(stdout, "<stdout>"); return 0;

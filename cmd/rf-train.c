@@ -90,7 +90,7 @@ help(void)
 "      --penalty X[,Y]     the smoothing's ridge penalty on slopes (and\n"
 "                          quadratic terms, default X): >= 0 or inf\n"
 "  -d, --delimiter C; -t, --tsv; -H, --no-header; -p, --precision N\n"
-"  -h, --help; --version\n", stdout);
+"  -h, --help; -V, --version\n", stdout);
 }
 
 int

@@ -2,6 +2,8 @@
 #ifndef OPT_H
 #define OPT_H
 
+#include "err.h"	/* ERR_PRINTF */
+
 enum { OPT_NOARG, OPT_ARG };
 
 /* One long option: --name or --name=value / --name value. */
@@ -28,9 +30,10 @@ struct opt_state {
  * which is consumed, at "-" or the first operand).  shortopts is as for
  * getopt ("Ht d:"; a ':' after a letter takes an argument).  Short
  * options may be grouped (-Ht) and take attached or separate arguments
- * (-d';', -d ';').  Long options must be spelled in full.  An unknown
- * option or a missing argument prints the message and the usage line and
- * exits 2 (see opt_usage).
+ * (-d';', -d ';').  -V in any tool prints the version and exits 0
+ * (opt_version), as the tools' --version does.  Long options must be
+ * spelled in full.  An unknown option or a missing argument prints the
+ * message and the usage line and exits 2 (see opt_usage).
  */
 int opt_next(struct opt_state *st, int argc, char **argv,
     const char *shortopts, const struct opt_long *longopts);
@@ -39,7 +42,7 @@ int opt_next(struct opt_state *st, int argc, char **argv,
 void opt_set_usage(const char *synopsis);
 
 /* Print "prog: message" then "usage: prog synopsis" on stderr; exit 2. */
-_Noreturn void opt_fail(const char *fmt, ...);
+_Noreturn void opt_fail(const char *fmt, ...) ERR_PRINTF(1, 2);
 
 /* Print the usage line on stderr and exit 2. */
 _Noreturn void opt_usage(void);
