@@ -60,7 +60,7 @@ main(int argc, char **argv)
 	struct eng *e;
 	char delim = ',';
 	int c, header = 1;
-	long dropped;
+	long dropped, missing;
 
 	err_init("eta-calc");
 	opt_set_usage(synopsis);
@@ -99,9 +99,12 @@ main(int argc, char **argv)
 	o.eng = e;
 	o.no_header = !header;
 	r = csv_open(input, delim, header);
-	dropped = eta_run(&o, r, stdout);
+	dropped = eta_run(&o, r, stdout, &missing);
 	if (dropped > 0)
 		warnx("dropped %ld row%s", dropped, dropped == 1 ? "" : "s");
+	if (missing > 0)
+		warnx("%ld row%s with a missing value gave NaN (--skip-missing "
+		    "drops them)", missing, missing == 1 ? "" : "s");
 	csv_close(r);
 	eng_free(e);
 	efclose(stdout, "<stdout>");

@@ -41,7 +41,7 @@ static void end_row(struct csv_writer *w, FILE *tmp);
 static void keep_norm_values(struct eta_plan *p, struct csv_reader *r,
     const double *v);
 static int compute_record(const struct eta_opts *o, const struct eta_plan *p,
-    struct csv_reader *r, double *v);
+    struct csv_reader *r, double *v, long *missing);
 static void free_plan(struct eta_plan *p);
 
 const char *
@@ -274,10 +274,11 @@ keep_norm_values(struct eta_plan *p, struct csv_reader *r, const double *v)
 /*
  * Compute the current record into v; return 0 when the row is dropped
  * (missing or impossible, as asked), else 1.  Dies on an impossible row.
+ * A row kept with a missing value (NaN results) adds one to *missing.
  */
 static int
 compute_record(const struct eta_opts *o, const struct eta_plan *p,
-    struct csv_reader *r, double *v)
+    struct csv_reader *r, double *v, long *missing)
 {
 	struct eta_row row;
 	double n = csv_num(r, p->speed), pe, x;
@@ -286,8 +287,11 @@ compute_record(const struct eta_opts *o, const struct eta_plan *p,
 	pe = p->from_torque ? eng_power_kw(csv_num(r, p->torque), n) :
 	    csv_num(r, p->power);
 	x = csv_num(r, p->input);
-	if (o->skip_missing && (isnan(n) || isnan(pe) || isnan(x)))
-		return 0;
+	if (isnan(n) || isnan(pe) || isnan(x)) {
+		if (o->skip_missing)
+			return 0;
+		(*missing)++;
+	}
 	if ((why = eta_compute(o->eng, o->inverse, n, pe, x, &row)) != NULL) {
 		if (o->drop_invalid)
 			return 0;
@@ -314,7 +318,8 @@ free_plan(struct eta_plan *p)
 }
 
 long
-eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out)
+eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out,
+    long *missing)
 {
 	struct eta_plan p;
 	struct csv_writer w;
@@ -323,6 +328,7 @@ eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out)
 	FILE *tmp = NULL;
 	int k;
 
+	*missing = 0;
 	plan(o, r, &p);
 	if (p.nnorm > 0 && (tmp = tmpfile()) == NULL)
 		die("cannot create a temporary file:");
@@ -335,7 +341,7 @@ eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out)
 		end_row(&w, tmp);
 	}
 	while (csv_read(r)) {
-		if (!compute_record(o, &p, r, v)) {
+		if (!compute_record(o, &p, r, v, missing)) {
 			dropped++;
 			continue;
 		}

@@ -45,8 +45,11 @@ const char *eta_compute(const struct eng *e, int inverse, double n_rpm,
 /*
  * Run the filter from r to out: pass every input column through and
  * append the results.  Dies on the first data error, naming file and
- * line.  Returns the number of rows dropped (reported by the caller).
+ * line.  Returns the number of rows dropped and sets *missing to the
+ * number of rows written with a missing needed value (NaN results);
+ * both are reported by the caller.
  */
-long eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out);
+long eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out,
+    long *missing);
 
 #endif
