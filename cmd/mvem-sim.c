@@ -13,11 +13,13 @@
 #include "mvemsrc.h"
 #include "num.h"
 #include "opt.h"
+#include "progress.h"
 
 static const char synopsis[] =
     "[-Hht] [-d delim] -e engine [--set key=value] --eta src\n"
     "                 [-j threads] [-p digits] [--step s] [--interval s]\n"
-    "                 [--load-mode mode] [--max-time s] [file]\n"
+    "                 [--load-mode mode] [--max-time s]\n"
+    "                 [--progress | --no-progress] [file]\n"
     "       mvem-sim --load-char [-Hht] [-d delim] -e engine [--set key=value]\n"
     "                 --eta src [-j threads] [-p digits] [--speeds list]\n"
     "                 [--speed-tol r/min] [--step s] [--window s]\n"
@@ -50,6 +52,8 @@ help(void)
 "      --interval S      output interval of a scenario (default 0.1)\n"
 "      --load-mode M     dyno (default), propeller or generator\n"
 "      --max-time S      longest scenario accepted (default 86400 s)\n"
+"      --progress        simulated time on stderr (default: when it is a\n"
+"                        terminal); --no-progress never\n"
 "      --speeds LIST     speed lines kept (default 800,1000,1200,1400,1500)\n"
 "      --speed-tol R     a point is on a line within R r/min (default 10)\n"
 "      --markdown        --summary: a markdown table instead of CSV\n"
@@ -112,7 +116,8 @@ main(int argc, char **argv)
 		{ "window", OPT_ARG, 6 }, { "tol-dx", OPT_ARG, 7 },
 		{ "tol-rate", OPT_ARG, 8 }, { "timeout", OPT_ARG, 9 },
 		{ "markdown", OPT_NOARG, 10 }, { "max-time", OPT_ARG, 11 },
-		{ "set", OPT_ARG, 12 },
+		{ "set", OPT_ARG, 12 }, { "progress", OPT_NOARG, 13 },
+		{ "no-progress", OPT_NOARG, 14 },
 		{ NULL, 0, 0 }
 	};
 	static double speeds[64] = { 800, 1000, 1200, 1400, 1500 };
@@ -140,6 +145,7 @@ main(int argc, char **argv)
 	o.interval_s = 0.1;
 	o.max_time_s = MVEM_MAX_TIME_DEFAULT;
 	o.load_dyno = 1;
+	o.progress = PROGRESS_AUTO;
 	mvem_steady_default(&o.steady);
 	while ((c = opt_next(&st, argc, argv, "Hhtd:e:j:p:", longopts)) != -1) {
 		switch (c) {
@@ -178,6 +184,8 @@ main(int argc, char **argv)
 		case 12: if (nsets == 64)
 				opt_fail("--set: at most 64 overrides");
 			sets[nsets++] = st.arg; break;
+		case 13: o.progress = PROGRESS_ON; break;
+		case 14: o.progress = PROGRESS_OFF; break;
 		}
 	}
 	if (argc - st.ind > 1)

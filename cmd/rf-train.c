@@ -5,6 +5,7 @@
 
 #include "err.h"
 #include "opt.h"
+#include "progress.h"
 #include "rf.h"
 #include "rfcli.h"
 
@@ -15,7 +16,8 @@ static const char synopsis[] =
     "                [--sweep param=a:b[:step]] [--split-out file]\n"
     "                [--max-depth n] [--mse-stop x] [--sample-fraction f]\n"
     "                [--no-replace] [--leaf-rule draws|rows] [--no-normalize]\n"
-    "                [--no-importance] [--skip-missing] [--progress] [file]";
+    "                [--no-importance] [--skip-missing]\n"
+    "                [--progress | --no-progress] [file]";
 
 static void
 help(void)
@@ -45,7 +47,8 @@ help(void)
 "      --no-normalize      --mse-stop in target units, not Eq. 5's\n"
 "      --no-importance     skip the OOB permutation importance\n"
 "      --skip-missing      drop rows with a missing value\n"
-"      --progress          show progress on stderr\n"
+"      --progress          show progress on stderr (default: when it is\n"
+"                          a terminal); --no-progress never\n"
 "  -d, --delimiter C; -t, --tsv; -H, --no-header; -p, --precision N\n"
 "  -h, --help; --version\n", stdout);
 }
@@ -69,6 +72,7 @@ main(int argc, char **argv)
 		{ "no-normalize", OPT_NOARG, 12 },
 		{ "no-importance", OPT_NOARG, 13 },
 		{ "skip-missing", OPT_NOARG, 14 }, { "progress", OPT_NOARG, 15 },
+		{ "no-progress", OPT_NOARG, 16 },
 		{ NULL, 0, 0 }
 	};
 	struct opt_state st = { 1, NULL, NULL, 0, "" };
@@ -81,6 +85,7 @@ main(int argc, char **argv)
 	o.delim = ',';
 	o.header = 1;
 	rf_params_default(&o.prm);
+	o.prm.progress = PROGRESS_AUTO;
 	while ((c = opt_next(&st, argc, argv, "Hhtd:p:x:y:n:l:s:j:o:",
 	    longopts)) != -1) {
 		switch (c) {
@@ -128,7 +133,8 @@ main(int argc, char **argv)
 		case 12: o.prm.normalize = 0; break;
 		case 13: o.prm.importance = 0; break;
 		case 14: o.skip_missing = 1; break;
-		case 15: o.prm.progress = 1; break;
+		case 15: o.prm.progress = PROGRESS_ON; break;
+		case 16: o.prm.progress = PROGRESS_OFF; break;
 		}
 	}
 	if (argc - st.ind > 1)

@@ -173,7 +173,8 @@ struct rf_params {
 	int importance;		/* compute OOB permutation importance */
 	int keep_inbag;		/* keep the bootstrap counts (tests) */
 	int oob_curve;		/* fill rf_fit's oob_curve (0: NULL) */
-	int progress;		/* progress on stderr */
+	int progress;		/* trees grown on stderr: a PROGRESS_
+				   mode of progress.h (PROGRESS_OFF) */
 };
 
 /* The defaults above. */

@@ -8,6 +8,7 @@
 #include "num.h"
 #include "ofile.h"
 #include "opt.h"
+#include "progress.h"
 #include "rf.h"
 #include "rfcli.h"
 #include "rng.h"
@@ -357,6 +358,7 @@ sweep(const struct rf_train_opts *o, const struct tab *t,
 	struct csv_writer w;
 	struct rf_fit fit;
 	struct rf_model *m = NULL;
+	struct progress pg;
 	char *spec = estrdup(o->sweep), *eq = strchr(spec, '=');
 	const char *name;
 	long a, b, s = 1, v;
@@ -386,6 +388,9 @@ sweep(const struct rf_train_opts *o, const struct tab *t,
 	if (trees) {
 		prm.ntrees = (size_t)(a + (b - a) / s * s);
 		m = rf_train(&tr->d, &prm, &fit);
+	} else {
+		progress_start(&pg, prm.progress);
+		prm.progress = PROGRESS_OFF;	/* the sweep counts fits */
 	}
 	for (v = a; v <= b; v += s) {
 		double mse, ymin, ymax;
@@ -406,6 +411,8 @@ sweep(const struct rf_train_opts *o, const struct tab *t,
 		if (!trees) {
 			rf_free(m);
 			rf_fit_free(&fit);
+			progress_show(&pg, name, (size_t)((v - a) / s + 1),
+			    (size_t)((b - a) / s + 1));
 		}
 	}
 	if (trees) {

@@ -3,9 +3,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <threads.h>
-#include <time.h>
 
 #include "err.h"
+#include "progress.h"
 #include "rf.h"
 #include "rfint.h"
 #include "rng.h"
@@ -57,8 +57,7 @@ struct ctx {
 	double *train_sum;	/* n running means of every tree */
 	double *imp_sum;	/* p */
 	size_t imp_trees;
-	struct timespec start;
-	int shown;
+	struct progress pg;	/* trees grown, on stderr */
 };
 
 /* What one tree's worker hands to the in-order reduction. */
@@ -129,7 +128,6 @@ static void one_tree(struct work *w, size_t t);
 static void reduce(struct ctx *c, size_t t);
 static void train_fold(struct ctx *c, size_t t, const struct tout *o);
 static double oob_mse_now(const struct ctx *c);
-static void progress(struct ctx *c, size_t done);
 static struct rf_model *model_new(const struct rf_data *d,
     const struct rf_params *prm);
 
@@ -786,29 +784,7 @@ reduce(struct ctx *c, size_t t)
 	free(o->inbag);
 	o->oob_row = o->inbag = NULL;
 	o->oob_pred = o->imp = NULL;
-	progress(c, t + 1);
-}
-
-static void
-progress(struct ctx *c, size_t done)
-{
-	struct timespec now;
-	double s;
-
-	if (!c->prm->progress)
-		return;
-	timespec_get(&now, TIME_UTC);
-	s = (double)(now.tv_sec - c->start.tv_sec) +
-	    (double)(now.tv_nsec - c->start.tv_nsec) * 1e-9;
-	if (s < 1 && done < c->prm->ntrees)
-		return;
-	if (s >= 1 || c->shown) {
-		fprintf(stderr, "\r%s: tree %zu/%zu", err_prog, done,
-		    c->prm->ntrees);
-		c->shown = 1;
-	}
-	if (done == c->prm->ntrees && c->shown)
-		fputc('\n', stderr);
+	progress_show(&c->pg, "tree", t + 1, c->prm->ntrees);
 }
 
 static struct rf_model *
@@ -885,7 +861,7 @@ rf_train(const struct rf_data *d, const struct rf_params *prm,
 	c.oob_k = ecalloc(d->n, sizeof(*c.oob_k));
 	c.train_sum = fit != NULL ? ecalloc(d->n, sizeof(*c.train_sum)) : NULL;
 	c.imp_sum = ecalloc(d->p, sizeof(*c.imp_sum));
-	timespec_get(&c.start, TIME_UTC);
+	progress_start(&c.pg, prm->progress);
 	presort(&c);
 	rf_env_build(c.m, d->x, d->n);
 	c.zorder = rf_zorder(c.m, d->x, d->n);

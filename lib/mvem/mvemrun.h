@@ -27,6 +27,8 @@ struct mvem_run_opts {
 	int load_dyno;			/* dyno: the column decides */
 	double interval_s;		/* output interval */
 	double max_time_s;		/* longest scenario accepted */
+	int progress;			/* simulated time on stderr: a
+					   PROGRESS_ mode (progress.h) */
 };
 
 /* Default bound on a scenario's last time (--max-time): one day. */

@@ -7,6 +7,7 @@
 #include "mvemrun.h"
 #include "mvemsrc.h"
 #include "num.h"
+#include "progress.h"
 
 /* The scenario table: inputs at times t_s, linear in between. */
 struct scn {
@@ -160,6 +161,7 @@ mvem_scenario(const struct mvem_run_opts *o, struct csv_reader *r,
 	struct mvem_in in;
 	struct mvem_sim s;
 	struct csv_writer w;
+	struct progress pg;
 	double x[MVEM_NX], t0, pe_kw;
 	long k, every = lround(o->interval_s / o->h_s);
 	const char *bad;
@@ -183,6 +185,7 @@ mvem_scenario(const struct mvem_run_opts *o, struct csv_reader *r,
 	if (o->header)
 		csv_end_row(&w);
 	write_sample(&w, &s);
+	progress_start(&pg, o->progress);
 	for (k = 1; s.t_s < sc.t[sc.n_rows - 1] - o->h_s / 2; k++) {
 		inputs_at(&sc, s.t_s, &s.in);
 		bad = mvem_step(&s);
@@ -191,12 +194,17 @@ mvem_scenario(const struct mvem_run_opts *o, struct csv_reader *r,
 			bad = check_run(&s);
 		if (bad != NULL) {
 			write_sample(&w, &s);
+			progress_end(&pg);
 			mvem_state_text(&s, bad, msg, sizeof(msg));
 			die("%s", msg);
 		}
 		if (k % every == 0)
 			write_sample(&w, &s);
+		if (k % every == 0)
+			progress_show(&pg, "t_s", (size_t)(s.t_s - t0), (size_t)
+			    (sc.t[sc.n_rows - 1] - t0));
 	}
+	progress_end(&pg);
 	free(sc.t);
 	free(sc.n);
 	free(sc.load);
