@@ -83,12 +83,7 @@ RFOPT    = -x n_rpm,pe_kw -y eta_i --holdout 0.2
 GRID     = --speed 800:1500:20 --power 20:660:20 --min-load 0.1
 FIGURES  = $(OUT)/fig3.svg $(OUT)/fig4.svg $(OUT)/fig5.svg $(OUT)/fig7.svg \
            $(OUT)/fig8.svg $(OUT)/fig9.svg $(OUT)/fig10.svg $(OUT)/fig10-error.svg \
-           $(TRANSIENT:%=$(OUT)/transient-%.svg)
-TRANSIENT = n_rpm p_im_bar lambda t_em_c
-TITLE_n_rpm    = engine speed
-TITLE_p_im_bar = boost (intake manifold pressure)
-TITLE_lambda   = excess-air ratio (smoke limit at lambda_min)
-TITLE_t_em_c   = exhaust temperature before the turbine
+           $(OUT)/transient.svg
 
 figures: $(FIGURES) $(OUT)/report.md
 
@@ -195,7 +190,7 @@ $(OUT)/fig10.csv: $(OUT)/loadchar-map.csv $(OUT)/loadchar-rf.csv
 
 $(OUT)/fig10.svg: $(OUT)/fig10.csv $(SVGPLOT)
 	$(SVGPLOT) line -x pe_kw -y bsfc_meas_g_kwh,bsfc_map_g_kwh,bsfc_rf_g_kwh --facet n_line_rpm \
-	    --band-pct 5 --style bsfc_meas_g_kwh=markers,band,label='measured (5 % band)' \
+	    --free-x --band-pct 5 --style bsfc_meas_g_kwh=markers,band,label='measured (5 % band)' \
 	    --style bsfc_map_g_kwh=dashed,label='Method 1 (map)' \
 	    --style bsfc_rf_g_kwh=line,label='Method 2 (forest)' --width 1000 --height 680 \
 	    --title 'Fig. 10: simulated against measured BSFC on the load characteristics' \
@@ -203,7 +198,7 @@ $(OUT)/fig10.svg: $(OUT)/fig10.csv $(SVGPLOT)
 	    $(OUT)/fig10.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 $(OUT)/fig10-error.svg: $(OUT)/fig10.csv $(SVGPLOT)
-	$(SVGPLOT) line -x pe_kw -y err_map_pct,err_rf_pct --facet n_line_rpm --yrange -6:6 \
+	$(SVGPLOT) line -x pe_kw -y err_map_pct,err_rf_pct --facet n_line_rpm --free-x --yrange -6:6 \
 	    --style err_map_pct=dashed,markers,label='Method 1 (map)' \
 	    --style err_rf_pct=line,markers,label='Method 2 (forest)' --width 1000 --height 680 \
 	    --ylabel 'BSFC error, simulated - measured [%]' \
@@ -215,7 +210,8 @@ $(OUT)/fig10-summary.md: $(OUT)/loadchar-map.csv $(OUT)/loadchar-rf.csv $(MVEMSI
 	sh data/report.sh -s $(MVEMSIM) $(OUT) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 # Transients with the forest in the loop: a torque step sequence on the dyno
-# and a propeller-law acceleration from idle; one chart per quantity.
+# and a propeller-law acceleration from idle; one figure of stacked panels
+# (speed, boost, lambda, exhaust temperature) over a shared time axis.
 SCN = $(PE)/scenarios
 $(OUT)/transient-load-step.csv: $(SCN)/load-step.csv $(OUT)/eta.rf $(PE)/engine.conf $(MVEMSIM)
 	$(MVEMSIM) -e $(PE)/engine.conf --eta rf:$(OUT)/eta.rf --interval 0.05 \
@@ -232,9 +228,10 @@ $(OUT)/transient.csv: $(OUT)/transient-load-step.csv $(OUT)/transient-prop-accel
 	      "propeller law from 900 to 1500 r/min") }' \
 	    $(OUT)/transient-load-step.csv $(OUT)/transient-prop-accel.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
-$(OUT)/transient-%.svg: $(OUT)/transient.csv $(SVGPLOT)
-	$(SVGPLOT) line -x t_s -y $* -g scenario --height 420 \
-	    --title 'Transients with the forest in the loop: $(TITLE_$*)' \
+$(OUT)/transient.svg: $(OUT)/transient.csv $(SVGPLOT)
+	$(SVGPLOT) line -x t_s -y n_rpm,p_im_bar,lambda,t_em_c -g scenario --stack \
+	    --width 900 --height 820 \
+	    --title 'Transients with the forest in the loop: speed, boost, excess-air ratio, exhaust temperature' \
 	    --caption '$(SYN). mvem-sim, RK4, scenarios in $(SCN).' \
 	    $(OUT)/transient.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 

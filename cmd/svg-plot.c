@@ -12,15 +12,15 @@
 static const char synopsis[] =
     "line|scatter|contour|surface [-Hht] [-d delim] [-x col] [-y cols]\n"
     "                [-z col] [-g col] [--group-step s] [--facet col]\n"
-    "                [--facet-step s] [--free-x] [--band lo,hi]\n"
-    "                [--band-pct p] [--ref y=x] [--style name=spec]\n"
-    "                [--vline x[=label]] [--levels list] [--nlevels n]\n"
-    "                [--overlay file] [--label text] [--overlay-label text]\n"
-    "                [--inside col] [--view az,el] [--xrange a:b]\n"
-    "                [--yrange a:b] [--zrange a:b] [--title text]\n"
-    "                [--caption text] [--xlabel text] [--ylabel text]\n"
-    "                [--zlabel text] [--legend where] [--width px]\n"
-    "                [--height px] [file]";
+    "                [--facet-step s] [--free-x] [--free-y] [--stack]\n"
+    "                [--band lo,hi] [--band-pct p] [--ref y=x]\n"
+    "                [--style name=spec] [--vline x[=label]] [--levels list]\n"
+    "                [--nlevels n] [--overlay file] [--label text]\n"
+    "                [--overlay-label text] [--inside col] [--view az,el]\n"
+    "                [--xrange a:b] [--yrange a:b] [--zrange a:b]\n"
+    "                [--title text] [--caption text] [--xlabel text]\n"
+    "                [--ylabel text] [--zlabel text] [--legend where]\n"
+    "                [--width px] [--height px] [file]";
 
 static void help(void);
 static int parse_kind(const char *s, struct svgp_opts *o);
@@ -44,7 +44,8 @@ help(void)
 "  -x, -y, -z COL      columns (contour and surface: n_rpm, pe_kw, bsfc_g_kwh)\n"
 "  -g COL              one series per value (colour); --group-step S rounds\n"
 "  --facet COL         one panel per value; --facet-step S rounds;\n"
-"                      --free-x: each panel fits its own x range\n"
+"                      --free-x, --free-y: each panel fits its own range\n"
+"  --stack             one panel per -y column, stacked over a shared x axis\n"
 "  --band LO,HI        shaded band between two columns; --band-pct P: +-P %\n"
 "  --ref y=x           the line y = x, with equal x and y ranges\n"
 "  --style NAME=SPEC   look of a series (NAME: y column, group, or col/group);\n"
@@ -171,6 +172,8 @@ option(struct svgp_opts *o, int c, const struct opt_state *st)
 	case 25: o->width_px = opt_num_arg(st->name, a, 200, 4000); break;
 	case 26: o->height_px = opt_num_arg(st->name, a, 150, 4000); break;
 	case 27: o->free_x = 1; break;
+	case 28: o->free_y = 1; break;
+	case 29: o->stack = 1; break;
 	}
 }
 
@@ -194,6 +197,7 @@ main(int argc, char **argv)
 		{ "ylabel", OPT_ARG, 22 }, { "zlabel", OPT_ARG, 23 },
 		{ "legend", OPT_ARG, 24 }, { "width", OPT_ARG, 25 },
 		{ "height", OPT_ARG, 26 }, { "free-x", OPT_NOARG, 27 },
+		{ "free-y", OPT_NOARG, 28 }, { "stack", OPT_NOARG, 29 },
 		{ NULL, 0, 0 }
 	};
 	struct opt_state st = { 1, NULL, NULL, 0, "" };

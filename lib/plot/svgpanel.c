@@ -13,6 +13,7 @@
 #include "svgxy.h"
 
 static double xtick_gap(const struct svg_axis *a);
+static double ylabel_width(const struct xy *p);
 static void layout(struct xy *p, double right);
 static void panel_box(const struct xy *p, size_t f, double *x0,
     double *y0, double *x1, double *y1);
@@ -23,7 +24,7 @@ static void draw_series(struct xy *p, const struct series *s, int what,
 static void draw_guides(struct xy *p, double x0, double y0, double x1,
     double y1, FILE *out);
 static void draw_panel(struct xy *p, size_t f, FILE *out);
-static long legend_hits(const struct xy *p, double lx, double ly,
+static long legend_hits(const struct xy *p, size_t f, double lx, double ly,
     double lw, double lh);
 static void place_legend(struct xy *p, FILE *out, int pass);
 
@@ -42,20 +43,38 @@ xtick_gap(const struct svg_axis *a)
 	return (w0 + w1) / 2 + 18;
 }
 
-/* Panel grid and sizes for a right margin of right px. */
+/* Width of the widest y tick label of any panel. */
+static double
+ylabel_width(const struct xy *p)
+{
+	double w = svg_axis_label_width(&p->ay);
+	size_t i;
+
+	for (i = 0; p->free_y && i < p->facets.n; i++)
+		w = fmax(w, svg_axis_label_width(&p->fay[i]));
+	return w;
+}
+
+/*
+ * Panel grid and sizes for a right margin of right px.  Stacked panels
+ * have no title strip and share the x tick labels of the bottom one;
+ * free y axes label every panel, so columns leave room for them.
+ */
 static void
 layout(struct xy *p, double right)
 {
 	size_t nf = p->facets.n > 0 ? p->facets.n : 1, i;
 
-	p->ncol = nf <= 3 ? nf : (size_t)ceil(sqrt((double)nf));
+	p->ncol = svgx_grid_cols(p, nf);
 	p->nrow = (nf + p->ncol - 1) / p->ncol;
-	p->strip = nf > 1 ? 20 : 0;
+	p->strip = nf > 1 && !p->o->stack ? 20 : 0;
 	p->gapx = fmax(16, xtick_gap(&p->ax));
 	for (i = 0; i < p->facets.n; i++)
 		p->gapx = fmax(p->gapx, xtick_gap(&p->fax[i]));
-	p->gapy = 30;
-	p->left = 12 + 18 + 12 + svg_axis_label_width(&p->ay) + 8;
+	if (p->free_y)
+		p->gapx = fmax(p->gapx, ylabel_width(p) + 24);
+	p->gapy = p->o->stack ? 20 : 30;
+	p->left = 12 + 18 + 12 + ylabel_width(p) + 8;
 	p->right = right;
 	p->pw = (p->w - p->left - p->right - p->gapx * (double)(p->ncol - 1)) /
 	    (double)p->ncol;
@@ -190,17 +209,25 @@ draw_panel(struct xy *p, size_t f, FILE *out)
 {
 	size_t pos = p->facets.n > 0 ? p->facets.rank[f] : 0, i;
 	double x0, y0, x1, y1;
-	char buf[256];
+	char buf[256], t[300];
 	int what;
 
 	if (p->facets.n > 0)
 		p->ax = p->fax[f];
+	if (p->facets.n > 0 && p->free_y)
+		p->ay = p->fay[f];
 	map_panel(p, pos);
 	panel_box(p, pos, &x0, &y0, &x1, &y1);
-	svg_axis_draw(out, &p->ax, 'x', x0, y0, x1, y1, 1, NULL);
-	svg_axis_draw(out, &p->ay, 'y', x0, y0, x1, y1, pos % p->ncol == 0,
-	    NULL);
-	if (p->facets.n > 0) {
+	svg_axis_draw(out, &p->ax, 'x', x0, y0, x1, y1, !p->o->stack ||
+	    pos + 1 == p->facets.n, NULL);
+	svg_axis_draw(out, &p->ay, 'y', x0, y0, x1, y1, pos % p->ncol == 0 ||
+	    p->free_y, NULL);
+	if (p->o->stack) {	/* each panel's own y title */
+		svgp_axis_title(buf, sizeof buf, NULL, p->facets.v[f]);
+		svg_text(out, 26, (y0 + y1) / 2, 'm', 13, -90,
+		    "fill=\"#222222\"", 1, svg_axis_title(t, sizeof t, &p->ay,
+		    buf));
+	} else if (p->facets.n > 0) {
 		const char *unit = svg_col_unit(p->o->fcol);
 
 		snprintf(buf, sizeof buf, "%s%s%s", p->facets.v[f],
@@ -223,9 +250,9 @@ draw_panel(struct xy *p, size_t f, FILE *out)
 	    "fill=\"none\" stroke=\"#222222\" stroke-width=\"1\"");
 }
 
-/* Points and line samples of the (one-panel) chart inside a box. */
+/* Points and line samples of panel f (mapped) inside a box. */
 static long
-legend_hits(const struct xy *p, double lx, double ly, double lw,
+legend_hits(const struct xy *p, size_t f, double lx, double ly, double lw,
     double lh)
 {
 	double x, y, x2, y2, t, d;
@@ -236,6 +263,8 @@ legend_hits(const struct xy *p, double lx, double ly, double lw,
 		const struct series *s = &p->ser[i];
 		int line = p->keys[s->key].st.line != SVG_NOLINE;
 
+		if (s->f != f)
+			continue;
 		for (j = 0; j < s->n; j++) {
 			x = svg_axis_map(&p->ax, s->x[j]);
 			y = svg_axis_map(&p->ay, s->y[j]);
@@ -270,8 +299,9 @@ place_legend(struct xy *p, FILE *out, int pass)
 	static int show;
 	const char *where = p->o->legend, *corners[] = { "ne", "nw", "se",
 		"sw" };
-	double lw, lh, x0, y0, x1, y1;
-	size_t n = svgx_legend_items(p, it), i, nf = p->facets.n;
+	double lw, lh, x0, y0, x1, y1, cx, cy;
+	size_t n = svgx_legend_items(p, it), i, f, nf = p->facets.n;
+	struct svg_axis ay = p->ay;
 	long best = -1, h;
 
 	if (pass == 1) {
@@ -290,20 +320,29 @@ place_legend(struct xy *p, FILE *out, int pass)
 		ly = (y0 + y1 - lh) / 2;
 		return;
 	}
-	map_panel(p, 0);
-	panel_box(p, 0, &x0, &y0, &x1, &y1);
-	for (i = 0; i < 4 && nf <= 1; i++) {
-		if (strcmp(where, "auto") != 0 && strcmp(where, corners[i]) != 0)
-			continue;
-		h = legend_hits(p, corners[i][1] == 'e' ? x1 - lw - 8 : x0 + 8,
-		    corners[i][0] == 'n' ? y0 + 8 : y1 - lh - 8, lw, lh);
-		if (best < 0 || h < best ||
-		    strcmp(where, corners[i]) == 0) {
-			best = strcmp(where, corners[i]) == 0 ? 0 : h;
-			lx = corners[i][1] == 'e' ? x1 - lw - 8 : x0 + 8;
-			ly = corners[i][0] == 'n' ? y0 + 8 : y1 - lh - 8;
+	/* a corner of the one panel, or of any stacked panel */
+	for (f = 0; f < (p->o->stack ? nf : nf <= 1); f++) {
+		p->ay = p->free_y ? p->fay[f] : ay;
+		map_panel(p, f);
+		panel_box(p, f, &x0, &y0, &x1, &y1);
+		for (i = 0; i < 4; i++) {
+			if (strcmp(where, "auto") != 0 &&
+			    strcmp(where, corners[i]) != 0)
+				continue;
+			cx = corners[i][1] == 'e' ? x1 - lw - 8 : x0 + 8;
+			cy = corners[i][0] == 'n' ? y0 + 8 : y1 - lh - 8;
+			if (cx < x0 || cy < y0)
+				continue;	/* larger than the panel */
+			h = legend_hits(p, f, cx, cy, lw, lh);
+			if (best < 0 || h < best ||
+			    strcmp(where, corners[i]) == 0) {
+				best = strcmp(where, corners[i]) == 0 ? 0 : h;
+				lx = cx;
+				ly = cy;
+			}
 		}
 	}
+	p->ay = ay;
 	if (best == 0)
 		return;
 	layout(p, lw + 28);
@@ -338,8 +377,10 @@ svgp_xy(const struct svgp_opts *o, struct csv_reader *r, FILE *out)
 		svg_col_label(buf, sizeof buf, p->ycol[0]);
 	else
 		svg_col_quantity(buf, sizeof buf, p->ycol[0]);
-	svg_text(out, 26, (p->top + p->strip + ybot) / 2, 'm', 14, -90,
-	    "fill=\"#222222\"", 1, svg_axis_title(t, sizeof t, &p->ay, buf));
+	if (!o->stack)	/* stacked panels carry their own */
+		svg_text(out, 26, (p->top + p->strip + ybot) / 2, 'm', 14, -90,
+		    "fill=\"#222222\"", 1, svg_axis_title(t, sizeof t, &p->ay,
+		    buf));
 	place_legend(p, out, 1);
 	svg_end(out);
 	svgx_free(p);

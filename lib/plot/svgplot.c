@@ -71,6 +71,14 @@ svgp_check(const struct svgp_opts *o)
 		return "--facet is for line and scatter charts";
 	if (o->free_x && o->fcol == NULL)
 		return "--free-x needs --facet";
+	if (o->free_y && o->fcol == NULL)
+		return "--free-y needs --facet (--stack has free y axes)";
+	if (o->stack && (o->kind > SVGP_SCATTER || o->fcol != NULL ||
+	    o->ref_yx))
+		return "--stack is for line and scatter charts without "
+		    "--facet or --ref";
+	if (o->stack && o->ycols != NULL && strchr(o->ycols, ',') == NULL)
+		return "--stack needs several -y columns";
 	if (o->levels != NULL && (msg = check_levels(o->levels)) != NULL)
 		return msg;
 	for (i = 0; i < o->nstyle; i++) {

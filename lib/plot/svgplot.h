@@ -23,6 +23,9 @@ struct svgp_opts {
 	double band_pct;		/* +- percent band (0: none) */
 	int ref_yx;			/* draw y = x, equal x and y ranges */
 	int free_x;			/* each facet fits its own x range */
+	int free_y;			/* each facet fits its own y range */
+	int stack;			/* one panel per y column, stacked
+					 * over one shared x axis */
 	const char *title, *caption;
 	const char *xlabel, *ylabel, *zlabel;
 	double width_px, height_px;

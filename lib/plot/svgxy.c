@@ -182,8 +182,12 @@ read_rows(struct xy *p, struct csv_reader *r)
 				lo = y * (1 - f);
 				hi = y * (1 + f);
 			}
-			add_point(series_of(p, g * SVGP_MAXY + k, fc), x, y, lo,
-			    hi);
+			if (o->stack)	/* panel k; the key is the group */
+				add_point(series_of(p, g * SVGP_MAXY, k), x, y,
+				    lo, hi);
+			else
+				add_point(series_of(p, g * SVGP_MAXY + k, fc),
+				    x, y, lo, hi);
 		}
 	}
 	if (p->nser == 0)
@@ -249,7 +253,7 @@ style_defaults(struct xy *p, struct key *k)
 	s->line = SVG_NOLINE;
 	if (p->o->kind == SVGP_SCATTER)
 		return;
-	if (p->gi >= 0 && p->ny > 1) {
+	if (p->gi >= 0 && p->ny > 1 && !p->o->stack) {
 		/* measured-vs-model: the first column as markers */
 		if (k->yk == 0)
 			return;
@@ -326,7 +330,7 @@ make_keys(struct xy *p)
 			group_label(p, k->g, gl, sizeof gl);
 		if (p->gi < 0)
 			snprintf(k->label, sizeof k->label, "%s", yl);
-		else if (p->ny == 1)
+		else if (p->ny == 1 || p->o->stack)
 			snprintf(k->label, sizeof k->label, "%s", gl);
 		else
 			snprintf(k->label, sizeof k->label, "%s, %s", gl, yl);
@@ -396,17 +400,25 @@ data_extent(const struct xy *p, long f, double *e)
 	}
 }
 
+size_t
+svgx_grid_cols(const struct xy *p, size_t nf)
+{
+	if (p->o->stack)
+		return 1;
+	return nf <= 3 ? nf : (size_t)ceil(sqrt((double)nf));
+}
+
 /*
  * Nice axes over every series, band and marker line, with about one
- * tick per 80 px across and 50 px up a panel; with --free-x, an x axis
- * for each facet too.
+ * tick per 80 px across and 50 px up a panel; with --free-x and
+ * --free-y (or --stack), an x or y axis for each facet too.
  */
 static void
 set_ranges(struct xy *p)
 {
 	const struct svgp_opts *o = p->o;
 	size_t nf = p->facets.n > 0 ? p->facets.n : 1, i;
-	size_t ncol = nf <= 3 ? nf : (size_t)ceil(sqrt((double)nf));
+	size_t ncol = svgx_grid_cols(p, nf);
 	size_t nrow = (nf + ncol - 1) / ncol;
 	int nx = (int)((p->w - 140) / (double)ncol / 80);
 	int ny = (int)((p->h - 150) / (double)nrow / 50);
@@ -435,12 +447,17 @@ set_ranges(struct xy *p)
 		p->ay = p->ax;	/* y = x needs equal scales */
 	else
 		svg_axis_auto(&p->ay, e[2], e[3], ny);
+	p->free_y = (o->free_y || o->stack) && isnan(o->ylo);
 	for (i = 0; i < p->facets.n; i++) {
 		p->fax[i] = p->ax;
-		if (!o->free_x || !isnan(o->xlo))
-			continue;
+		p->fay[i] = p->ay;
 		data_extent(p, (long)i, e);
-		svg_axis_auto(&p->fax[i], e[0], e[1], nx);
+		if (e[0] > e[1])	/* a panel without points */
+			continue;
+		if (o->free_x && isnan(o->xlo))
+			svg_axis_auto(&p->fax[i], e[0], e[1], nx);
+		if (p->free_y)
+			svg_axis_auto(&p->fay[i], e[2], e[3], ny);
 	}
 }
 
@@ -479,7 +496,7 @@ svgx_legend_items(const struct xy *p, struct svg_legend_item *it)
 					continue;
 				it[n].style = p->keys[key].st;
 				it[n].label = p->keys[key].label;
-				if (p->gi >= 0 && p->ny > 1) {
+				if (p->gi >= 0 && p->ny > 1 && !p->o->stack) {
 					group_label(p, g, lab[n], sizeof lab[n]);
 					if ((l = style_label(p->o,
 					    p->groups.v[g])) != NULL)
@@ -494,7 +511,7 @@ svgx_legend_items(const struct xy *p, struct svg_legend_item *it)
 				n++;
 			}
 		}
-	if (p->gi < 0 || p->ny < 2)
+	if (p->gi < 0 || p->ny < 2 || p->o->stack)
 		return n;
 	for (k = 0; k < p->ny; k++)
 		for (g = 0; g < p->groups.n; g++) {
@@ -542,6 +559,10 @@ svgx_load(struct xy *p, const struct svgp_opts *o, struct csv_reader *r)
 	find_cols(p, r);
 	read_rows(p, r);
 	order_names(&p->groups);
+	for (i = 0; o->stack && i < p->ny; i++) {
+		p->facets.v[i] = estrdup(p->ycol[i]);
+		p->facets.n++;
+	}
 	order_names(&p->facets);
 	make_keys(p);
 	if (o->kind == SVGP_LINE)
@@ -550,7 +571,7 @@ svgx_load(struct xy *p, const struct svgp_opts *o, struct csv_reader *r)
 	nf = p->facets.n > 0 ? p->facets.n : 1;
 	p->w = o->width_px > 0 ? o->width_px : nf > 1 ? 900 : o->ref_yx ?
 	    600 : 720;
-	p->h = o->height_px > 0 ? o->height_px : nf > 3 ? 640 : o->ref_yx ?
-	    600 : 480;
+	p->h = o->height_px > 0 ? o->height_px : o->stack ?
+	    160 + 150 * (double)nf : nf > 3 ? 640 : o->ref_yx ? 600 : 480;
 	set_ranges(p);
 }

@@ -46,6 +46,8 @@ struct xy {
 	size_t nser, last;
 	struct svg_axis ax, ay;
 	struct svg_axis fax[MAXFACET];	/* x axis of each facet */
+	struct svg_axis fay[MAXFACET];	/* y axis of each facet */
+	int free_y;			/* fay differ (--free-y, --stack) */
 	int any_band_style;
 	/* layout */
 	double w, h, top, bottom, left, right;
@@ -63,6 +65,12 @@ void svgx_load(struct xy *p, const struct svgp_opts *o,
 
 /* The legend rows of p into it (room for MAXGROUP + SVGP_MAXY); count. */
 size_t svgx_legend_items(const struct xy *p, struct svg_legend_item *it);
+
+/*
+ * Columns of the panel grid for nf panels: one for --stack, else up to
+ * 3 in a row, then about the square root.
+ */
+size_t svgx_grid_cols(const struct xy *p, size_t nf);
 
 /* Free p and what it holds. */
 void svgx_free(struct xy *p);
