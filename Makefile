@@ -158,9 +158,10 @@ $(OUT)/fig8.svg: $(OUT)/paper-grid.csv $(SVGPLOT)
 	    --title 'Fig. 8: BSFC surface predicted by the forest' \
 	    --caption '$(SYN).' $(OUT)/paper-grid.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
-$(OUT)/fig9.svg: $(OUT)/paper-grid.csv $(OUT)/paper-grid-measured.csv $(SVGPLOT)
+$(OUT)/fig9.svg: $(OUT)/paper-grid.csv $(OUT)/paper-grid-measured.csv $(PE)/full-load.csv $(SVGPLOT)
 	$(SVGPLOT) contour -x n_rpm -y pe_kw -z bsfc_g_kwh \
 	    --levels 198,200,203,206,210,215,220,230,240,260,290 \
+	    --envelope $(PE)/full-load.csv \
 	    --label 'predicted (forest)' --overlay $(OUT)/paper-grid-measured.csv \
 	    --overlay-label measured \
 	    --title 'Fig. 9: iso-BSFC lines, predicted over measured' \

@@ -15,12 +15,13 @@ static const char synopsis[] =
     "                [--facet-step s] [--free-x] [--free-y] [--stack]\n"
     "                [--band lo,hi] [--band-pct p] [--ref y=x]\n"
     "                [--style name=spec] [--vline x[=label]] [--levels list]\n"
-    "                [--nlevels n] [--overlay file] [--label text]\n"
-    "                [--overlay-label text] [--inside col] [--view az,el]\n"
-    "                [--xrange a:b] [--yrange a:b] [--zrange a:b]\n"
-    "                [--title text] [--caption text] [--xlabel text]\n"
-    "                [--ylabel text] [--zlabel text] [--legend where]\n"
-    "                [--width px] [--height px] [file]";
+    "                [--nlevels n] [--levels-step s] [--envelope file]\n"
+    "                [--overlay file] [--label text] [--overlay-label text]\n"
+    "                [--inside col] [--view az,el] [--xrange a:b]\n"
+    "                [--yrange a:b] [--zrange a:b] [--title text]\n"
+    "                [--caption text] [--xlabel text] [--ylabel text]\n"
+    "                [--zlabel text] [--legend where] [--width px]\n"
+    "                [--height px] [file]";
 
 static void help(void);
 static int parse_kind(const char *s, struct svgp_opts *o);
@@ -53,7 +54,11 @@ help(void)
 "                      marker=circle|square|triangle|diamond|down|cross,\n"
 "                      width=W,label=TEXT (last)\n"
 "  --vline X[=LABEL]   a dashed vertical marker line (up to 8)\n"
-"  --levels A,B,...    contour levels; --nlevels N: about N automatic ones\n"
+"  --levels A,B,...    contour levels (default: steps of 1, 2, 3, 5, 7.5, 10,\n"
+"                      15, 20, 30, 50 ... % above the minimum); --nlevels N:\n"
+"                      about N round ones; --levels-step S: multiples of S\n"
+"  --envelope FILE     full-load curve (x column, y or its _max form): a\n"
+"                      smooth line, nothing drawn above it\n"
 "  --label, --overlay-label TEXT  names of the two contour data sets\n"
 "  --inside COL        rows where COL is 0 are outside (default 'inside')\n"
 "  --view AZ,EL        surface view angles in degrees (default -130,30)\n"
@@ -172,6 +177,9 @@ option(struct svgp_opts *o, int c, const struct opt_state *st)
 	case 25: o->width_px = opt_num_arg(st->name, a, 200, 4000); break;
 	case 26: o->height_px = opt_num_arg(st->name, a, 150, 4000); break;
 	case 27: o->free_x = 1; break;
+	case 30: o->levels_step = opt_num_arg(st->name, a, 1e-300, 1e300);
+		break;
+	case 31: o->envelope = a; break;
 	case 28: o->free_y = 1; break;
 	case 29: o->stack = 1; break;
 	}
@@ -198,6 +206,7 @@ main(int argc, char **argv)
 		{ "legend", OPT_ARG, 24 }, { "width", OPT_ARG, 25 },
 		{ "height", OPT_ARG, 26 }, { "free-x", OPT_NOARG, 27 },
 		{ "free-y", OPT_NOARG, 28 }, { "stack", OPT_NOARG, 29 },
+		{ "levels-step", OPT_ARG, 30 }, { "envelope", OPT_ARG, 31 },
 		{ NULL, 0, 0 }
 	};
 	struct opt_state st = { 1, NULL, NULL, 0, "" };

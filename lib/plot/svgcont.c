@@ -8,6 +8,7 @@
 #include "num.h"
 #include "svg.h"
 #include "svgaxis.h"
+#include "svgenv.h"
 #include "svgmesh.h"
 #include "svgplot.h"
 #include "svgstyle.h"
@@ -35,13 +36,24 @@ struct cont {
 	size_t nlab;
 	int set;			/* data set being drawn */
 	char text[NUM_BUFSZ];		/* label of the level being drawn */
+	struct svg_env env;		/* full-load curve; n 0: none */
+	double *epx, *epy;		/* env in px, then the clip corners */
 	FILE *out;
 };
 
 static const char *const set_color[2] = { "#0b5fa5", "#c0392b" };
 
 static void parse_levels(struct cont *c);
+static void z_extent(const struct cont *c, double *lo, double *hi);
 static void auto_levels(struct cont *c);
+static void relative_levels(struct cont *c, double lo, double hi);
+static void read_envelope(struct cont *c, struct csv_reader *r,
+    const char *xcol, const char *ycol);
+static int in_envelope(const struct cont *c, double x, double y);
+static int near_envelope(const struct cont *c, double x, double y,
+    double r);
+static void map_envelope(struct cont *c);
+static void draw_envelope(const struct cont *c);
 static void set_axes(struct cont *c);
 static void draw_line(const double *x, const double *y, size_t n,
     int closed, void *arg);
@@ -81,28 +93,188 @@ parse_levels(struct cont *c)
 	c->az.exp10 = 0;
 }
 
-/* Round levels about (zmax - zmin) / nlevels apart, strictly inside. */
+/* The range of z over every data set, or --zrange. */
+static void
+z_extent(const struct cont *c, double *lo, double *hi)
+{
+	size_t i;
+
+	*lo = HUGE_VAL;
+	*hi = -HUGE_VAL;
+	for (i = 0; i < c->nm; i++) {
+		*lo = fmin(*lo, c->m[i].zmin);
+		*hi = fmax(*hi, c->m[i].zmax);
+	}
+	if (!isnan(c->o->zlo)) {
+		*lo = c->o->zlo;
+		*hi = c->o->zhi;
+	}
+}
+
+/*
+ * The default levels, as the BSFC maps of engine data sheets are drawn:
+ * at fixed relative steps above the minimum (1, 2, 3, 5, 7.5, 10, 15,
+ * 20, 30, 50, 75, 100, 150 ... %), dense where the map is flat and the
+ * optimum lies, sparse at part load.  Each is rounded to a nice step of
+ * about half its distance to the one before, so labels stay short
+ * (192, 194, 196, 200, 204, 210, 220, 230, 250 ... for a minimum of 190).
+ */
+static void
+relative_levels(struct cont *c, double lo, double hi)
+{
+	static const double pct[] = { 1, 2, 3, 5, 7.5, 10, 15, 20, 30, 50,
+		75 };
+	double base = fabs(lo) > 0 ? fabs(lo) : fmax(fabs(hi), 1);
+	double r, prev = 0, q, v, qmin = HUGE_VAL;
+	size_t k;
+
+	c->nlev = 0;
+	for (k = 0; c->nlev < MAXLEVEL && k < 200; k++) {
+		/* past the table: 100, 150, 200, 300, 500, 750, 1000 % ... */
+		r = k < 11 ? pct[k] : pct[(k - 11) % 6 + 5] *
+		    pow(10, (double)((k - 11) / 6 + 1));
+		q = svg_nice(base * (r - prev) / 100 / 2, 1);
+		prev = r;
+		v = round((lo + base * r / 100) / q) * q;
+		if (v >= hi)
+			break;
+		if (v <= lo || (c->nlev > 0 && v <= c->lev[c->nlev - 1]))
+			continue;
+		c->lev[c->nlev++] = v;
+		qmin = fmin(qmin, q);
+	}
+	c->az.exp10 = 0;
+	c->az.step = c->nlev > 0 ? qmin : 1;
+}
+
+/*
+ * Automatic levels: relative steps above the minimum by default; with
+ * --levels-step the multiples of the step, with --nlevels round levels
+ * about (zmax - zmin) / nlevels apart; strictly inside the range.
+ */
 static void
 auto_levels(struct cont *c)
 {
-	double lo = HUGE_VAL, hi = -HUGE_VAL, v;
-	size_t i;
+	double lo, hi, v, step;
+	int d = 0;
 
-	for (i = 0; i < c->nm; i++) {
-		lo = fmin(lo, c->m[i].zmin);
-		hi = fmax(hi, c->m[i].zmax);
-	}
-	if (!isnan(c->o->zlo)) {
-		lo = c->o->zlo;
-		hi = c->o->zhi;
+	z_extent(c, &lo, &hi);
+	if (c->o->levels_step <= 0 && c->o->nlevels <= 0) {
+		relative_levels(c, lo, hi);
+		return;
 	}
 	c->az.exp10 = 0;
-	c->az.step = hi > lo ? svg_nice((hi - lo) / c->o->nlevels, 1) : 1;
+	if (c->o->levels_step > 0) {
+		step = c->o->levels_step;
+		if (hi > lo && (hi - lo) / step > MAXLEVEL)
+			die("--levels-step %g: more than %d levels from %g to %g",
+			    step, MAXLEVEL, lo, hi);
+		/* labels with the step's decimals (2.5: one) */
+		while (d < 9 && fabs(step * pow(10, d) - round(step *
+		    pow(10, d))) > 1e-6 * step * pow(10, d))
+			d++;
+		c->az.step = pow(10, -d);
+	} else
+		c->az.step = step = hi > lo ? svg_nice((hi - lo) /
+		    c->o->nlevels, 1) : 1;
 	c->nlev = 0;
-	for (v = ceil(lo / c->az.step) * c->az.step; v <= hi &&
-	    c->nlev < MAXLEVEL; v += c->az.step)
+	for (v = ceil(lo / step) * step; v <= hi && c->nlev < MAXLEVEL;
+	    v += step)
 		if (v > lo || v == lo)
-			c->lev[c->nlev++] = round(v / c->az.step) * c->az.step;
+			c->lev[c->nlev++] = round(v / step) * step;
+}
+
+/* Read the full-load curve (--envelope) named in the options. */
+static void
+read_envelope(struct cont *c, struct csv_reader *r, const char *xcol,
+    const char *ycol)
+{
+	struct csv_reader *er = csv_open(c->o->envelope, csv_delim(r), 1);
+
+	svg_env_read(er, xcol, ycol, &c->env);
+	csv_close(er);
+}
+
+/*
+ * Whether the point (px) lies under the curve, inside the clip polygon
+ * of draw_sets (the curve, then down to the plot's floor); crossing
+ * number test.
+ */
+static int
+in_envelope(const struct cont *c, double x, double y)
+{
+	size_t n = c->env.n + 2, i, j;
+	int in = 0;
+
+	for (i = 0, j = n - 1; i < n; j = i++)
+		if ((c->epy[i] > y) != (c->epy[j] > y) && x < c->epx[j] +
+		    (c->epx[i] - c->epx[j]) * (y - c->epy[j]) /
+		    (c->epy[i] - c->epy[j]))
+			in = !in;
+	return in;
+}
+
+/*
+ * Whether the drawn envelope (the curve and its two ends, not the floor
+ * under it) passes within r px of (x, y).
+ */
+static int
+near_envelope(const struct cont *c, double x, double y, double r)
+{
+	double dx, dy, t, l2;
+	size_t n = c->env.n + 2, i, j;
+
+	for (i = 0; i < n; i++) {
+		j = (i + 1) % n;
+		if (i == n - 2)	/* the floor */
+			continue;
+		dx = c->epx[j] - c->epx[i];
+		dy = c->epy[j] - c->epy[i];
+		l2 = dx * dx + dy * dy;
+		t = l2 > 0 ? ((x - c->epx[i]) * dx + (y - c->epy[i]) * dy) / l2
+		    : 0;
+		t = t < 0 ? 0 : t > 1 ? 1 : t;
+		if (hypot(x - c->epx[i] - t * dx, y - c->epy[i] - t * dy) < r)
+			return 1;
+	}
+	return 0;
+}
+
+/*
+ * The curve in px, then the two corners on the plot's floor under its
+ * ends: the polygon of the region a map may fill.
+ */
+static void
+map_envelope(struct cont *c)
+{
+	size_t n = c->env.n, i;
+
+	if (n == 0)
+		return;
+	c->epx = ereallocarray(NULL, n + 2, sizeof *c->epx);
+	c->epy = ereallocarray(NULL, n + 2, sizeof *c->epy);
+	for (i = 0; i < n; i++) {
+		c->epx[i] = svg_axis_map(&c->ax, c->env.x[i]);
+		c->epy[i] = svg_axis_map(&c->ay, c->env.y[i]);
+	}
+	c->epx[n] = c->epx[n - 1];
+	c->epx[n + 1] = c->epx[0];
+	c->epy[n] = c->epy[n + 1] = c->y1 + 1;
+}
+
+/* The full-load curve and its ends down to the floor (in the plot clip). */
+static void
+draw_envelope(const struct cont *c)
+{
+	size_t n = c->env.n;
+
+	svg_poly(c->out, c->epx, c->epy, n, 0, "fill=\"none\" "
+	    "stroke=\"#222222\" stroke-width=\"1.8\" "
+	    "stroke-linejoin=\"round\"");
+	svg_line(c->out, c->epx[0], c->epy[0], c->epx[n + 1], c->epy[n + 1],
+	    "stroke=\"#222222\" stroke-width=\"1\"");
+	svg_line(c->out, c->epx[n - 1], c->epy[n - 1], c->epx[n], c->epy[n],
+	    "stroke=\"#222222\" stroke-width=\"1\"");
 }
 
 static void
@@ -118,6 +290,10 @@ set_axes(struct cont *c)
 		y0 = fmin(y0, c->m[i].ymin);
 		y1 = fmax(y1, c->m[i].ymax);
 	}
+	/* the full-load curve over the data's speeds stays in the plot */
+	for (i = 0; i < c->env.n; i++)
+		if (c->env.x[i] >= x0 && c->env.x[i] <= x1)
+			y1 = fmax(y1, c->env.y[i]);
 	/* a map is drawn over the extent of its data */
 	svg_axis_fixed(&c->ax, isnan(o->xlo) ? x0 : o->xlo,
 	    isnan(o->xlo) ? x1 : o->xhi, 8);
@@ -133,6 +309,10 @@ label_fits(const struct cont *c, double x, double y, double w)
 
 	if (x - w / 2 < c->x0 + 2 || x + w / 2 > c->x1 - 2 ||
 	    y - 8 < c->y0 || y + 8 > c->y1)
+		return 0;
+	/* clear of the full-load line by the label's half diagonal */
+	if (c->env.n > 0 && (!in_envelope(c, x, y) ||
+	    near_envelope(c, x, y, hypot(w / 2, 7) + 2)))
 		return 0;
 	for (i = 0; i < c->nlab; i++)
 		if (hypot(x - c->lab[i].x, y - c->lab[i].y) <
@@ -268,13 +448,13 @@ static void
 draw_legend(struct cont *c)
 {
 	static const char *const corners[] = { "nw", "ne", "se", "sw" };
-	struct svg_legend_item it[2];
+	struct svg_legend_item it[3];
 	const char *where = c->o->legend;
 	double lw, lh, lx = 0, ly = 0, x, y;
 	long best = -1, h;
-	size_t i;
+	size_t i, n = c->nm + (c->env.n > 0);
 
-	if (strcmp(where, "none") == 0 || (c->nm < 2 &&
+	if (strcmp(where, "none") == 0 || (n < 2 &&
 	    strcmp(where, "auto") == 0))
 		return;
 	for (i = 0; i < c->nm; i++) {
@@ -286,7 +466,15 @@ draw_legend(struct cont *c)
 		it[i].label = i == 0 ? (c->o->label ? c->o->label : "data") :
 		    c->o->overlay_label ? c->o->overlay_label : "overlay";
 	}
-	svg_legend_size(it, c->nm, &lw, &lh);
+	if (c->env.n > 0) {
+		memset(&it[c->nm].style, 0, sizeof it[c->nm].style);
+		memcpy(it[c->nm].style.color, "#222222", 8);
+		it[c->nm].style.line = SVG_SOLID;
+		it[c->nm].style.marker = -1;
+		it[c->nm].style.width_px = 1.8;
+		it[c->nm].label = "full-load curve";
+	}
+	svg_legend_size(it, n, &lw, &lh);
 	for (i = 0; i < 4; i++) {
 		if (strcmp(where, "auto") != 0 && strcmp(where, "right") != 0 &&
 		    strcmp(where, corners[i]) != 0)
@@ -300,7 +488,7 @@ draw_legend(struct cont *c)
 			ly = y;
 		}
 	}
-	svg_legend_draw(c->out, it, c->nm, lx, ly);
+	svg_legend_draw(c->out, it, n, lx, ly);
 }
 
 /* Outlines and iso-lines of every data set (clipped), then the labels. */
@@ -312,7 +500,13 @@ draw_sets(struct cont *c)
 	fputs("<clipPath id=\"plot\">", c->out);
 	svg_rect(c->out, c->x0, c->y0, c->x1 - c->x0, c->y1 - c->y0, NULL);
 	fputs("</clipPath>\n<g clip-path=\"url(#plot)\">\n", c->out);
-	for (k = 0; k < c->nm; k++) {
+	if (c->env.n > 0) {	/* nothing above the full-load curve */
+		fputs("<clipPath id=\"envelope\">", c->out);
+		svg_poly(c->out, c->epx, c->epy, c->env.n + 2, 1, NULL);
+		fputs("</clipPath>\n<g clip-path=\"url(#envelope)\">\n",
+		    c->out);
+	}
+	for (k = 0; k < c->nm && c->env.n == 0; k++) {
 		c->set = (int)k;
 		svg_mesh_outline(&c->m[k], draw_edge, c);
 	}
@@ -322,6 +516,10 @@ draw_sets(struct cont *c)
 			svg_tick_label(c->text, &c->az, c->lev[i]);
 			svg_mesh_contour(&c->m[k], c->lev[i], draw_line, c);
 		}
+	if (c->env.n > 0) {
+		fputs("</g>\n", c->out);
+		draw_envelope(c);
+	}
 	fputs("</g>\n", c->out);
 	draw_labels(c);
 }
@@ -349,6 +547,8 @@ svgp_contour(const struct svgp_opts *o, struct csv_reader *r,
 		parse_levels(c);
 	else
 		auto_levels(c);
+	if (o->envelope != NULL)
+		read_envelope(c, r, xcol, ycol);
 	set_axes(c);
 	svgp_page(o, w, h, out, &top, &bottom);
 	c->x0 = 12 + 18 + 12 + svg_axis_label_width(&c->ay) + 8;
@@ -359,6 +559,7 @@ svgp_contour(const struct svgp_opts *o, struct csv_reader *r,
 	c->ax.p1 = c->x1;
 	c->ay.p0 = c->y1;
 	c->ay.p1 = c->y0;
+	map_envelope(c);
 	svg_axis_draw(out, &c->ax, 'x', c->x0, c->y0, c->x1, c->y1, 1,
 	    svgp_axis_title(buf, sizeof buf, o->xlabel, xcol));
 	svg_axis_draw(out, &c->ay, 'y', c->x0, c->y0, c->x1, c->y1, 1,
@@ -375,5 +576,8 @@ svgp_contour(const struct svgp_opts *o, struct csv_reader *r,
 	svg_end(out);
 	for (k = 0; k < c->nm; k++)
 		svg_mesh_free(&c->m[k]);
+	svg_env_free(&c->env);
+	free(c->epx);
+	free(c->epy);
 	free(c);
 }

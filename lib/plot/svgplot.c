@@ -23,7 +23,7 @@ svgp_defaults(struct svgp_opts *o)
 	o->kind = SVGP_LINE;
 	o->gstep = o->fstep = 0;
 	o->xlo = o->xhi = o->ylo = o->yhi = o->zlo = o->zhi = num_missing();
-	o->nlevels = 10;
+	o->nlevels = 0;
 	o->azimuth_deg = -130;
 	o->elevation_deg = 30;
 	o->inside = "inside";
@@ -81,6 +81,11 @@ svgp_check(const struct svgp_opts *o)
 		return "--stack needs several -y columns";
 	if (o->levels != NULL && (msg = check_levels(o->levels)) != NULL)
 		return msg;
+	if ((o->levels != NULL) + (o->nlevels > 0) + (o->levels_step > 0) > 1)
+		return "--levels, --nlevels and --levels-step go alone";
+	if (o->kind != SVGP_CONTOUR && (o->envelope != NULL ||
+	    o->levels_step > 0))
+		return "--envelope and --levels-step are for contour charts";
 	for (i = 0; i < o->nstyle; i++) {
 		memset(&s, 0, sizeof s);
 		if ((eq = strchr(o->style[i], '=')) == NULL || eq == o->style[i])

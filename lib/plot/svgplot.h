@@ -36,7 +36,10 @@ struct svgp_opts {
 	size_t nvline;
 	double xlo, xhi, ylo, yhi, zlo, zhi;	/* fixed ranges */
 	const char *levels;		/* contour levels, a comma list */
-	int nlevels;			/* about this many automatic levels */
+	int nlevels;			/* about this many round levels (0:
+					 * relative steps above the minimum) */
+	double levels_step;		/* levels at its multiples (0: none) */
+	const char *envelope;		/* full-load curve file, or NULL */
 	const char *label, *overlay_label;	/* contour data set names */
 	const char *inside;		/* mask column (0: outside) */
 	double azimuth_deg, elevation_deg;	/* surface view */
