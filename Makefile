@@ -81,9 +81,11 @@ MVEMSIM  = $(B)/bin/mvem-sim
 SYN      = Paper engine: SYNTHETIC stand-in data, not measured (the paper published none)
 RFOPT    = -x n_rpm,pe_kw -y eta_i --holdout 0.2
 GRID     = --speed 800:1500:20 --power 20:660:20 --min-load 0.1
+TNOGRID  = --speed 560:2000:40 --power 10:360:10 --min-load 0.05
+TNOCAP   = TNO HDV test-bed engine, VECTO 40t demo: MEASURED map (EUPL, data/tno-40t)
 FIGURES  = $(OUT)/fig3.svg $(OUT)/fig4.svg $(OUT)/fig5.svg $(OUT)/fig7.svg \
            $(OUT)/fig8.svg $(OUT)/fig9.svg $(OUT)/fig10.svg $(OUT)/fig10-error.svg \
-           $(OUT)/transient.svg
+           $(OUT)/transient.svg $(OUT)/tno-map.svg $(OUT)/tno-measured.svg
 
 figures: $(FIGURES) $(OUT)/report.md
 
@@ -166,6 +168,26 @@ $(OUT)/fig9.svg: $(OUT)/paper-grid.csv $(OUT)/paper-grid-measured.csv $(PE)/full
 	    --overlay-label measured \
 	    --title 'Fig. 9: iso-BSFC lines, predicted over measured' \
 	    --caption '$(SYN).' $(OUT)/paper-grid.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+# The measured TNO engine beside the synthetic one: the forest's BSFC map
+# over the measured map's iso-lines, and the measured map alone, both
+# inside the engine's full-load curve.
+$(OUT)/tno-grid.csv: $(OUT)/tno.rf $(TNO)/engine.conf $(TNO)/full-load.csv $(BSFCGRID)
+	$(BSFCGRID) -e $(TNO)/engine.conf -m $(OUT)/tno.rf $(TNOGRID) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/tno-map.svg: $(OUT)/tno-grid.csv $(TNO)/universal.csv $(TNO)/full-load.csv $(SVGPLOT)
+	$(SVGPLOT) contour -x n_rpm -y pe_kw -z bsfc_g_kwh --envelope $(TNO)/full-load.csv \
+	    --label 'predicted (forest)' --overlay $(TNO)/universal.csv --overlay-label measured \
+	    --title 'TNO engine: iso-BSFC lines, forest over the measured points' \
+	    --caption '$(TNOCAP). Forest: 100 trees, minleaf 1, on an 8:2 split of the 82 points.' \
+	    $(OUT)/tno-grid.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/tno-measured.svg: $(TNO)/universal.csv $(TNO)/full-load.csv $(SVGPLOT)
+	@mkdir -p $(@D)
+	$(SVGPLOT) contour -x n_rpm -y pe_kw -z bsfc_g_kwh --envelope $(TNO)/full-load.csv \
+	    --label measured --title 'TNO engine: the measured BSFC map' \
+	    --caption '$(TNOCAP). Iso-lines over the triangulated test-bed points.' \
+	    $(TNO)/universal.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 # Fig. 10: the engine model on the load characteristics, speed imposed, with
 # the Method 1 map (built from the forest's training rows) and the forest.
@@ -266,7 +288,7 @@ clean:
 
 help:
 	@echo "make              build the tools into $(B)/bin"
-	@echo "make figures      run the paper's pipeline on data/ into out/ (figures, report)"
+	@echo "make figures      run the paper's pipeline on data/ into out/ (figures of both engines, report)"
 	@echo "make check        run the test suite (T=tool for one tool's cases)"
 	@echo "make sanitize     run the test suite under ASan and UBSan"
 	@echo "make bench        speed and memory benchmarks against the references (BENCH=name for one)"
