@@ -7,12 +7,13 @@
 #include "err.h"
 #include "eta.h"
 #include "opt.h"
+#include "vecto.h"
 
 static const char synopsis[] =
     "[-Hht] [-d delim] -e engine [-p digits] [--inverse] [--drop-invalid]\n"
     "                [--skip-missing] [--normalize cols] [--norm-out file]\n"
     "                [--speed col] [--power col] [--torque col] [--bsfc col]\n"
-    "                [--eta col] [--suffix text] [file]";
+    "                [--fuel col] [--vecto] [--eta col] [--suffix text] [file]";
 
 static void
 help(void)
@@ -32,6 +33,10 @@ help(void)
 "      --normalize COLS  append COL_norm = (x - min)/(max - min) (Eq. 5)\n"
 "      --norm-out FILE   write the normalisation constants (column,min,max)\n"
 "      --speed/--power/--torque/--bsfc/--eta COL  input column names\n"
+"      --fuel COL        fuel flow in g/h instead of BSFC (appends BSFC;\n"
+"                        rows of torque <= 0, drag points, are dropped)\n"
+"      --vecto           the input is a VECTO .vmap as shipped (speed,\n"
+"                        torque, fuel g/h): --fuel fuel_g_h\n"
 "      --suffix TEXT     append TEXT to every output column name\n"
 "  -h, --help; --version\n", stdout);
 }
@@ -50,17 +55,18 @@ main(int argc, char **argv)
 		{ "speed", OPT_ARG, 1 }, { "power", OPT_ARG, 2 },
 		{ "torque", OPT_ARG, 3 }, { "bsfc", OPT_ARG, 4 },
 		{ "eta", OPT_ARG, 5 }, { "suffix", OPT_ARG, 6 },
+		{ "fuel", OPT_ARG, 7 }, { "vecto", OPT_NOARG, 8 },
 		{ NULL, 0, 0 }
 	};
 	struct opt_state st = { 1, NULL, NULL, 0, "" };
 	struct eta_opts o = { NULL, 0, 0, 0, "n_rpm", "pe_kw", "torque_nm",
-		"bsfc_g_kwh", "eta_i", "", NULL, NULL, 0, 0 };
+		"bsfc_g_kwh", "eta_i", "", NULL, NULL, 0, 0, NULL };
 	const char *engine = NULL, *input = NULL;
 	struct csv_reader *r;
+	struct eta_counts n;
 	struct eng *e;
 	char delim = ',';
-	int c, header = 1;
-	long dropped, missing;
+	int c, header = 1, vecto = 0;
 
 	err_init("eta-calc");
 	opt_set_usage(synopsis);
@@ -85,6 +91,8 @@ main(int argc, char **argv)
 		case 4: o.bsfc_col = st.arg; break;
 		case 5: o.eta_col = st.arg; break;
 		case 6: o.suffix = st.arg; break;
+		case 7: o.fuel_col = st.arg; break;
+		case 8: vecto = 1; break;
 		}
 	}
 	if (argc - st.ind > 1)
@@ -95,16 +103,26 @@ main(int argc, char **argv)
 		opt_fail("an engine definition is required (-e file)");
 	if (o.norm_out != NULL && o.normalize == NULL)
 		opt_fail("--norm-out needs --normalize");
+	if (vecto && (!header || delim != ','))
+		opt_fail("--vecto reads the file's own format (no -H, -t, -d)");
+	if (vecto && o.fuel_col == NULL)
+		o.fuel_col = "fuel_g_h";
+	if (o.fuel_col != NULL && o.inverse)
+		opt_fail("--fuel and --vecto do not go with --inverse");
 	e = eng_load(engine);
 	o.eng = e;
 	o.no_header = !header;
-	r = csv_open(input, delim, header);
-	dropped = eta_run(&o, r, stdout, &missing);
-	if (dropped > 0)
-		warnx("dropped %ld row%s", dropped, dropped == 1 ? "" : "s");
-	if (missing > 0)
+	r = vecto ? vecto_open(input, VECTO_MAP) : csv_open(input, delim,
+	    header);
+	eta_run(&o, r, stdout, &n);
+	if (n.drag > 0)
+		warnx("dropped %ld drag point%s (torque or power <= 0)", n.drag,
+		    n.drag == 1 ? "" : "s");
+	if (n.dropped > 0)
+		warnx("dropped %ld row%s", n.dropped, n.dropped == 1 ? "" : "s");
+	if (n.missing > 0)
 		warnx("%ld row%s with a missing value gave NaN (--skip-missing "
-		    "drops them)", missing, missing == 1 ? "" : "s");
+		    "drops them)", n.missing, n.missing == 1 ? "" : "s");
 	csv_close(r);
 	eng_free(e);
 	efclose(stdout, "<stdout>");

@@ -9,6 +9,7 @@
 #include "err.h"
 #include "num.h"
 #include "stats.h"
+#include "vecto.h"
 
 const struct eng_keyinfo eng_keys[ENG_NKEYS] = {
 #define K(key, type, unit, min, max, group, desc) \
@@ -122,8 +123,9 @@ str_or(const struct eng *e, enum eng_key k, const char *def)
 }
 
 /*
- * Read a speed/torque table from a CSV file named by key `file`; torque
- * is multiplied by sign (the drag curve is stored as positive friction).
+ * Read a speed/torque table from a CSV file named by key `file`, or from
+ * a VECTO .vfld as it is shipped (full-load and drag torque); torque is
+ * multiplied by sign (the drag curve is stored as positive friction).
  */
 static void
 read_curve_file(struct eng *e, const struct conf *c, enum eng_key file,
@@ -132,10 +134,17 @@ read_curve_file(struct eng *e, const struct conf *c, enum eng_key file,
 {
 	char *path = conf_path(c, e->str[file]);
 	struct csv_reader *r;
+	enum vecto_kind kind;
 	size_t is, it;
 	double n, t;
 
-	r = csv_open(path, ',', 1);
+	if (!vecto_kind_of(path, &kind))
+		r = csv_open(path, ',', 1);
+	else if (kind == VECTO_FLD)
+		r = vecto_open(path, kind);
+	else
+		die_at(e->path, e->line[file], "%s: '%s' is a VECTO fuel map, "
+		    "not a .vfld curve", eng_keys[file].key, e->str[file]);
 	is = csv_col(r, str_or(e, scol, sdef));
 	it = csv_col(r, str_or(e, tcol, tdef));
 	while (csv_read(r)) {

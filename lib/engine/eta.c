@@ -12,8 +12,8 @@
 #include "ofile.h"
 #include "stats.h"
 
-enum { OUT_PE, OUT_PF, OUT_FMEP, OUT_BMEP, OUT_ETAM, OUT_ETAE, OUT_LAST,
-	NOUT };
+enum { OUT_PE, OUT_BSFC, OUT_PF, OUT_FMEP, OUT_BMEP, OUT_ETAM, OUT_ETAE,
+	OUT_LAST, NOUT };
 
 /* Where each value comes from and where the results go. */
 struct eta_plan {
@@ -41,7 +41,7 @@ static void end_row(struct csv_writer *w, FILE *tmp);
 static void keep_norm_values(struct eta_plan *p, struct csv_reader *r,
     const double *v);
 static int compute_record(const struct eta_opts *o, const struct eta_plan *p,
-    struct csv_reader *r, double *v, long *missing);
+    struct csv_reader *r, double *v, struct eta_counts *cnt);
 static void free_plan(struct eta_plan *p);
 
 const char *
@@ -120,8 +120,8 @@ plan_normalize(const struct eta_opts *o, struct csv_reader *r,
 static void
 plan(const struct eta_opts *o, struct csv_reader *r, struct eta_plan *p)
 {
-	static const char *base[NOUT] = { "pe_kw", "pf_kw", "fmep_bar",
-		"bmep_bar", "eta_m", "eta_e", NULL };
+	static const char *base[NOUT] = { "pe_kw", "bsfc_g_kwh", "pf_kw",
+		"fmep_bar", "bmep_bar", "eta_m", "eta_e", NULL };
 	long pw;
 	int k;
 
@@ -136,13 +136,15 @@ plan(const struct eta_opts *o, struct csv_reader *r, struct eta_plan *p)
 		p->torque = csv_col(r, o->torque_col);
 	} else
 		p->power = (size_t)pw;
-	p->input = csv_col(r, o->inverse ? o->eta_col : o->bsfc_col);
+	p->input = csv_col(r, o->inverse ? o->eta_col : o->fuel_col != NULL ?
+	    o->fuel_col : o->bsfc_col);
 	for (k = 0; k < NOUT; k++) {
 		const char *b = k == OUT_LAST ?
 		    (o->inverse ? "bsfc_g_kwh" : "eta_i") : base[k];
 		char *name;
 
-		if (k == OUT_PE && !p->from_torque)
+		if ((k == OUT_PE && !p->from_torque) ||
+		    (k == OUT_BSFC && o->fuel_col == NULL))
 			continue;
 		name = emalloc(strlen(b) + strlen(o->suffix) + 1);
 		strcat(strcpy(name, b), o->suffix);
@@ -173,6 +175,7 @@ static void
 row_values(const struct eta_row *row, int inverse, double *v)
 {
 	v[OUT_PE] = row->pe_kw;
+	v[OUT_BSFC] = row->bsfc_g_kwh;
 	v[OUT_PF] = row->pf_kw;
 	v[OUT_FMEP] = row->fmep_bar;
 	v[OUT_BMEP] = row->bmep_bar;
@@ -273,12 +276,13 @@ keep_norm_values(struct eta_plan *p, struct csv_reader *r, const double *v)
 
 /*
  * Compute the current record into v; return 0 when the row is dropped
- * (missing or impossible, as asked), else 1.  Dies on an impossible row.
- * A row kept with a missing value (NaN results) adds one to *missing.
+ * (missing or impossible, as asked, or a drag point of a fuel map),
+ * else 1.  Dies on an impossible row.  Counts what it drops or lets
+ * through as NaN in *cnt.
  */
 static int
 compute_record(const struct eta_opts *o, const struct eta_plan *p,
-    struct csv_reader *r, double *v, long *missing)
+    struct csv_reader *r, double *v, struct eta_counts *cnt)
 {
 	struct eta_row row;
 	double n = csv_num(r, p->speed), pe, x;
@@ -287,14 +291,25 @@ compute_record(const struct eta_opts *o, const struct eta_plan *p,
 	pe = p->from_torque ? eng_power_kw(csv_num(r, p->torque), n) :
 	    csv_num(r, p->power);
 	x = csv_num(r, p->input);
-	if (isnan(n) || isnan(pe) || isnan(x)) {
-		if (o->skip_missing)
+	if (o->fuel_col != NULL) {
+		if (pe <= 0) {	/* a motoring point: no efficiency */
+			cnt->drag++;
 			return 0;
-		(*missing)++;
+		}
+		x /= pe;	/* g/h over kW: g/kWh */
+	}
+	if (isnan(n) || isnan(pe) || isnan(x)) {
+		if (o->skip_missing) {
+			cnt->dropped++;
+			return 0;
+		}
+		cnt->missing++;
 	}
 	if ((why = eta_compute(o->eng, o->inverse, n, pe, x, &row)) != NULL) {
-		if (o->drop_invalid)
+		if (o->drop_invalid) {
+			cnt->dropped++;
 			return 0;
+		}
 		die_at(csv_name(r), csv_line(r), "physically impossible row: %s",
 		    why);
 	}
@@ -317,18 +332,18 @@ free_plan(struct eta_plan *p)
 	free(p->normval);
 }
 
-long
+void
 eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out,
-    long *missing)
+    struct eta_counts *cnt)
 {
 	struct eta_plan p;
 	struct csv_writer w;
 	double v[NOUT];
-	long dropped = 0, rows = 0;
+	long rows = 0;
 	FILE *tmp = NULL;
 	int k;
 
-	*missing = 0;
+	memset(cnt, 0, sizeof(*cnt));
 	plan(o, r, &p);
 	if (p.nnorm > 0 && (tmp = tmpfile()) == NULL)
 		die("cannot create a temporary file:");
@@ -341,10 +356,8 @@ eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out,
 		end_row(&w, tmp);
 	}
 	while (csv_read(r)) {
-		if (!compute_record(o, &p, r, v, missing)) {
-			dropped++;
+		if (!compute_record(o, &p, r, v, cnt))
 			continue;
-		}
 		csv_put_record(&w, r);
 		for (k = 0; k < NOUT; k++)
 			if (p.outname[k] != NULL)
@@ -356,12 +369,11 @@ eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out,
 	}
 	if (rows == 0)
 		die_at(csv_name(r), 0, "no data rows%s",
-		    dropped ? " left after dropping" : "");
+		    cnt->dropped + cnt->drag ? " left after dropping" : "");
 	if (tmp != NULL) {
 		csv_writer_init(&w, out, csv_delim(r), o->digits);
 		write_norm(o, &w, tmp, &p);
 		fclose(tmp);
 	}
 	free_plan(&p);
-	return dropped;
 }

@@ -23,6 +23,15 @@ struct eta_opts {
 	const char *norm_out;	/* file for the normalisation constants */
 	int digits;		/* output digits, 0 round-trip */
 	int no_header;		/* input and output have no header row */
+	const char *fuel_col;	/* fuel flow [g/h] in place of BSFC, or
+				   NULL; BSFC is then appended */
+};
+
+/* What eta_run left out or let through, for the caller to report. */
+struct eta_counts {
+	long dropped;		/* --skip-missing, --drop-invalid */
+	long missing;		/* written with NaN results */
+	long drag;		/* --fuel: zero or negative torque or power */
 };
 
 /* One row's results (all in the units of the column names). */
@@ -44,12 +53,13 @@ const char *eta_compute(const struct eng *e, int inverse, double n_rpm,
 
 /*
  * Run the filter from r to out: pass every input column through and
- * append the results.  Dies on the first data error, naming file and
- * line.  Returns the number of rows dropped and sets *missing to the
- * number of rows written with a missing needed value (NaN results);
- * both are reported by the caller.
+ * append the results.  With a fuel column, BSFC = fuel / P_e, and rows
+ * of zero or negative torque or power (the drag points of a VECTO map)
+ * are dropped.  Dies on the first data error, naming file and line.
+ * Fills *n with the rows dropped, left as NaN and dropped as drag
+ * points, for the caller to report.
  */
-long eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out,
-    long *missing);
+void eta_run(const struct eta_opts *o, struct csv_reader *r, FILE *out,
+    struct eta_counts *n);
 
 #endif
