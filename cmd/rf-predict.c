@@ -50,7 +50,7 @@ main(int argc, char **argv)
 	struct rf_model *m;
 	const char *model = NULL;
 	double *q = NULL;
-	size_t outside;
+	size_t outside, missing;
 	int c;
 
 	err_init("rf-predict");
@@ -91,10 +91,13 @@ main(int argc, char **argv)
 	m = rf_load(model);
 	if (!o.compile)
 		rf_compile(m, 0);
-	outside = rf_predict_run(m, &o, stdout);
+	outside = rf_predict_run(m, &o, stdout, &missing);
 	if (outside > 0)
 		warnx("%zu row%s outside the training data's envelope",
 		    outside, outside == 1 ? "" : "s");
+	if (missing > 0)
+		warnx("%zu row%s with a missing input gave NaN", missing,
+		    missing == 1 ? "" : "s");
 	rf_free(m);
 	free(q);
 	efclose(stdout, "<stdout>");

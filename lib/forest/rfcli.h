@@ -79,10 +79,11 @@ struct rf_pred_opts {
 };
 
 /* Run rf-predict on m; return the number of rows outside the training
- * envelope (the caller reports it).  With o->compile, m gets a compiled
+ * envelope and set *missing to the number predicted NaN for a missing
+ * input (the caller reports both).  With o->compile, m gets a compiled
  * table (rf_compile) when the input runs past its first block. */
 size_t rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o,
-    FILE *out);
+    FILE *out, size_t *missing);
 
 /* Parse a comma list of quantile levels in [0, 1]; opt_fail on error. */
 double *rf_parse_levels(const char *name, const char *arg, size_t *n);

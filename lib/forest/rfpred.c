@@ -158,7 +158,8 @@ eval_report(const struct rf_model *m, const struct rf_pred_opts *o,
 }
 
 size_t
-rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o, FILE *out)
+rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o, FILE *out,
+    size_t *missing)
 {
 	struct csv_reader *r = csv_open(o->input, o->delim, o->header);
 	struct csv_writer w;
@@ -171,6 +172,7 @@ rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o, FILE *out)
 
 	memset(&recs, 0, sizeof(recs));
 	memset(&b, 0, sizeof(b));
+	*missing = 0;
 	col = ereallocarray(NULL, p, sizeof(*col));
 	for (j = 0; j < p; j++)
 		col[j] = csv_col(r, rf_input_name(m, j));
@@ -203,8 +205,10 @@ rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o, FILE *out)
 		if (more && o->compile && rf_compiled_bytes(m) == 0)
 			rf_compile(m, RF_COMPILE_BYTES);
 		run_block(&b, nth);
-		for (i = 0; i < b.n; i++)
+		for (i = 0; i < b.n; i++) {
 			outside += b.out[i];
+			*missing += isnan(b.pred[i]) != 0;
+		}
 		if (o->eval) {
 			if (nall + b.n > cap) {
 				cap = (nall + b.n) * 2;
