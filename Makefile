@@ -108,14 +108,11 @@ MVEMSIM  = $(B)/bin/mvem-sim
 SYN      = Paper engine: SYNTHETIC stand-in data, not measured (the paper published none)
 RFOPT    = -x n_rpm,pe_kw -y eta_i --holdout 0.2
 GRID     = --speed 800:1500:20 --power 20:660:20 --min-load 0.1
+TNOGRID  = --speed 560:2000:40 --power 10:360:10 --min-load 0.05
+TNOCAP   = TNO HDV test-bed engine, VECTO 40t demo: MEASURED map (EUPL, data/tno-40t)
 FIGURES  = $(OUT)/fig3.svg $(OUT)/fig4.svg $(OUT)/fig5.svg $(OUT)/fig7.svg \
            $(OUT)/fig8.svg $(OUT)/fig9.svg $(OUT)/fig10.svg $(OUT)/fig10-error.svg \
-           $(TRANSIENT:%=$(OUT)/transient-%.svg)
-TRANSIENT = n_rpm p_im_bar lambda t_em_c
-TITLE_n_rpm    = engine speed
-TITLE_p_im_bar = boost (intake manifold pressure)
-TITLE_lambda   = excess-air ratio (smoke limit at lambda_min)
-TITLE_t_em_c   = exhaust temperature before the turbine
+           $(OUT)/transient.svg $(OUT)/tno-map.svg $(OUT)/tno-measured.svg
 
 figures: $(FIGURES) $(OUT)/report.md
 
@@ -190,13 +187,34 @@ $(OUT)/fig8.svg: $(OUT)/paper-grid.csv $(SVGPLOT)
 	    --title 'Fig. 8: BSFC surface predicted by the forest' \
 	    --caption '$(SYN).' $(OUT)/paper-grid.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
-$(OUT)/fig9.svg: $(OUT)/paper-grid.csv $(OUT)/paper-grid-measured.csv $(SVGPLOT)
+$(OUT)/fig9.svg: $(OUT)/paper-grid.csv $(OUT)/paper-grid-measured.csv $(PE)/full-load.csv $(SVGPLOT)
 	$(SVGPLOT) contour -x n_rpm -y pe_kw -z bsfc_g_kwh \
 	    --levels 198,200,203,206,210,215,220,230,240,260,290 \
+	    --envelope $(PE)/full-load.csv \
 	    --label 'predicted (forest)' --overlay $(OUT)/paper-grid-measured.csv \
 	    --overlay-label measured \
 	    --title 'Fig. 9: iso-BSFC lines, predicted over measured' \
 	    --caption '$(SYN).' $(OUT)/paper-grid.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+# The measured TNO engine beside the synthetic one: the forest's BSFC map
+# over the measured map's iso-lines, and the measured map alone, both
+# inside the engine's full-load curve.
+$(OUT)/tno-grid.csv: $(OUT)/tno.rf $(TNO)/engine.conf $(TNO)/full-load.csv $(BSFCGRID)
+	$(BSFCGRID) -e $(TNO)/engine.conf -m $(OUT)/tno.rf $(TNOGRID) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/tno-map.svg: $(OUT)/tno-grid.csv $(TNO)/universal.csv $(TNO)/full-load.csv $(SVGPLOT)
+	$(SVGPLOT) contour -x n_rpm -y pe_kw -z bsfc_g_kwh --envelope $(TNO)/full-load.csv \
+	    --label 'predicted (forest)' --overlay $(TNO)/universal.csv --overlay-label measured \
+	    --title 'TNO engine: iso-BSFC lines, forest over the measured points' \
+	    --caption '$(TNOCAP). Forest: 100 trees, minleaf 1, on an 8:2 split of the 82 points.' \
+	    $(OUT)/tno-grid.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/tno-measured.svg: $(TNO)/universal.csv $(TNO)/full-load.csv $(SVGPLOT)
+	@mkdir -p $(@D)
+	$(SVGPLOT) contour -x n_rpm -y pe_kw -z bsfc_g_kwh --envelope $(TNO)/full-load.csv \
+	    --label measured --title 'TNO engine: the measured BSFC map' \
+	    --caption '$(TNOCAP). Iso-lines over the triangulated test-bed points.' \
+	    $(TNO)/universal.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 # Fig. 10: the engine model on the load characteristics, speed imposed, with
 # the Method 1 map (built from the forest's training rows) and the forest.
@@ -222,7 +240,7 @@ $(OUT)/fig10.csv: $(OUT)/loadchar-map.csv $(OUT)/loadchar-rf.csv
 
 $(OUT)/fig10.svg: $(OUT)/fig10.csv $(SVGPLOT)
 	$(SVGPLOT) line -x pe_kw -y bsfc_meas_g_kwh,bsfc_map_g_kwh,bsfc_rf_g_kwh --facet n_line_rpm \
-	    --band-pct 5 --style bsfc_meas_g_kwh=markers,band,label='measured (5 % band)' \
+	    --free-x --band-pct 5 --style bsfc_meas_g_kwh=markers,band,label='measured (5 % band)' \
 	    --style bsfc_map_g_kwh=dashed,label='Method 1 (map)' \
 	    --style bsfc_rf_g_kwh=line,label='Method 2 (forest)' --width 1000 --height 680 \
 	    --title 'Fig. 10: simulated against measured BSFC on the load characteristics' \
@@ -230,7 +248,7 @@ $(OUT)/fig10.svg: $(OUT)/fig10.csv $(SVGPLOT)
 	    $(OUT)/fig10.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 $(OUT)/fig10-error.svg: $(OUT)/fig10.csv $(SVGPLOT)
-	$(SVGPLOT) line -x pe_kw -y err_map_pct,err_rf_pct --facet n_line_rpm --yrange -6:6 \
+	$(SVGPLOT) line -x pe_kw -y err_map_pct,err_rf_pct --facet n_line_rpm --free-x --yrange -6:6 \
 	    --style err_map_pct=dashed,markers,label='Method 1 (map)' \
 	    --style err_rf_pct=line,markers,label='Method 2 (forest)' --width 1000 --height 680 \
 	    --ylabel 'BSFC error, simulated - measured [%]' \
@@ -242,7 +260,8 @@ $(OUT)/fig10-summary.md: $(OUT)/loadchar-map.csv $(OUT)/loadchar-rf.csv $(MVEMSI
 	sh data/report.sh -s $(MVEMSIM) $(OUT) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 # Transients with the forest in the loop: a torque step sequence on the dyno
-# and a propeller-law acceleration from idle; one chart per quantity.
+# and a propeller-law acceleration from idle; one figure of stacked panels
+# (speed, boost, lambda, exhaust temperature) over a shared time axis.
 SCN = $(PE)/scenarios
 $(OUT)/transient-load-step.csv: $(SCN)/load-step.csv $(OUT)/eta.rf $(PE)/engine.conf $(MVEMSIM)
 	$(MVEMSIM) -e $(PE)/engine.conf --eta rf:$(OUT)/eta.rf --interval 0.05 \
@@ -259,9 +278,10 @@ $(OUT)/transient.csv: $(OUT)/transient-load-step.csv $(OUT)/transient-prop-accel
 	      "propeller law from 900 to 1500 r/min") }' \
 	    $(OUT)/transient-load-step.csv $(OUT)/transient-prop-accel.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
-$(OUT)/transient-%.svg: $(OUT)/transient.csv $(SVGPLOT)
-	$(SVGPLOT) line -x t_s -y $* -g scenario --height 420 \
-	    --title 'Transients with the forest in the loop: $(TITLE_$*)' \
+$(OUT)/transient.svg: $(OUT)/transient.csv $(SVGPLOT)
+	$(SVGPLOT) line -x t_s -y n_rpm,p_im_bar,lambda,t_em_c -g scenario --stack \
+	    --width 900 --height 820 \
+	    --title 'Transients with the forest in the loop: speed, boost, excess-air ratio, exhaust temperature' \
 	    --caption '$(SYN). mvem-sim, RK4, scenarios in $(SCN).' \
 	    $(OUT)/transient.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
@@ -299,7 +319,7 @@ clean:
 
 help:
 	@echo "make              build the tools into $(B)/bin"
-	@echo "make figures      run the paper's pipeline on data/ into out/ (figures, report)"
+	@echo "make figures      run the paper's pipeline on data/ into out/ (figures of both engines, report)"
 	@echo "make check        run the test suite (T=tool or T=tool/case for part of it)"
 	@echo "make regen        rewrite the expected files of the case T=tool/case"
 	@echo "make sanitize     run the test suite under ASan and UBSan"

@@ -5,7 +5,9 @@
 #include <string.h>
 
 #include "err.h"
+#include "num.h"
 #include "opt.h"
+#include "progress.h"
 #include "rf.h"
 #include "rfcli.h"
 
@@ -16,9 +18,11 @@ static const char synopsis[] =
     "                [--sweep param=a:b[:step]] [--split-out file]\n"
     "                [--max-depth n] [--mse-stop x] [--sample-fraction f]\n"
     "                [--no-replace] [--leaf-rule draws|rows] [--no-normalize]\n"
-    "                [--no-importance] [--skip-missing] [--progress]\n"
-    "                [--smooth] [--local linear|quadratic]\n"
-    "                [--leaf constant|linear] [--penalty x[,y]] [file]";
+    "                [--no-importance] [--skip-missing]\n"
+    "                [--progress | --no-progress] [--smooth]\n"
+    "                [--local linear|quadratic]"
+    " [--leaf constant|linear]\n"
+    "                [--penalty x[,y]] [file]";
 
 /* The value of an option that takes one of two words. */
 static int
@@ -82,7 +86,8 @@ help(void)
 "      --no-normalize      --mse-stop in target units, not Eq. 5's\n"
 "      --no-importance     skip the OOB permutation importance\n"
 "      --skip-missing      drop rows with a missing value\n"
-"      --progress          show progress on stderr\n"
+"      --progress          show progress on stderr (default: when it is\n"
+"                          a terminal); --no-progress never\n"
 "      --smooth            smooth forest: local linear or quadratic, on OOB\n"
 "      --local K           local regression on the forest weights: linear,\n"
 "                          quadratic (the penalty chosen on OOB)\n"
@@ -114,6 +119,7 @@ main(int argc, char **argv)
 		{ "skip-missing", OPT_NOARG, 14 }, { "progress", OPT_NOARG, 15 },
 		{ "smooth", OPT_NOARG, 16 }, { "local", OPT_ARG, 17 },
 		{ "leaf", OPT_ARG, 18 }, { "penalty", OPT_ARG, 19 },
+		{ "no-progress", OPT_NOARG, 20 },
 		{ NULL, 0, 0 }
 	};
 	struct opt_state st = { 1, NULL, NULL, 0, "" };
@@ -127,7 +133,8 @@ main(int argc, char **argv)
 	o.delim = ',';
 	o.header = 1;
 	rf_params_default(&o.prm);
-	o.penalty = NAN;
+	o.penalty = NUM_NAN;
+	o.prm.progress = PROGRESS_AUTO;
 	while ((c = opt_next(&st, argc, argv, "Hhtd:p:x:y:n:l:s:j:o:",
 	    longopts)) != -1) {
 		switch (c) {
@@ -175,7 +182,8 @@ main(int argc, char **argv)
 		case 12: o.prm.normalize = 0; break;
 		case 13: o.prm.importance = 0; break;
 		case 14: o.skip_missing = 1; break;
-		case 15: o.prm.progress = 1; break;
+		case 15: o.prm.progress = PROGRESS_ON; break;
+		case 20: o.prm.progress = PROGRESS_OFF; break;
 		case 16: smooth = 1; break;
 		case 17: local = 1u << choose(st.name, st.arg, "linear",
 			    RF_SMOOTH_LINEAR, "quadratic", RF_SMOOTH_QUADRATIC);

@@ -12,9 +12,10 @@
 static const char synopsis[] =
     "line|scatter|contour|surface [-Hht] [-d delim] [-x col] [-y cols]\n"
     "                [-z col] [-g col] [--group-step s] [--facet col]\n"
-    "                [--facet-step s] [--free-x] [--band lo,hi]\n"
-    "                [--band-pct p] [--ref y=x] [--style name=spec]\n"
-    "                [--vline x[=label]] [--levels list] [--nlevels n]\n"
+    "                [--facet-step s] [--free-x] [--free-y] [--stack]\n"
+    "                [--band lo,hi] [--band-pct p] [--ref y=x]\n"
+    "                [--style name=spec] [--vline x[=label]] [--levels list]\n"
+    "                [--nlevels n] [--levels-step s] [--envelope file]\n"
     "                [--overlay file] [--label text] [--overlay-label text]\n"
     "                [--inside col] [--view az,el] [--xrange a:b]\n"
     "                [--yrange a:b] [--zrange a:b] [--title text]\n"
@@ -44,7 +45,8 @@ help(void)
 "  -x, -y, -z COL      columns (contour and surface: n_rpm, pe_kw, bsfc_g_kwh)\n"
 "  -g COL              one series per value (colour); --group-step S rounds\n"
 "  --facet COL         one panel per value; --facet-step S rounds;\n"
-"                      --free-x: each panel fits its own x range\n"
+"                      --free-x, --free-y: each panel fits its own range\n"
+"  --stack             one panel per -y column, stacked over a shared x axis\n"
 "  --band LO,HI        shaded band between two columns; --band-pct P: +-P %\n"
 "  --ref y=x           the line y = x, with equal x and y ranges\n"
 "  --style NAME=SPEC   look of a series (NAME: y column, group, or col/group);\n"
@@ -52,7 +54,11 @@ help(void)
 "                      marker=circle|square|triangle|diamond|down|cross,\n"
 "                      width=W,label=TEXT (last)\n"
 "  --vline X[=LABEL]   a dashed vertical marker line (up to 8)\n"
-"  --levels A,B,...    contour levels; --nlevels N: about N automatic ones\n"
+"  --levels A,B,...    contour levels (default: steps of 1, 2, 3, 5, 7.5, 10,\n"
+"                      15, 20, 30, 50 ... % above the minimum); --nlevels N:\n"
+"                      about N round ones; --levels-step S: multiples of S\n"
+"  --envelope FILE     full-load curve (x column, y or its _max form): a\n"
+"                      smooth line, nothing drawn above it\n"
 "  --label, --overlay-label TEXT  names of the two contour data sets\n"
 "  --inside COL        rows where COL is 0 are outside (default 'inside')\n"
 "  --view AZ,EL        surface view angles in degrees (default -130,30)\n"
@@ -171,6 +177,11 @@ option(struct svgp_opts *o, int c, const struct opt_state *st)
 	case 25: o->width_px = opt_num_arg(st->name, a, 200, 4000); break;
 	case 26: o->height_px = opt_num_arg(st->name, a, 150, 4000); break;
 	case 27: o->free_x = 1; break;
+	case 30: o->levels_step = opt_num_arg(st->name, a, 1e-300, 1e300);
+		break;
+	case 31: o->envelope = a; break;
+	case 28: o->free_y = 1; break;
+	case 29: o->stack = 1; break;
 	}
 }
 
@@ -194,6 +205,8 @@ main(int argc, char **argv)
 		{ "ylabel", OPT_ARG, 22 }, { "zlabel", OPT_ARG, 23 },
 		{ "legend", OPT_ARG, 24 }, { "width", OPT_ARG, 25 },
 		{ "height", OPT_ARG, 26 }, { "free-x", OPT_NOARG, 27 },
+		{ "free-y", OPT_NOARG, 28 }, { "stack", OPT_NOARG, 29 },
+		{ "levels-step", OPT_ARG, 30 }, { "envelope", OPT_ARG, 31 },
 		{ NULL, 0, 0 }
 	};
 	struct opt_state st = { 1, NULL, NULL, 0, "" };

@@ -175,7 +175,8 @@ struct rf_params {
 	int importance;		/* compute OOB permutation importance */
 	int keep_inbag;		/* keep the bootstrap counts (tests) */
 	int oob_curve;		/* fill rf_fit's oob_curve (0: NULL) */
-	int progress;		/* progress on stderr */
+	int progress;		/* trees grown on stderr: a PROGRESS_
+				   mode of progress.h (PROGRESS_OFF) */
 	int smooth;		/* RF_SMOOTH_NONE (the paper's forest) .. */
 	double penalty;		/* its slopes' ridge penalty, >= 0 or
 				   HUGE_VAL */

@@ -23,6 +23,9 @@ struct svgp_opts {
 	double band_pct;		/* +- percent band (0: none) */
 	int ref_yx;			/* draw y = x, equal x and y ranges */
 	int free_x;			/* each facet fits its own x range */
+	int free_y;			/* each facet fits its own y range */
+	int stack;			/* one panel per y column, stacked
+					 * over one shared x axis */
 	const char *title, *caption;
 	const char *xlabel, *ylabel, *zlabel;
 	double width_px, height_px;
@@ -33,7 +36,10 @@ struct svgp_opts {
 	size_t nvline;
 	double xlo, xhi, ylo, yhi, zlo, zhi;	/* fixed ranges */
 	const char *levels;		/* contour levels, a comma list */
-	int nlevels;			/* about this many automatic levels */
+	int nlevels;			/* about this many round levels (0:
+					 * relative steps above the minimum) */
+	double levels_step;		/* levels at its multiples (0: none) */
+	const char *envelope;		/* full-load curve file, or NULL */
 	const char *label, *overlay_label;	/* contour data set names */
 	const char *inside;		/* mask column (0: outside) */
 	double azimuth_deg, elevation_deg;	/* surface view */

@@ -487,6 +487,7 @@ predict_file(struct rf_model *m, const char *path)
 	struct rf_pred_opts o;
 	size_t tries = m->table_tries, sorts = m->table_sorts;
 	FILE *out = tmpfile();
+	size_t missing;
 
 	memset(&o, 0, sizeof(o));
 	o.input = path;
@@ -494,7 +495,7 @@ predict_file(struct rf_model *m, const char *path)
 	o.header = 1;
 	o.compile = 1;
 	o.nthreads = 1;
-	rf_predict_run(m, &o, out);
+	rf_predict_run(m, &o, out, &missing);
 	fclose(out);
 	return (m->table_tries - tries) * 10 + m->table_sorts - sorts;
 }
