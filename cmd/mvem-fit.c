@@ -33,7 +33,7 @@ help(void)
 "      --progress        a line per stage on standard error\n"
 "  -d, --delimiter C     field delimiter (default ','); -t for TAB\n"
 "  -H, --no-header       not allowed: the columns are found by name\n"
-"  -h, --help; --version\n", stdout);
+"  -h, --help; -V, --version\n", stdout);
 }
 
 int

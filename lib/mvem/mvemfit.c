@@ -124,6 +124,18 @@ static void second_states(struct fit *f);
 static void errors(struct fit *f);
 static void bsfc_loop(struct fit *f);
 
+/* Set parameter k from a sub-model fit unless --fix holds it; the key's
+ * note then says how it was obtained. */
+static int
+stage_set(struct fit *f, enum fit_par k, double v)
+{
+	if (f->o->fixed != NULL && f->o->fixed[k])
+		return 0;
+	f->v[k] = v;
+	f->how[fp_info[k].key] = HOW_STAGE;
+	return 1;
+}
+
 enum eng_key
 fit_par_key(enum fit_par k)
 {
@@ -709,11 +721,9 @@ stage_ve(struct fit *f)
 		for (i = 0; i < m; i++)
 			memmove(a + ncol * i, a + 3 * i, ncol * sizeof(double));
 	if (lsq_linear(a, b, m, ncol, c) == 0) {
-		f->v[FP_VE0] = c[0];
-		f->v[FP_VE1] = ncol > 1 ? c[1] : 0;
-		f->v[FP_VE2] = ncol > 2 ? c[2] : 0;
-		f->how[ENG_K_ve_e0] = f->how[ENG_K_ve_e1] =
-		    f->how[ENG_K_ve_e2] = HOW_STAGE;
+		stage_set(f, FP_VE0, c[0]);
+		stage_set(f, FP_VE1, ncol > 1 ? c[1] : 0);
+		stage_set(f, FP_VE2, ncol > 2 ? c[2] : 0);
 	}
 	free(a);
 	PROGRESS(f, "stage 1: volumetric efficiency from %g points (e0 %g)",
@@ -752,11 +762,10 @@ stage_cooler(struct fit *f)
 	/* without a spread of compressor temperatures only eps is fitted */
 	if (m >= MIN_POINTS && tmax - tmin > 20 && lsq_linear(a, b, m, 2, c)
 	    == 0 && c[0] < 1 && c[0] > 0) {
-		f->v[FP_COOL] = fmin(fmax(1 - c[0], fp_info[FP_COOL].lo),
-		    fp_info[FP_COOL].hi);
-		f->v[FP_TCOOL] = fmin(fmax(c[1] / (1 - c[0]),
-		    fp_info[FP_TCOOL].lo), fp_info[FP_TCOOL].hi);
-		f->how[ENG_K_cool_eff] = f->how[ENG_K_t_cool_k] = HOW_STAGE;
+		stage_set(f, FP_COOL, fmin(fmax(1 - c[0], fp_info[FP_COOL].lo),
+		    fp_info[FP_COOL].hi));
+		stage_set(f, FP_TCOOL, fmin(fmax(c[1] / (1 - c[0]),
+		    fp_info[FP_TCOOL].lo), fp_info[FP_TCOOL].hi));
 		PROGRESS(f, "stage 2: charge-air cooler from %zu points (eps "
 		    "%g, coolant %g K)", m, f->v[FP_COOL], f->v[FP_TCOOL]);
 	}
@@ -799,12 +808,10 @@ stage_wall_loss(struct fit *f)
 	    c) == 0) {
 		if (!(qmax - qmin > 0.2))
 			c[1] = 0;
-		f->v[FP_XIW] = fmin(fmax(c[0], fp_info[FP_XIW].lo),
-		    fp_info[FP_XIW].hi);
-		f->v[FP_XIQ] = fmin(fmax(c[1], fp_info[FP_XIQ].lo),
-		    fp_info[FP_XIQ].hi);
-		f->how[ENG_K_wall_loss_frac] = f->how[ENG_K_wall_loss_load] =
-		    HOW_STAGE;
+		stage_set(f, FP_XIW, fmin(fmax(c[0], fp_info[FP_XIW].lo),
+		    fp_info[FP_XIW].hi));
+		stage_set(f, FP_XIQ, fmin(fmax(c[1], fp_info[FP_XIQ].lo),
+		    fp_info[FP_XIQ].hi));
 		PROGRESS(f, "stage 3: wall-loss fraction from %zu points (xi_w "
 		    "%g, per p.u. fuel %g)", m, f->v[FP_XIW], f->v[FP_XIQ]);
 	}
@@ -920,13 +927,10 @@ stage_compressor(struct fit *f)
 	}
 	psi = (lo + hi) / 2;
 	if (comp_cost(p, c, m, psi, coef) < HUGE_VAL) {
-		f->v[FP_PSI] = psi;
-		f->v[FP_A0] = coef[0];
-		f->v[FP_A1] = coef[1];
-		f->v[FP_A2] = coef[2];
-		f->how[ENG_K_comp_psi_max] = f->how[ENG_K_comp_a0_kg_s] =
-		    f->how[ENG_K_comp_a1_kg_s] = f->how[ENG_K_comp_a2_kg_s] =
-		    HOW_STAGE;
+		stage_set(f, FP_PSI, psi);
+		stage_set(f, FP_A0, coef[0]);
+		stage_set(f, FP_A1, coef[1]);
+		stage_set(f, FP_A2, coef[2]);
 	}
 	free(c);
 	PROGRESS(f, "stage 4: compressor speed lines from %g points "
@@ -1020,14 +1024,11 @@ start_turbine(struct fit *f)
 	fl = mvem_turb_flow(p, p->t_pilin);
 	fpi = pit <= p->t_pilin ? mvem_turb_flow(p, pit) :
 	    fl * (1 - pit) / (1 - p->t_pilin);
-	f->v[FP_AT] = wt / (pem * fpi / sqrt(p->r_e * tem));
+	stage_set(f, FP_AT, wt / (pem * fpi / sqrt(p->r_e * tem)));
 	/* regime 2: a wide-open wastegate holds the highest target */
-	f->v[FP_WGA] = (f->regime == 2 ? 3 : 1) * f->v[FP_AT];
-	f->v[FP_WGO] = (f->regime == 2 ? 0.95 : 0.96) * pmax / 1e3;
-	f->v[FP_WGF] = (f->regime == 2 ? 1.05 : 1.06) * pmax / 1e3;
-	f->how[ENG_K_turb_area_m2] = f->how[ENG_K_wg_area_m2] =
-	    f->how[ENG_K_wg_p_open_kpa] = f->how[ENG_K_wg_p_full_kpa] =
-	    HOW_STAGE;
+	stage_set(f, FP_WGA, (f->regime == 2 ? 3 : 1) * f->v[FP_AT]);
+	stage_set(f, FP_WGO, (f->regime == 2 ? 0.95 : 0.96) * pmax / 1e3);
+	stage_set(f, FP_WGF, (f->regime == 2 ? 1.05 : 1.06) * pmax / 1e3);
 	PROGRESS(f, "stage 5: turbine area %g m2 from the power balance at "
 	    "%g r/min", f->v[FP_AT], f->pt[b].n_rpm);
 }
@@ -1075,12 +1076,16 @@ pseudo_targets(struct fit *f)
 			tim = tc - p->cool_eff * (tc - p->t_cool);
 		}
 		f->target[i * FO_NMEAS + FO_PIM] = pim;
+		if (w > f->size_air) {
+			f->size_air = w;
+			f->size_pim = pim;
+		}
 		/* the wall loss that keeps this point at 700 C (E10) */
 		k = p->hu_cpe * f->pt[i].mf_kg_s / (w + f->pt[i].mf_kg_s);
 		xi = fmax(xi, 1 - f->pt[i].eta_i - (700 + T0 - tim) / k);
 	}
-	f->v[FP_XIW] = fmin(fmax(xi, 0.05), 0.35);
-	f->how[ENG_K_wall_loss_frac] = HOW_SCALED;
+	if (stage_set(f, FP_XIW, fmin(fmax(xi, 0.05), 0.35)))
+		f->how[ENG_K_wall_loss_frac] = HOW_SCALED;
 	free(f->note[ENG_K_wall_loss_frac]);
 	f->note[ENG_K_wall_loss_frac] = estrdup("the hottest full-load point "
 	    "at 700 C before the turbine with the lambda rule (bounded to "
@@ -1123,16 +1128,13 @@ static void
 size_compressor(struct fit *f)
 {
 	struct mvem_par q;
-	double lo = 0.2, hi = 5, k = 1, mu, wmax = 0, pic = 1, ms = 0;
-	size_t i;
+	double lo = 0.2, hi = 5, k = 1, mu, wmax, pic, ms = 0;
 	int it;
 
-	for (i = 0; i < f->npt; i++)
-		if (target(f, i, FO_AIR) > wmax) {
-			wmax = target(f, i, FO_AIR);
-			pic = fmax(target(f, i, FO_PIM) * f->par.k_pic, 1);
-		}
-	if (!(wmax > 0))
+	wmax = f->size_air;
+	pic = fmax(f->size_pim * f->par.k_pic, 1);
+	if (!(wmax > 0) || (f->o->fixed != NULL && (f->o->fixed[FP_A0] ||
+	    f->o->fixed[FP_A1] || f->o->fixed[FP_A2])))
 		return;
 	for (it = 0; it < 60; it++) {
 		k = sqrt(lo * hi);
@@ -1216,6 +1218,19 @@ choose_free(struct fit *f)
 			f->free_[k] = 0;
 			f->why_fixed[k] = "--fix";
 		}
+}
+
+/* The largest target of output k over the fitted points (SI). */
+static double
+max_target(const struct fit *f, int k)
+{
+	double m = 0;
+	size_t i;
+
+	for (i = 0; i < f->npt; i++)
+		if (f->pt[i].train && target(f, i, k) > m)
+			m = target(f, i, k);
+	return m;
 }
 
 /* The number of residuals: one per fitted point and target. */
@@ -1324,6 +1339,13 @@ whole_fit(struct fit *f)
 		 * a larger one makes the boost loop as stiff as a switch */
 		if (k == FP_WGA)
 			hi[j] = 3 * f->v[FP_AT];
+		/* it opens within the boost the data reach (above them it
+		 * is a closed wastegate): the fit cannot lose it at a
+		 * bound where no point feels it */
+		if (k == FP_WGO) {
+			lo[j] = fmax(lo[j], 0.7 * max_target(f, FO_PIM) / 1e3);
+			hi[j] = fmin(hi[j], 1.2 * max_target(f, FO_PIM) / 1e3);
+		}
 		if (k == FP_WGO || k == FP_WGF)
 			typ[j] = 10;
 		else
@@ -1470,10 +1492,12 @@ bsfc_loop(struct fit *f)
 }
 
 /*
- * The check that the steady states are the model's only ones: at every
- * full-load point the model is marched from a cold start (as a test bed
- * would run it up) and must arrive where Newton's method did; a second,
- * stalled state (a turbocharger too slow to spool up) is reported.
+ * The check that the steady states are the ones a test bed reaches: at
+ * every full-load point the model is marched from the steady state of
+ * the point below it on its speed line (the load raised in one step, as
+ * a load characteristic is run, ascending), and must arrive where
+ * Newton's method did; a second, stalled state (a turbocharger that
+ * cannot spool up) is reported.
  */
 static void
 second_states(struct fit *f)
@@ -1481,32 +1505,43 @@ second_states(struct fit *f)
 	struct mvem_in in;
 	struct mvem_sim s;
 	struct mvem_steady c;
+	size_t *ord = chain_order(f), i, j, k;
 	double x[MVEM_NX], pn;
-	size_t i;
 
 	mvem_steady_default(&c);
 	memset(&in, 0, sizeof(in));
 	in.mode = MVEM_FUEL;
-	for (i = 0; i < f->npt; i++) {
+	for (k = 0; k < f->npt; k++) {
+		i = ord[k];
 		if (!f->conv[i] || !is_full_load(f, i))
 			continue;
+		j = k > 0 ? ord[k - 1] : i;
+		if (j == i || !f->conv[j] || f->pt[i].n_rpm - f->pt[j].n_rpm >
+		    LINE_GAP)
+			mvem_cold_state(&f->par, f->pt[i].n_rpm, f->pt[i].q_pu,
+			    x);
+		else
+			memcpy(x, f->x + j * MVEM_NX, sizeof(x));
+		x[MVEM_WE] = f->pt[i].n_rpm * NUM_PI / 30;
 		in.n_set_rpm = f->pt[i].n_rpm;
 		in.q_fix_pu = f->pt[i].q_pu;
 		in.src = &f->pt[i].src;
-		mvem_cold_state(&f->par, f->pt[i].n_rpm, f->pt[i].q_pu, x);
 		mvem_sim_init(&s, &f->par, &in, x, MVEM_H_STEADY / 4,
 		    f->pt[i].pe_kw);
 		pn = f->x[i * MVEM_NX + MVEM_PIM];
-		if (!mvem_run_steady_quiet(&s, &c) ||
-		    fabs(s.x[MVEM_PIM] - pn) > 0.01 * pn) {
+		/* a march still moving after the time-out but within 1 %
+		 * of Newton's state has found the same one */
+		(void)mvem_run_steady_quiet(&s, &c);
+		if (!(fabs(s.x[MVEM_PIM] - pn) <= 0.01 * pn)) {
 			f->second++;
-			warnx("%g r/min, %g kW: marched from a cold start, the "
-			    "model settles at p_im %.3g bar, not at Newton's "
-			    "%.3g bar (a second steady state)",
+			warnx("%g r/min, %g kW: marched from the point below, "
+			    "the model settles at p_im %.3g bar, not at "
+			    "Newton's %.3g bar (a second steady state)",
 			    f->pt[i].n_rpm, f->pt[i].pe_kw, s.x[MVEM_PIM] / 1e5,
 			    pn / 1e5);
 		}
 	}
+	free(ord);
 }
 
 /*
@@ -1545,8 +1580,8 @@ finish(struct fit *f)
 		f->defaults[ENG_K_lambda_min] = NULL;
 		f->how[ENG_K_lambda_min] = HOW_SCALED;
 		free(f->note[ENG_K_lambda_min]);
-		f->note[ENG_K_lambda_min] = estrdup("0.9 x the leanest "
-		    "full-load lambda");
+		f->note[ENG_K_lambda_min] = estrdup("0.9 x the lowest "
+		    "full-load lambda (bounded to 1.05-1.6)");
 	}
 	second_states(f);
 	bsfc_loop(f);

@@ -38,6 +38,9 @@ struct fit {
 	/* errors: [set 0 train, 1 held out][output] */
 	double err_mean[2][FO_N], err_max[2][FO_N], err_bias[2][FO_N];
 	size_t err_n[2][FO_N];
+	double size_air, size_pim;	/* fuel-map regime: the point of
+					   most air the compressor is
+					   sized for */
 	double cost0, cost;
 	int iters;
 	size_t second;			/* full-load points with a second,

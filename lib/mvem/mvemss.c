@@ -35,7 +35,7 @@ static void eval(struct ss_ctx *c, const double *z, double *r,
     struct mvem_out *o);
 static int newton(struct ss_ctx *c, double *z, struct mvem_out *o);
 static int march(const struct mvem_par *p, const struct mvem_in *in,
-    double *x);
+    double *x, int *limiter);
 static void to_z(const struct ss_ctx *c, const double *x, double *z);
 static void finish(const struct ss_ctx *c, const double *z, double *x,
     struct mvem_out *o);
@@ -132,11 +132,13 @@ newton(struct ss_ctx *c, double *z, struct mvem_out *o)
 
 /*
  * March the model (with its lags and limiters) from x until the state
- * and its rate are steady to 1e-6 over a 3 s window; 0 when it leaves
- * the domain or does not settle.
+ * is steady to 1e-6 over a 3 s window, or for SS_MARCH_S; the limiters
+ * active at the end into *limiter.  0 when it leaves the domain even at
+ * the smallest step.
  */
 static int
-march(const struct mvem_par *p, const struct mvem_in *in, double *x)
+march(const struct mvem_par *p, const struct mvem_in *in, double *x,
+    int *limiter)
 {
 	struct mvem_sim s;
 	double old[MVEM_NX], t_next = 3, h = MVEM_H_STEADY;
@@ -165,6 +167,7 @@ march(const struct mvem_par *p, const struct mvem_in *in, double *x)
 		t_next += 3;
 	}
 	memcpy(x, s.x, sizeof(s.x));
+	*limiter = s.out.limiter;
 	return 1;
 }
 
@@ -227,7 +230,7 @@ mvem_steady_solve(const struct mvem_par *p, const struct mvem_in *in,
 	struct ss_ctx c;
 	double z[SS_MAXU], z0[SS_MAXU], r[SS_MAXU], xm[MVEM_NX];
 	struct mvem_out o0;
-	int it, which;
+	int it, which, lim = 0;
 
 	memset(&c, 0, sizeof(c));
 	c.par = *p;
@@ -256,39 +259,34 @@ mvem_steady_solve(const struct mvem_par *p, const struct mvem_in *in,
 	c.w_ref = o0.w_e + o0.mf_kg_s > 1e-4 ? o0.w_e + o0.mf_kg_s : 1e-4;
 	c.p_ref = o0.p_c_w > 0.01 * p->p_r_w ? o0.p_c_w : 0.01 * p->p_r_w;
 	it = newton(&c, z, o);
-	if (c.nu == 4 && (it < 0 || z[3] > fuel_limit(&c.par, o, &which))) {
-		/* the demanded power is out of reach (or Newton lost its
-		 * way chasing it): the fuel at its limit, as the model's
-		 * limiters would hold it */
+	if (c.nu == 4 && it >= 0 && z[3] > fuel_limit(&c.par, o, &which)) {
+		/* the demanded power is out of reach: the fuel at its
+		 * limit, as the model's limiters would hold it */
 		c.limited = 1;
-		if (it < 0)
-			memcpy(z, z0, sizeof(z));
 		z[3] = fuel_limit(&c.par, o, &which);
 		it = newton(&c, z, o);
-		if (it >= 0 && z[3] < 0)
-			it = -1;
 	}
 	if (it < 0) {
-		/* march the full model from the start, then polish */
+		/* march the full model from the start, then polish: on
+		 * the fuel limit where the march ended on it */
 		memcpy(xm, x, sizeof(xm));
 		xm[MVEM_WE] = c.n_rpm * NUM_PI / 30;
 		if (c.nu == 4)
 			xm[MVEM_XI] = xm[MVEM_QACT] = z0[3];
-		if (!march(p, in, xm))
+		if (!march(p, in, xm, &lim))
 			return -1;
 		to_z(&c, xm, z);
-		c.limited = 0;
+		c.limited = c.nu == 4 && (lim & (MVEM_LIM_QMAX |
+		    MVEM_LIM_SMOKE));
+		if (c.limited)
+			z[3] = xm[MVEM_XI];
 		it = newton(&c, z, o);
-		if (c.nu == 4 && (it < 0 || z[3] > fuel_limit(&c.par, o,
-		    &which))) {
-			c.limited = 1;
-			to_z(&c, xm, z);
-			it = newton(&c, z, o);
-		}
 		if (it < 0)
 			return -1;
 		it += SS_ITER;
 	}
+	if (c.nu == 4 && z[3] < 0)
+		return -1;
 	finish(&c, z, x, o);
 	return it;
 }
