@@ -112,7 +112,8 @@ TNOGRID  = --speed 560:2000:40 --power 10:360:10 --min-load 0.05
 TNOCAP   = TNO HDV test-bed engine, VECTO 40t demo: MEASURED map (EUPL, data/tno-40t)
 FIGURES  = $(OUT)/fig3.svg $(OUT)/fig4.svg $(OUT)/fig5.svg $(OUT)/fig7.svg \
            $(OUT)/fig8.svg $(OUT)/fig9.svg $(OUT)/fig10.svg $(OUT)/fig10-error.svg \
-           $(OUT)/transient.svg $(OUT)/tno-map.svg $(OUT)/tno-measured.svg
+           $(OUT)/transient.svg $(OUT)/tno-map.svg $(OUT)/tno-measured.svg \
+           $(OUT)/airpath.svg $(OUT)/tno-fig10.svg
 
 figures: $(FIGURES) $(OUT)/report.md
 
@@ -132,8 +133,9 @@ $(OUT)/eta.rf $(OUT)/paper-split.csv $(OUT)/paper-train.csv &: $(OUT)/paper-eta.
 	    $(OUT)/paper-eta.csv > $(OUT)/paper-train.csv.tmp && \
 	    mv $(OUT)/paper-train.csv.tmp $(OUT)/paper-train.csv
 
-$(OUT)/tno.rf $(OUT)/tno-train.csv &: $(OUT)/tno-eta.csv $(RFTRAIN)
-	$(RFTRAIN) $(RFOPT) -o $(OUT)/tno.rf $(OUT)/tno-eta.csv > $(OUT)/tno-train.csv.tmp && \
+$(OUT)/tno.rf $(OUT)/tno-split.csv $(OUT)/tno-train.csv &: $(OUT)/tno-eta.csv $(RFTRAIN)
+	$(RFTRAIN) $(RFOPT) -o $(OUT)/tno.rf --split-out $(OUT)/tno-split.csv \
+	    $(OUT)/tno-eta.csv > $(OUT)/tno-train.csv.tmp && \
 	    mv $(OUT)/tno-train.csv.tmp $(OUT)/tno-train.csv
 
 # Fig. 3: OOB error against the number of trees; Fig. 4: against minleaf.
@@ -259,6 +261,55 @@ $(OUT)/fig10-error.svg: $(OUT)/fig10.csv $(SVGPLOT)
 $(OUT)/fig10-summary.md: $(OUT)/loadchar-map.csv $(OUT)/loadchar-rf.csv $(MVEMSIM) data/report.sh
 	sh data/report.sh -s $(MVEMSIM) $(OUT) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
+# The air path mvem-fit calibrated (data/paper-engine/engine.conf is its
+# output, make engines): measured against simulated boost, lambda, exhaust
+# temperature and turbocharger speed, fitted and held-out points apart; and
+# the fit report of every shipped engine (data/engines.list).
+$(OUT)/paper-fit-points.csv: $(PE)/base.conf $(PE)/universal.csv $(PE)/full-load.csv $(MVEMFIT)
+	@mkdir -p $(@D)
+	$(MVEMFIT) $(FITOPT) -e $(PE)/base.conf --points $@ $(PE)/universal.csv > /dev/null
+
+$(OUT)/airpath.csv: $(OUT)/paper-fit-points.csv
+	awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) c[$$i] = i; \
+	    print "quantity,measured,simulated,set"; next } \
+	    { s = $$c["set"] == "train" ? "fitted" : "held out"; \
+	      print "boost [bar]", $$c["p_im_bar"], $$c["p_im_bar_sim"], s; \
+	      print "excess-air ratio", $$c["lambda"], $$c["lambda_sim"], s; \
+	      print "exhaust before the turbine [C]", $$c["t_em_c"], $$c["t_em_c_sim"], s; \
+	      print "turbocharger speed [r/min]", $$c["n_tc_rpm"], $$c["n_tc_rpm_sim"], s }' \
+	    $(OUT)/paper-fit-points.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/airpath.svg: $(OUT)/airpath.csv $(SVGPLOT)
+	$(SVGPLOT) scatter -x measured -y simulated -g set --facet quantity --free-x --free-y \
+	    --ref y=x --width 900 --height 700 \
+	    --title 'The air path calibrated by mvem-fit: simulated against measured' \
+	    --caption '$(SYN). Steady states at the measured fuel; 20 % of the points held out of the fit.' \
+	    $(OUT)/airpath.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/fit-reports.csv: data/engines.list $(MVEMFIT)
+	@mkdir -p $(@D)
+	@echo "engine,key,value" > $@.tmp
+	@grep -v '^#' data/engines.list | while read base pts out; do \
+	    $(MVEMFIT) $(FITOPT) -e data/$$base --report $@.one data/$$pts > /dev/null && \
+	    sed -n "2,\$$s|^|$$out,|p" $@.one >> $@.tmp || { rm -f $@.tmp $@.one; exit 1; }; \
+	done; rm -f $@.one; mv $@.tmp $@
+
+# Fig. 10 on the measured TNO map: the engine model with the forest
+# (Method 2) on the speed lines the map has most points on; the air path is
+# mvem-fit's scaled one (the map has no air-path data).
+TNOLINES = --speeds 1300,1600,1900 --speed-tol 25
+$(OUT)/tno-loadchar.csv: $(OUT)/tno.rf $(OUT)/tno-split.csv $(TNO)/engine.conf $(MVEMSIM)
+	$(MVEMSIM) --load-char $(TNOLINES) -e $(TNO)/engine.conf --eta rf:$(OUT)/tno.rf \
+	    $(OUT)/tno-split.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/tno-fig10.svg: $(OUT)/tno-loadchar.csv $(SVGPLOT)
+	$(SVGPLOT) line -x pe_kw -y bsfc_meas_g_kwh,bsfc_sim_g_kwh --facet n_line_rpm --free-x \
+	    --band-pct 5 --style bsfc_meas_g_kwh=markers,band,label='measured (5 % band)' \
+	    --style bsfc_sim_g_kwh=line,markers,label='Method 2 (forest)' --width 1000 --height 420 \
+	    --title 'Fig. 10 on a measured map: simulated against measured BSFC, TNO engine' \
+	    --caption '$(TNOCAP). Speed imposed; forest on an 8:2 split; air path scaled by mvem-fit.' \
+	    $(OUT)/tno-loadchar.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
 # Transients with the forest in the loop: a torque step sequence on the dyno
 # and a propeller-law acceleration from idle; one figure of stacked panels
 # (speed, boost, lambda, exhaust temperature) over a shared time axis.
@@ -287,7 +338,7 @@ $(OUT)/transient.svg: $(OUT)/transient.csv $(SVGPLOT)
 
 # The numbers: the paper's beside ours, for the paper engine and the TNO map.
 $(OUT)/report.md: data/report.sh $(OUT)/paper-train.csv $(OUT)/tno-train.csv $(OUT)/fig3.csv \
-    $(OUT)/fig4.csv $(OUT)/fig10-summary.md
+    $(OUT)/fig4.csv $(OUT)/fig10-summary.md $(OUT)/fit-reports.csv $(OUT)/tno-loadchar.csv
 	sh data/report.sh $(OUT) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 bench: $(BIN)

@@ -3,7 +3,8 @@
 # numbers beside ours.  usage: sh data/report.sh OUTDIR > report.md
 # Reads OUTDIR/paper-train.csv, tno-train.csv (rf-train key,value reports),
 # fig3.csv (trees,oob_mse), fig4.csv (minleaf,oob_mse) and, when present,
-# OUTDIR/fig10-summary.csv (the engine model's errors).
+# OUTDIR/fig10-summary.csv (the engine model's errors), tno-loadchar.csv
+# (Fig. 10 on the TNO map) and fit-reports.csv (mvem-fit per engine).
 #        sh data/report.sh -s MVEMSIM OUTDIR > fig10-summary.md
 # The second form makes the Fig. 10 error table from OUTDIR/loadchar-map.csv
 # and loadchar-rf.csv with `mvem-sim --summary`.
@@ -146,4 +147,63 @@ TNO
 if [ -f "$out/fig10-summary.md" ]; then
 	echo
 	cat "$out/fig10-summary.md"
+fi
+
+# Fig. 10 on the measured TNO map (Method 2), when made
+if [ -f "$out/tno-loadchar.csv" ]; then
+	cat <<TNOLC
+
+## Engine model on the measured TNO map (Fig. 10, Method 2)
+
+The TNO engine's air path is mvem-fit's scaled one (the map has no
+air-path data); the forest is the one above.  BSFC error of the engine
+model with the forest in the loop, speed imposed, on the speed lines with
+most points (relative error in %):
+
+TNOLC
+	awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+	{ s = $c["set"]; e = $c["err_pct"]; a = e < 0 ? -e : e
+	  n[s]++; sum[s] += a; if (a > mx[s]) mx[s] = a }
+	END { print "| set | points | mean abs error % | max abs error % |"
+	      print "| --- | ---: | ---: | ---: |"
+	      split("train test", o, " ")
+	      for (k = 1; k <= 2; k++) if ((s = o[k]) in n)
+		printf "| %s | %d | %.2f | %.2f |\n", s == "test" ? "held out" : "trained on", n[s], sum[s] / n[s], mx[s] }' \
+	    "$out/tno-loadchar.csv"
+fi
+
+# The air path mvem-fit calibrated, per shipped engine, when made
+if [ -f "$out/fit-reports.csv" ]; then
+	cat <<FIT
+
+## Air path calibrated by mvem-fit, every shipped engine
+
+Mean (max) relative error in % of each output on the fitted and the
+held-out points (20 % seeded hold-out, the rows rf-train holds out).  The
+paper engine's air-path data are SYNTHETIC (an independent reference air
+path with sensor scatter); the other engines have fuel maps only, so their
+air path is scaled, not validated, and only the BSFC through the model's
+fuel loop (Method 1 map of the fitted points) is compared.
+
+FIT
+	awk -F, 'NR == 1 { next }
+	{ e = $1; if (!(e in seen)) { seen[e] = 1; order[++ne] = e }; v[e, $2] = $3 }
+	END {
+		split("boost air lambda t_em n_tc t_im bsfc", o, " ")
+		printf "| engine | regime |"
+		for (k = 1; k <= 7; k++) printf " %s fitted | %s held out |", o[k], o[k]
+		printf "\n| --- | --- |"
+		for (k = 1; k <= 7; k++) printf " ---: | ---: |"
+		printf "\n"
+		for (i = 1; i <= ne; i++) {
+			e = order[i]
+			printf "| %s | %s |", e, v[e, "regime"] ~ /measurements/ ? "fitted" : "scaled"
+			for (k = 1; k <= 7; k++) for (s = 0; s < 2; s++) {
+				set = s ? "holdout" : "fit"
+				m = v[e, o[k] "_" set "_mean_pct"]
+				printf " %s |", m == "" ? "" : sprintf("%.2f (%.1f)", m, v[e, o[k] "_" set "_max_pct"])
+			}
+			printf "\n"
+		}
+	}' "$out/fit-reports.csv"
 fi

@@ -265,7 +265,7 @@ rf_predict_box(const struct rf_model *m, const double *x, double *lo,
 	if (m->prm.smooth != RF_SMOOTH_NONE) {
 		/* not constant on a cell: an empty box */
 		for (f = 0; f < m->p; f++)
-			lo[f] = hi[f] = NAN;
+			lo[f] = hi[f] = NUM_NAN;
 		return rf_predict(m, x);
 	}
 	cell_box(m, x, lo, hi, NULL);

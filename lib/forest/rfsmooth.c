@@ -6,6 +6,7 @@
 #include <threads.h>
 
 #include "err.h"
+#include "num.h"
 #include "rf.h"
 #include "rfint.h"
 
@@ -169,7 +170,7 @@ ridge0(const struct mom *a, size_t nb, size_t p, double l1, double l2)
 	size_t i, j, k;
 
 	if (!(a->M[0] > 0))
-		return NAN;
+		return NUM_NAN;
 	for (i = 0; i < nb; i++) {
 		for (j = i; j < nb; j++)
 			A[i][j] = A[j][i] = a->M[i * MAXB + j];
@@ -260,7 +261,7 @@ smooth_at(const struct rf_model *m, const double *x, const double *z0,
 			mom_add_leaf(m, kind, z0, e, k, &a, 1);
 	}
 	if (kind == RF_SMOOTH_LEAF)
-		return nt > 0 ? mean : (double)NAN;
+		return nt > 0 ? mean : (double)NUM_NAN;
 	return ridge0(&a, a.nb, m->p, l1, l2);
 }
 
@@ -339,7 +340,7 @@ oob_row(struct choice *c, size_t i, unsigned char *skip, double *x,
 		double *o = c->pred + i * c->ncand + k;
 
 		if (!any)
-			*o = NAN;
+			*o = NUM_NAN;
 		else if (c->ckind[k] == RF_SMOOTH_LEAF)
 			*o = lmean[k];
 		else
@@ -480,7 +481,7 @@ rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
 				cnt++;
 			}
 		}
-		s = cnt > 0 ? s / (double)cnt : (double)NAN;
+		s = cnt > 0 ? s / (double)cnt : (double)NUM_NAN;
 		if (s < best) {
 			best = s;
 			bestk = k;
@@ -494,7 +495,7 @@ rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
 		m->prm.smooth = ckind[bestk];
 		m->prm.penalty = clam[2 * bestk];
 		m->prm.penalty2 = clam[2 * bestk + 1];
-		m->oob_mse = best < HUGE_VAL ? best : (double)NAN;
+		m->oob_mse = best < HUGE_VAL ? best : (double)NUM_NAN;
 		for (i = 0; oob != NULL && i < n; i++)
 			oob[i] = c.pred[i * c.ncand + bestk];
 	} else {

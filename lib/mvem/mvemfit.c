@@ -232,7 +232,7 @@ read_points(struct fit *f, struct csv_reader *r)
 			die_at(csv_name(r), p->line, "bsfc_g_kwh %g outside "
 			    "[100, 10000] g/kWh", p->bsfc_g_kwh);
 		for (k = 0; k < FO_NMEAS; k++) {
-			p->meas[k] = NAN;
+			p->meas[k] = NUM_NAN;
 			if (cm[k] < 0)
 				continue;
 			v = csv_num(r, (size_t)cm[k]);
@@ -671,7 +671,7 @@ meas_air(const struct fit_point *p)
 		return p->meas[FO_AIR];
 	if (!isnan(p->meas[FO_LAMBDA]))
 		return p->meas[FO_LAMBDA] * 14.5 * p->mf_kg_s;
-	return NAN;
+	return NUM_NAN;
 }
 
 /*
@@ -1467,7 +1467,7 @@ bsfc_loop(struct fit *f)
 	f->map = mvem_map_from_points(mp, n, NULL);
 	free(mp);
 	for (i = 0; i < f->npt; i++)
-		f->bsfc_sim[i] = NAN;
+		f->bsfc_sim[i] = NUM_NAN;
 	if (f->map == NULL)
 		return;
 	memset(&src, 0, sizeof(src));
@@ -1622,16 +1622,16 @@ mvem_fit_run(const struct mvem_fit_opts *o, FILE *out)
 	f.bsfc_sim = ecalloc(f.npt, sizeof(double));
 	f.target = emalloc(f.npt * FO_NMEAS * sizeof(double));
 	for (i = 0; i < f.npt * FO_NMEAS; i++)
-		f.target[i] = NAN;
+		f.target[i] = NUM_NAN;
 	for (i = 0; i < f.npt && f.regime == 1; i++) {
 		for (k = 0; k < FO_NMEAS; k++)
 			f.target[i * FO_NMEAS + k] = f.pt[i].meas[k];
 		/* air flow once: lambda only where air is not measured */
 		if (!isnan(f.pt[i].meas[FO_AIR]))
-			f.target[i * FO_NMEAS + FO_LAMBDA] = NAN;
+			f.target[i * FO_NMEAS + FO_LAMBDA] = NUM_NAN;
 		else if (!isnan(f.pt[i].meas[FO_LAMBDA])) {
 			f.target[i * FO_NMEAS + FO_AIR] = meas_air(&f.pt[i]);
-			f.target[i * FO_NMEAS + FO_LAMBDA] = NAN;
+			f.target[i * FO_NMEAS + FO_LAMBDA] = NUM_NAN;
 		}
 	}
 	bad = (size_t)solve_chain(&f, &f.par, 0);

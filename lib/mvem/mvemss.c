@@ -243,7 +243,7 @@ mvem_steady_solve(const struct mvem_par *p, const struct mvem_in *in,
 	c.p_dem_w = in->p_dem_kw * 1e3;
 	c.nu = in->mode == MVEM_SPEED ? 4 : 3;
 	if (in->mode == MVEM_SPEED && mvem_src_uses_power(in->src))
-		c.in.eta_hold = mvem_src_eta(in->src, NAN, c.n_rpm,
+		c.in.eta_hold = mvem_src_eta(in->src, NUM_NAN, c.n_rpm,
 		    in->p_dem_kw);
 	if (c.nu == 3)
 		c.in.q_fix_pu = in->q_fix_pu;
