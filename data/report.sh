@@ -20,7 +20,9 @@ if [ "$1" = -s ]; then
 and 1500 r/min).  mvem-sim runs each measured point to steady state with the
 speed imposed and the governor holding the measured brake power.  Method 1
 takes eta_i from the eta_i(lambda, n) map built from the forest's training
-rows (\`mvem-sim --build-map\`, lambda from the model's own air path);
+rows (\`mvem-sim --build-map\`, lambda from the test bed's measured
+column, as a test bed's map is made), which in use meets the model's
+lambda: they differ by the error of the air path mvem-fit calibrated.
 Method 2 from the forest (rf:out/eta.rf).  Error = 100 (simulated -
 measured) / measured; "train" rows are the forest's training points,
 "test" its held-out points.

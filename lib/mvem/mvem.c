@@ -215,7 +215,9 @@ mvem_par_derive(struct mvem_par *p)
 	p->pimax_35 = fabs(1 / p->ka - 3.5) < 1e-12;
 	p->sqrt_tref_taf = sqrt(p->c_tref / p->t_amb);
 	p->k_pic = 1 / ((1 - p->eps_ic) * p->p_amb * (1 - p->eps_af));
-	p->k_wc = p->p_amb * (1 - p->eps_af) / p->c_pref / p->sqrt_tref_taf;
+	/* corrected flow m* = W sqrt(T_af / T_ref) / (p_af / p_ref), so
+	 * W = m* (p_af / p_ref) sqrt(T_ref / T_af) (E2) */
+	p->k_wc = p->p_amb * (1 - p->eps_af) / p->c_pref * p->sqrt_tref_taf;
 	p->inv_wn = 1 / p->c_wn;
 	p->inv_nr = 1 / p->n_r_rpm;
 	p->inv_ga = 1 / p->g_a;
