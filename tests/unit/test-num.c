@@ -86,7 +86,7 @@ test_edges(void)
 	for (e = -1074; e <= 1023; e++) {
 		x = ldexp(1, e);
 		same(x, &bad, &badback);
-		same(nextafter(x, INFINITY), &bad, &badback);
+		same(nextafter(x, HUGE_VAL), &bad, &badback);
 		same(3 * x, &bad, &badback);
 		if (e > -1074)
 			same(nextafter(x, 0), &bad, &badback);
@@ -99,7 +99,7 @@ test_edges(void)
 			same(x, &bad, &badback);
 			same(nextafter(x, 0), &bad, &badback);
 			if (x < DBL_MAX)
-				same(nextafter(x, INFINITY), &bad, &badback);
+				same(nextafter(x, HUGE_VAL), &bad, &badback);
 		}
 	CHECK(bad == 0 && badback == 0, "k * 10^e and neighbours");
 	for (k = 1; k <= 20000; k++) {
@@ -202,7 +202,7 @@ main(void)
 		"-Infinity", "1e400", "-1e400", "1e", "e5", ".", "+", "1.2.3",
 		"12a", "1 2", "--1", "nanx" };
 	static const char *const missing[] = { "", "NA", "na", "N/A", "n/a",
-		"NaN", "nan", "NAN", "  ", " NA " };
+		"NaN", "nan", "NUM_NAN", "  ", " NA " };
 	size_t i;
 	long l;
 

@@ -8,6 +8,7 @@
 #include "err.h"
 #include "rf.h"
 #include "rng.h"
+#include "num.h"
 #include "unit.h"
 
 #define ALL (1u << RF_SMOOTH_LINEAR | 1u << RF_SMOOTH_QUADRATIC | \
@@ -174,8 +175,8 @@ test_choice_threads(void)
 	a = rf_train(&s.d, &prm, NULL);
 	prm.nthreads = 3;
 	b = rf_train(&s.d, &prm, NULL);
-	rf_smooth_choose(a, ALL, NAN, NAN, 1, oa);
-	rf_smooth_choose(b, ALL, NAN, NAN, 3, ob);
+	rf_smooth_choose(a, ALL, NUM_NAN, NUM_NAN, 1, oa);
+	rf_smooth_choose(b, ALL, NUM_NAN, NUM_NAN, 3, ob);
 	CHECK(rf_model_params(a)->smooth == rf_model_params(b)->smooth &&
 	    rf_model_params(a)->penalty == rf_model_params(b)->penalty &&
 	    rf_oob_mse(a) == rf_oob_mse(b) &&
@@ -216,7 +217,7 @@ test_file(void)
 	    "written as version 2");
 	if (fp != NULL)
 		fclose(fp);
-	rf_smooth_choose(m, 1u << RF_SMOOTH_QUADRATIC, NAN, NAN, 1, NULL);
+	rf_smooth_choose(m, 1u << RF_SMOOTH_QUADRATIC, NUM_NAN, NUM_NAN, 1, NULL);
 	rf_save(m, path);
 	l = rf_load(path);
 	CHECK(worst(l, m, s.x, s.n) == 0 && rf_model_params(l)->smooth ==
@@ -259,7 +260,7 @@ test_step(void)
 	prm.importance = 0;
 	m = rf_train(&s.d, &prm, NULL);
 	before = rf_predict(m, x);
-	r = rf_smooth_choose(m, ALL, NAN, NAN, 1, NULL);
+	r = rf_smooth_choose(m, ALL, NUM_NAN, NUM_NAN, 1, NULL);
 	CHECK(r == 0 && rf_model_params(m)->smooth == RF_SMOOTH_NONE &&
 	    rf_predict(m, x) == before, "a step keeps the plain forest");
 	rf_free(m);
