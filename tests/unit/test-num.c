@@ -202,7 +202,7 @@ main(void)
 		"-Infinity", "1e400", "-1e400", "1e", "e5", ".", "+", "1.2.3",
 		"12a", "1 2", "--1", "nanx" };
 	static const char *const missing[] = { "", "NA", "na", "N/A", "n/a",
-		"NaN", "nan", "NUM_NAN", "  ", " NA " };
+		"NaN", "nan", "NAN", "  ", " NA " };
 	size_t i;
 	long l;
 
