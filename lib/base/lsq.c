@@ -15,7 +15,6 @@ struct jac_job {
 	const double *p, *r;
 	double *jac;		/* nr x np, column-major */
 	size_t first, step;
-	int fail;
 };
 
 static int cholesky_solve(double *a, double *b, size_t n);
@@ -98,8 +97,9 @@ jac_worker(void *arg)
 			h = -h;
 		pt[j] += h;
 		if (pr->resid(pr->ctx, pt, col, j) != 0) {
+			/* no steady state there: a column of zeros holds the
+			 * parameter for this step */
 			memset(col, 0, pr->nr * sizeof(double));
-			jb->fail = 1;
 			continue;
 		}
 		for (i = 0; i < pr->nr; i++)
@@ -125,7 +125,6 @@ jacobian(const struct lsq_problem *pr, const double *p, const double *r,
 		job[k].jac = jac;
 		job[k].first = k;
 		job[k].step = nt;
-		job[k].fail = 0;
 	}
 	thr_run(jac_worker, job, sizeof(job[0]), nt);
 }

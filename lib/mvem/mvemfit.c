@@ -17,7 +17,6 @@
 #include "stats.h"
 #include "table.h"
 
-#define T0 273.15
 #define MIN_POINTS 8		/* points a sub-model needs */
 
 /* A line on standard error per stage, with --progress. */
@@ -633,8 +632,6 @@ solve_chain(struct fit *f, const struct mvem_par *p, int all)
 			    &f->out[j]) >= 0;
 		}
 		if (!f->conv[j]) {
-			if (getenv("MVEM_FIT_DEBUG"))
-				warnx("no steady state at %g r/min %g kW (%s)", f->pt[j].n_rpm, f->pt[j].pe_kw, f->pt[j].train ? "train" : "test");
 			bad++;
 			mvem_cold_state(p, f->pt[j].n_rpm, 0.1, x);
 			continue;
@@ -1553,30 +1550,28 @@ finish(struct fit *f)
 {
 	double lmin = HUGE_VAL, lam, t;
 	size_t i, bad;
-	char *s;
 
 	fit_set_par(&f->par, f->v);
 	bad = (size_t)solve_chain(f, &f->par, 1);
-	if (bad > 0 && !getenv("MVEM_FIT_DEBUG"))
+	if (bad > 0)
 		die("%zu point%s reached no steady state with the fitted "
 		    "parameters", bad, bad == 1 ? "" : "s");
 	for (i = 0; i < f->npt; i++) {
 		if (!is_full_load(f, i))
 			continue;
+		/* measured lambda, else from measured air, else the model's */
 		lam = f->pt[i].meas[FO_LAMBDA];
 		t = meas_air(&f->pt[i]);
-		if (isnan(lam) && !isnan(t))
-			lam = t / (14.5 * f->pt[i].mf_kg_s);
 		if (isnan(lam))
-			lam = f->out[i].lambda;
+			lam = isnan(t) ? f->out[i].lambda : t / (14.5 *
+			    f->pt[i].mf_kg_s);
 		lmin = fmin(lmin, lam);
 	}
 	if (f->how[ENG_K_lambda_min] != HOW_BASE) {
 		f->par.lambda_min = fmin(fmax(0.9 * lmin, 1.05), 1.6);
 		f->par.k_smoke = 120 / (f->par.z * f->par.lambda_min *
 		    f->par.afs * f->par.q_r_kg);
-		s = f->defaults[ENG_K_lambda_min];
-		free(s);
+		free(f->defaults[ENG_K_lambda_min]);
 		f->defaults[ENG_K_lambda_min] = NULL;
 		f->how[ENG_K_lambda_min] = HOW_SCALED;
 		free(f->note[ENG_K_lambda_min]);
@@ -1586,10 +1581,6 @@ finish(struct fit *f)
 	second_states(f);
 	bsfc_loop(f);
 	errors(f);
-	if (getenv("MVEM_FIT_DEBUG"))
-		for (i = 0; i < f->npt; i++)
-			if (!isnan(target(f, i, FO_PIM)))
-				warnx("%g rpm %g kW: p_im target %g model %g, air %g/%g, lambda %g, t_em %g C, n_tc %g, mu %g N %g wg %g", f->pt[i].n_rpm, f->pt[i].pe_kw, target(f, i, FO_PIM) / 1e5, f->x[i * MVEM_NX + MVEM_PIM] / 1e5, target(f, i, FO_AIR), f->out[i].w_e, f->out[i].lambda, f->out[i].t_em - 273.15, f->x[i * MVEM_NX + MVEM_WTC] * 30 / NUM_PI, f->out[i].mu, f->out[i].n_corr, f->out[i].w_wg);
 }
 
 void

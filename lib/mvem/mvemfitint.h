@@ -7,6 +7,8 @@
 #include "csv.h"
 #include "mvemfit.h"
 
+#define T0 273.15		/* 0 C in kelvin */
+
 /* How a value in the engine file was obtained. */
 enum fit_how {
 	HOW_BASE,	/* given in the base file */

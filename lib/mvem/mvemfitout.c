@@ -10,7 +10,6 @@
 #include "mvemfitint.h"
 #include "num.h"
 
-#define T0 273.15
 
 /* What determines each fit parameter: its sub-model and measurements. */
 static const char *const fp_data[FP_N] = {

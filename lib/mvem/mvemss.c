@@ -205,13 +205,10 @@ finish(const struct ss_ctx *c, const double *z, double *x,
 }
 
 double
-mvem_steady_residual(const struct mvem_par *p, const struct mvem_in *in,
-    const struct mvem_out *o)
+mvem_steady_residual(const struct mvem_out *o)
 {
 	double w = o->w_e + o->mf_kg_s, pc = o->p_c_w, r, m;
 
-	(void)p;
-	(void)in;
 	if (!(w > 1e-6))
 		w = 1e-6;
 	if (!(pc > 1))

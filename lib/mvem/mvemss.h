@@ -25,9 +25,8 @@
 int mvem_steady_solve(const struct mvem_par *p, const struct mvem_in *in,
     double *x, struct mvem_out *o);
 
-/* The largest scaled residual of the balances at (x, o): mass flows over
+/* The largest scaled residual of the balances in o: mass flows over
  * the exhaust flow, powers over the compressor power. */
-double mvem_steady_residual(const struct mvem_par *p,
-    const struct mvem_in *in, const struct mvem_out *o);
+double mvem_steady_residual(const struct mvem_out *o);
 
 #endif

@@ -63,7 +63,7 @@ test_speed_mode(void)
 		worst = fmax(worst, rel(x[MVEM_PEM], s.x[MVEM_PEM]));
 		worst = fmax(worst, rel(x[MVEM_WTC], s.x[MVEM_WTC]));
 		worst = fmax(worst, rel(o.bsfc_g_kwh, s.out.bsfc_g_kwh));
-		res = fmax(res, mvem_steady_residual(&par, &in, &o));
+		res = fmax(res, mvem_steady_residual(&o));
 	}
 	CHECK(conv, "speed mode: the marched references converged");
 	CHECK(ok, "speed mode: Newton converges from a cold start");
