@@ -1,4 +1,5 @@
 /* bsfc-grid: BSFC over a speed x power grid from an efficiency forest. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,11 +19,7 @@ static const char synopsis[] =
     "                 [--min-load frac] [--mark] [--matrix | --optimum | --propeller]\n"
     "                 [--propeller-k k] [--speed-input col] [--power-input col]";
 
-static void
-help(void)
-{
-	printf("usage: bsfc-grid %s\n\n", synopsis);
-	fputs(
+static const char help[] =
 "Compute BSFC over a speed x power grid from a forest of eta_i(n, P) (Eq. 4\n"
 "solved for BSFC with the engine's friction model) or of BSFC itself, inside\n"
 "the full-load envelope.\n\n"
@@ -47,61 +44,29 @@ help(void)
 "      --propeller         BSFC along P = k n^3 (k through the rated point)\n"
 "      --propeller-k K     the propeller constant k in kW/(r/min)^3\n"
 "  -t, -d C, -p N          TSV, delimiter, significant digits\n"
-"  -h, --help; -V, --version\n", stdout);
-}
+"  -h, --help; -V, --version\n";
 
-/* Parse "from:to:step". */
+/* --speed and --power: from:to:step. */
 static struct bsfc_range
 range_arg(const char *name, const char *arg)
 {
-	struct bsfc_range r;
-	char *s = estrdup(arg), *a = s, *b, *c;
+	struct opt_range r;
+	struct bsfc_range b;
 
-	if ((b = strchr(a, ':')) == NULL || (c = strchr(b + 1, ':')) == NULL)
-		opt_fail("option '%s': '%s' is not from:to:step", name, arg);
-	*b++ = '\0';
-	*c++ = '\0';
-	if (num_parse(a, &r.from) != NUM_OK || num_parse(b, &r.to) != NUM_OK ||
-	    num_parse(c, &r.step) != NUM_OK || !(r.step > 0) ||
-	    r.to < r.from || r.from < 0)
+	if (opt_range_parse(arg, OPT_RANGE_STEP, 0, DBL_MAX, &r) != 0)
 		opt_fail("option '%s': '%s' is not from:to:step with "
 		    "0 <= from <= to and step > 0", name, arg);
-	free(s);
-	return r;
-}
-
-/* Default ranges from the full-load curve. */
-static void
-default_ranges(struct bsfc_opts *o, int have_speed, int have_power)
-{
-	double pmax = 0;
-	size_t i;
-
-	if (o->nfl == 0 && (!have_speed || !have_power))
-		die("--no-envelope needs --speed and --power");
-	for (i = 0; i < o->nfl; i++)
-		if (o->fl_pe[i] > pmax)
-			pmax = o->fl_pe[i];
-	if (!have_speed) {
-		o->speed.from = o->fl_n[0];
-		o->speed.to = o->fl_n[o->nfl - 1];
-		o->speed.step = 10;
-	}
-	if (!have_power) {
-		o->power.step = pmax / 50;
-		o->power.from = o->power.step;
-		o->power.to = pmax;
-	}
+	b.from = r.from;
+	b.to = r.to;
+	b.step = r.step;
+	return b;
 }
 
 int
 main(int argc, char **argv)
 {
 	static const struct opt_long longopts[] = {
-		{ "help", OPT_NOARG, 'h' }, { "version", OPT_NOARG, 'V' },
-		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
-		{ "precision", OPT_ARG, 'p' }, { "engine", OPT_ARG, 'e' },
-		{ "model", OPT_ARG, 'm' }, { "speed", OPT_ARG, 1 },
+		{ "speed", OPT_ARG, 1 },
 		{ "power", OPT_ARG, 2 }, { "full-load", OPT_ARG, 3 },
 		{ "no-envelope", OPT_NOARG, 4 }, { "mark", OPT_NOARG, 5 },
 		{ "matrix", OPT_NOARG, 6 }, { "optimum", OPT_NOARG, 7 },
@@ -111,38 +76,26 @@ main(int argc, char **argv)
 		{ "min-load", OPT_ARG, 14 }, { "skip-missing", OPT_NOARG, 15 },
 		{ NULL, 0, 0 }
 	};
-	struct opt_state st = { 1, NULL, NULL, 0, "" };
+	struct opt_state st;
+	struct opt_common com;
 	struct bsfc_opts o;
-	const char *engine = NULL, *model = NULL, *full_load = NULL;
-	const char *measured = NULL;
+	const char *full_load = NULL, *measured = NULL;
 	double gap = 20;
 	struct bsfc_lines *lines = NULL;
 	const char *speed_col = "n_rpm", *power_col = "pe_kw";
-	int c, have_speed = 0, have_power = 0, no_envelope = 0, modes = 0;
+	int c, no_envelope = 0, modes = 0;
 	int skip_missing = 0;
 	long outside;
 	struct eng *e;
 	struct rf_model *m = NULL;
 
-	err_init("bsfc-grid");
-	opt_set_usage(synopsis);
+	opt_start(&st, &com, "bsfc-grid", synopsis, help);
 	memset(&o, 0, sizeof o);
-	o.delim = ',';
 	o.prop_k = NUM_NAN;
-	while ((c = opt_next(&st, argc, argv, "htd:p:e:m:", longopts)) != -1) {
+	while ((c = opt_next(&st, argc, argv, "td:p:e:m:", longopts)) != -1) {
 		switch (c) {
-		case 'h': help(); efclose(stdout, "<stdout>"); return 0;
-		case 'V': opt_version();
-		case 't': o.delim = '\t'; break;
-		case 'd': o.delim = opt_delim_arg(st.name, st.arg); break;
-		case 'p': o.digits = (int)opt_long_arg(st.name, st.arg, 1, 17);
-			break;
-		case 'e': engine = st.arg; break;
-		case 'm': model = st.arg; break;
-		case 1: o.speed = range_arg(st.name, st.arg); have_speed = 1;
-			break;
-		case 2: o.power = range_arg(st.name, st.arg); have_power = 1;
-			break;
+		case 1: o.speed = range_arg(st.name, st.arg); break;
+		case 2: o.power = range_arg(st.name, st.arg); break;
 		case 3: full_load = st.arg; break;
 		case 4: no_envelope = 1; break;
 		case 5: o.mark = 1; break;
@@ -157,11 +110,12 @@ main(int argc, char **argv)
 		case 13: gap = opt_num_arg(st.name, st.arg, 0, 1e5); break;
 		case 14: o.min_load = opt_num_arg(st.name, st.arg, 0, 1); break;
 		case 15: skip_missing = 1; break;
+		default: opt_common(&com, c, &st); break;
 		}
 	}
 	if (st.ind < argc)
 		opt_fail("no operands expected");
-	if (engine == NULL || (model == NULL) == (measured == NULL))
+	if (com.engine == NULL || (com.model == NULL) == (measured == NULL))
 		opt_fail("an engine definition (-e) and either a model (-m) or "
 		    "--measured are required");
 	if (skip_missing && measured == NULL)
@@ -173,10 +127,14 @@ main(int argc, char **argv)
 	if (no_envelope && (full_load != NULL || o.mark || o.min_load > 0))
 		opt_fail("--no-envelope excludes --full-load, --min-load and "
 		    "--mark");
-	e = eng_load(engine);
+	if (no_envelope && (o.speed.step == 0 || o.power.step == 0))
+		opt_fail("--no-envelope needs --speed and --power");
+	o.delim = com.delim;
+	o.digits = com.digits;
+	e = eng_load(com.engine);
 	o.eng = e;
-	if (model != NULL) {
-		o.model = m = rf_load(model);
+	if (com.model != NULL) {
+		o.model = m = rf_load(com.model);
 		bsfc_bind_model(&o, speed_col, power_col);
 	} else
 		o.lines = lines = bsfc_read_lines(measured, gap,
@@ -186,10 +144,7 @@ main(int argc, char **argv)
 		    "directly, eta_i from Eq. 4");
 	if (!no_envelope)
 		bsfc_load_full_load(&o, full_load, "n_rpm");
-	default_ranges(&o, have_speed, have_power);
-	if (o.mode == BSFC_PROPELLER && isnan(o.prop_k))
-		o.prop_k = eng_get(e, ENG_K_rated_power_kw) /
-		    pow(eng_get(e, ENG_K_rated_speed_rpm), 3);
+	bsfc_defaults(&o);
 	outside = bsfc_run(&o, stdout);
 	if (outside > 0)
 		warnx("%ld point%s outside the forest's training data: the "

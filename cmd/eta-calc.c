@@ -15,11 +15,7 @@ static const char synopsis[] =
     "                [--speed col] [--power col] [--torque col] [--bsfc col]\n"
     "                [--fuel col] [--vecto] [--eta col] [--suffix text] [file]";
 
-static void
-help(void)
-{
-	printf("usage: eta-calc %s\n\n", synopsis);
-	fputs(
+static const char help[] =
 "Append friction power and FMEP (paper Eq. 11, 13), BMEP and the mechanical,\n"
 "effective and indicated efficiency (Eq. 3-4) to each row of a universal\n"
 "characteristic (n_rpm, pe_kw or torque_nm, bsfc_g_kwh).\n\n"
@@ -38,17 +34,13 @@ help(void)
 "      --vecto           the input is a VECTO .vmap as shipped (speed,\n"
 "                        torque, fuel g/h): --fuel fuel_g_h\n"
 "      --suffix TEXT     append TEXT to every output column name\n"
-"  -h, --help; -V, --version\n", stdout);
-}
+"  -h, --help; -V, --version\n";
 
 int
 main(int argc, char **argv)
 {
 	static const struct opt_long longopts[] = {
-		{ "help", OPT_NOARG, 'h' }, { "version", OPT_NOARG, 'V' },
-		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
-		{ "no-header", OPT_NOARG, 'H' }, { "precision", OPT_ARG, 'p' },
-		{ "engine", OPT_ARG, 'e' }, { "inverse", OPT_NOARG, 'I' },
+		{ "inverse", OPT_NOARG, 'I' },
 		{ "drop-invalid", OPT_NOARG, 'D' },
 		{ "skip-missing", OPT_NOARG, 'M' },
 		{ "normalize", OPT_ARG, 'N' }, { "norm-out", OPT_ARG, 'O' },
@@ -58,28 +50,19 @@ main(int argc, char **argv)
 		{ "fuel", OPT_ARG, 7 }, { "vecto", OPT_NOARG, 8 },
 		{ NULL, 0, 0 }
 	};
-	struct opt_state st = { 1, NULL, NULL, 0, "" };
+	struct opt_state st;
+	struct opt_common com;
 	struct eta_opts o = { NULL, 0, 0, 0, "n_rpm", "pe_kw", "torque_nm",
 		"bsfc_g_kwh", "eta_i", "", NULL, NULL, 0, 0, NULL };
-	const char *engine = NULL, *input = NULL;
+	const char *input;
 	struct csv_reader *r;
 	struct eta_counts n;
 	struct eng *e;
-	char delim = ',';
-	int c, header = 1, vecto = 0;
+	int c, vecto = 0;
 
-	err_init("eta-calc");
-	opt_set_usage(synopsis);
-	while ((c = opt_next(&st, argc, argv, "Hhtd:e:p:", longopts)) != -1) {
+	opt_start(&st, &com, "eta-calc", synopsis, help);
+	while ((c = opt_next(&st, argc, argv, "Htd:e:p:", longopts)) != -1) {
 		switch (c) {
-		case 'H': header = 0; break;
-		case 'h': help(); efclose(stdout, "<stdout>"); return 0;
-		case 't': delim = '\t'; break;
-		case 'V': opt_version();
-		case 'd': delim = opt_delim_arg(st.name, st.arg); break;
-		case 'e': engine = st.arg; break;
-		case 'p': o.digits = (int)opt_long_arg(st.name, st.arg, 1, 17);
-			break;
 		case 'I': o.inverse = 1; break;
 		case 'D': o.drop_invalid = 1; break;
 		case 'M': o.skip_missing = 1; break;
@@ -93,27 +76,26 @@ main(int argc, char **argv)
 		case 6: o.suffix = st.arg; break;
 		case 7: o.fuel_col = st.arg; break;
 		case 8: vecto = 1; break;
+		default: opt_common(&com, c, &st); break;
 		}
 	}
-	if (argc - st.ind > 1)
-		opt_fail("too many operands");
-	if (st.ind < argc)
-		input = argv[st.ind];
-	if (engine == NULL)
+	input = opt_input(&st, argc, argv);
+	if (com.engine == NULL)
 		opt_fail("an engine definition is required (-e file)");
 	if (o.norm_out != NULL && o.normalize == NULL)
 		opt_fail("--norm-out needs --normalize");
-	if (vecto && (!header || delim != ','))
+	if (vecto && (!com.header || com.delim != ','))
 		opt_fail("--vecto reads the file's own format (no -H, -t, -d)");
 	if (vecto && o.fuel_col == NULL)
 		o.fuel_col = "fuel_g_h";
 	if (o.fuel_col != NULL && o.inverse)
 		opt_fail("--fuel and --vecto do not go with --inverse");
-	e = eng_load(engine);
+	e = eng_load(com.engine);
 	o.eng = e;
-	o.no_header = !header;
-	r = vecto ? vecto_open(input, VECTO_MAP) : csv_open(input, delim,
-	    header);
+	o.digits = com.digits;
+	o.no_header = !com.header;
+	r = vecto ? vecto_open(input, VECTO_MAP) : csv_open(input, com.delim,
+	    com.header);
 	eta_run(&o, r, stdout, &n);
 	if (n.drag > 0)
 		warnx("dropped %ld drag point%s (torque or power <= 0)", n.drag,

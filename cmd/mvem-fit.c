@@ -5,18 +5,14 @@
 #include "err.h"
 #include "mvemfit.h"
 #include "opt.h"
-#include "rng.h"
+#include "progress.h"
 
 static const char synopsis[] =
     "[-ht] [-d delim] -e base [--holdout F] [--report file]\n"
     "                [--points file] [--fix key,...] [-s seed] [-j threads]\n"
     "                [--progress] [file]";
 
-static void
-help(void)
-{
-	printf("usage: mvem-fit %s\n\n", synopsis);
-	fputs(
+static const char help[] =
 "Calibrate the air path of the mean value engine model (mvem-fit(1)): from\n"
 "measured points (n_rpm, pe_kw or torque_nm, bsfc_g_kwh, and any of p_im_bar,\n"
 "t_im_c, air_kg_h, lambda, t_em_c, n_tc_rpm, p_em_bar) and a base engine file\n"
@@ -33,59 +29,45 @@ help(void)
 "      --progress        a line per stage on standard error\n"
 "  -d, --delimiter C     field delimiter (default ','); -t for TAB\n"
 "  -H, --no-header       not allowed: the columns are found by name\n"
-"  -h, --help; -V, --version\n", stdout);
-}
+"  -h, --help; -V, --version\n";
 
 int
 main(int argc, char **argv)
 {
 	static const struct opt_long longopts[] = {
-		{ "help", OPT_NOARG, 'h' }, { "version", OPT_NOARG, 'V' },
-		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
-		{ "no-header", OPT_NOARG, 'H' }, { "engine", OPT_ARG, 'e' },
-		{ "seed", OPT_ARG, 's' }, { "threads", OPT_ARG, 'j' },
 		{ "holdout", OPT_ARG, 1 }, { "report", OPT_ARG, 2 },
-		{ "fix", OPT_ARG, 3 }, { "progress", OPT_NOARG, 4 },
+		{ "fix", OPT_ARG, 3 }, { "progress", OPT_NOARG, OPT_PROGRESS },
 		{ "points", OPT_ARG, 5 },
 		{ NULL, 0, 0 }
 	};
 	static unsigned char fixed[FP_N];
-	struct opt_state st = { 1, NULL, NULL, 0, "" };
+	struct opt_state st;
+	struct opt_common com;
 	struct mvem_fit_opts o;
 	int c;
 
-	err_init("mvem-fit");
-	opt_set_usage(synopsis);
+	opt_start(&st, &com, "mvem-fit", synopsis, help);
 	memset(&o, 0, sizeof(o));
-	o.delim = ',';
-	o.header = 1;
-	o.seed = RNG_DEFAULT_SEED;
-	o.threads = 1;
 	o.fixed = fixed;
-	while ((c = opt_next(&st, argc, argv, "Hhtd:e:s:j:", longopts)) != -1) {
+	while ((c = opt_next(&st, argc, argv, "Htd:e:s:j:", longopts)) != -1) {
 		switch (c) {
-		case 'h': help(); efclose(stdout, "<stdout>"); return 0;
-		case 'V': opt_version();
 		case 'H': opt_fail("-H: mvem-fit finds its columns by name");
-		case 't': o.delim = '\t'; break;
-		case 'd': o.delim = opt_delim_arg(st.name, st.arg); break;
-		case 'e': o.base = st.arg; break;
-		case 's': o.seed = (uint64_t)opt_long_arg(st.name, st.arg, 0,
-		    0x7fffffffffffffffL); break;
-		case 'j': o.threads = opt_threads_arg(st.name, st.arg); break;
 		case 1: o.holdout = opt_num_arg(st.name, st.arg, 0, 0.9); break;
 		case 2: o.report = st.arg; break;
 		case 3: mvem_fit_parse_fix(st.arg, fixed); break;
-		case 4: o.progress = 1; break;
 		case 5: o.points = st.arg; break;
+		default: opt_common(&com, c, &st); break;
 		}
 	}
-	if (argc - st.ind > 1)
-		opt_fail("too many operands");
-	if (o.base == NULL)
+	o.input = opt_input(&st, argc, argv);
+	if (com.engine == NULL)
 		opt_fail("a base engine definition is required (-e file)");
-	if (st.ind < argc && strcmp(argv[st.ind], "-") != 0)
-		o.input = argv[st.ind];
+	o.base = com.engine;
+	o.delim = com.delim;
+	o.header = com.header;
+	o.seed = com.seed;
+	o.threads = com.threads;
+	o.progress = com.progress == PROGRESS_ON;
 	mvem_fit_run(&o, stdout);
 	efclose(stdout, "<stdout>");
 	return 0;

@@ -1,5 +1,4 @@
 /* mvem-sim: the dynamic mean value engine model (paper Fig. 6, Fig. 10). */
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,12 +7,10 @@
 #include "engine.h"
 #include "err.h"
 #include "mvem.h"
-#include "mvemint.h"
 #include "mvemrun.h"
 #include "mvemsrc.h"
 #include "num.h"
 #include "opt.h"
-#include "progress.h"
 
 static const char synopsis[] =
     "[-Hht] [-d delim] -e engine [--set key=value] --eta src\n"
@@ -30,11 +27,7 @@ static const char synopsis[] =
 
 enum { RUN_SCENARIO, RUN_LOADCHAR, RUN_MAP, RUN_SUMMARY };
 
-static void
-help(void)
-{
-	printf("usage: mvem-sim %s\n\n", synopsis);
-	fputs(
+static const char help[] =
 "Simulate the mean value engine model (mvem-sim(1)): a transient scenario\n"
 "(t_s, n_set_rpm, load_kw or load_nm) to a time series; with --load-char,\n"
 "measured points (n_rpm, pe_kw, bsfc_g_kwh[, set]) to steady states with the\n"
@@ -61,29 +54,7 @@ help(void)
 "      --markdown        --summary: a markdown table instead of CSV\n"
 "      --window S; --tol-dx X; --tol-rate X; --timeout S\n"
 "                        steady-state criterion (default 3, 2e-5, 1e-5, 200)\n"
-"  -h, --help; -V, --version\n", stdout);
-}
-
-/* Parse a comma list of positive speeds into sp (at most max). */
-static size_t
-parse_speeds(const char *arg, double *sp, size_t max)
-{
-	char *s = estrdup(arg), *tok;
-	size_t n = 0;
-
-	for (tok = strtok(s, ","); tok != NULL; tok = strtok(NULL, ",")) {
-		if (n == max)
-			opt_fail("--speeds: at most %zu speeds", max);
-		sp[n] = opt_num_arg("--speeds", tok, 1, 1e5);
-		if (n > 0 && sp[n] <= sp[n - 1])
-			opt_fail("--speeds: speeds must increase");
-		n++;
-	}
-	free(s);
-	if (n == 0)
-		opt_fail("--speeds: empty list");
-	return n;
-}
+"  -h, --help; -V, --version\n";
 
 static enum mvem_load
 parse_load_mode(const char *arg, int *dyno)
@@ -105,11 +76,7 @@ int
 main(int argc, char **argv)
 {
 	static const struct opt_long longopts[] = {
-		{ "help", OPT_NOARG, 'h' }, { "version", OPT_NOARG, 'V' },
-		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
-		{ "no-header", OPT_NOARG, 'H' },
-		{ "precision", OPT_ARG, 'p' }, { "engine", OPT_ARG, 'e' },
-		{ "threads", OPT_ARG, 'j' }, { "eta", OPT_ARG, 'E' },
+		{ "eta", OPT_ARG, 'E' },
 		{ "load-char", OPT_NOARG, 'L' },
 		{ "build-map", OPT_NOARG, 'B' },
 		{ "summary", OPT_NOARG, 'S' }, { "step", OPT_ARG, 1 },
@@ -119,49 +86,30 @@ main(int argc, char **argv)
 		{ "tol-rate", OPT_ARG, 8 }, { "timeout", OPT_ARG, 9 },
 		{ "markdown", OPT_NOARG, 10 }, { "max-time", OPT_ARG, 11 },
 		{ "set", OPT_ARG, 12 }, { "march", OPT_NOARG, 13 },
-		{ "progress", OPT_NOARG, 14 }, { "no-progress", OPT_NOARG, 15 },
+		{ "progress", OPT_NOARG, OPT_PROGRESS },
+		{ "no-progress", OPT_NOARG, OPT_NO_PROGRESS },
 		{ NULL, 0, 0 }
 	};
-	static double speeds[64] = { 800, 1000, 1200, 1400, 1500 };
+	double *speeds = NULL;
 	static const char *sets[64];
 	size_t nsets = 0;
-	struct opt_state st = { 1, NULL, NULL, 0, "" };
+	struct opt_state st;
+	struct opt_common com;
 	struct mvem_run_opts o;
 	struct mvem_par par;
 	struct mvem_src *src = NULL;
-	const char *engine = NULL, *eta = NULL, *input = NULL;
+	const char *engine, *eta = NULL, *eta_arg, *input, *msg;
+	double eta_c;
 	struct csv_reader *r;
 	struct eng *e = NULL;
-	char delim = ',';
 	int c, run = RUN_SCENARIO, markdown = 0;
 
-	err_init("mvem-sim");
-	opt_set_usage(synopsis);
-	memset(&o, 0, sizeof(o));
-	o.h_s = 0;
-	o.threads = 1;
-	o.header = 1;
-	o.speeds = speeds;
-	o.nspeeds = 5;
-	o.speed_tol_rpm = 10;
-	o.interval_s = 0.1;
-	o.max_time_s = MVEM_MAX_TIME_DEFAULT;
-	o.load_dyno = 1;
-	o.progress = PROGRESS_AUTO;
-	mvem_steady_default(&o.steady);
-	while ((c = opt_next(&st, argc, argv, "Hhtd:e:j:p:", longopts)) != -1) {
+	opt_start(&st, &com, "mvem-sim", synopsis, help);
+	mvem_run_defaults(&o);
+	while ((c = opt_next(&st, argc, argv, "Htd:e:j:p:", longopts)) != -1) {
 		switch (c) {
-		case 'H': o.header = 0; break;
-		case 'h': help(); efclose(stdout, "<stdout>"); return 0;
-		case 'V': opt_version();
-		case 't': delim = '\t'; break;
-		case 'd': delim = opt_delim_arg(st.name, st.arg); break;
-		case 'p': o.digits = (int)opt_long_arg(st.name, st.arg, 1, 17);
-			break;
-		case 'e': engine = st.arg; break;
-		case 'j': o.threads = opt_threads_arg(st.name, st.arg);
-			break;
-		case 'E': eta = st.arg; break;
+		case 'E': eta = st.arg;
+			mvem_src_parse(eta, &eta_arg, &eta_c); break;
 		case 'L': run = RUN_LOADCHAR; break;
 		case 'B': run = RUN_MAP; break;
 		case 'S': run = RUN_SUMMARY; break;
@@ -169,7 +117,11 @@ main(int argc, char **argv)
 		case 2: o.interval_s = opt_num_arg(st.name, st.arg, 1e-5, 1e4);
 			break;
 		case 3: o.load = parse_load_mode(st.arg, &o.load_dyno); break;
-		case 4: o.nspeeds = parse_speeds(st.arg, speeds, 64); break;
+		case 4: free(speeds);
+			o.speeds = speeds = opt_list_arg(st.name, st.arg, 1, 1e5,
+			    &o.nspeeds);
+			opt_increasing(st.name, "speeds", speeds, o.nspeeds);
+			break;
 		case 5: o.speed_tol_rpm = opt_num_arg(st.name, st.arg, 0, 1e4);
 			break;
 		case 6: o.steady.window_s = opt_num_arg(st.name, st.arg, 0.01,
@@ -187,27 +139,25 @@ main(int argc, char **argv)
 				opt_fail("--set: at most 64 overrides");
 			sets[nsets++] = st.arg; break;
 		case 13: o.march = 1; break;
-		case 14: o.progress = PROGRESS_ON; break;
-		case 15: o.progress = PROGRESS_OFF; break;
+		default: opt_common(&com, c, &st); break;
 		}
 	}
-	if (argc - st.ind > 1)
-		opt_fail("too many operands");
+	input = opt_input(&st, argc, argv);
+	engine = com.engine;
+	o.header = com.header;
+	o.digits = com.digits;
+	o.threads = com.threads;
+	o.progress = com.progress;
 	if (nsets > 0 && engine == NULL)
 		opt_fail("--set needs an engine definition (-e file)");
 	if (markdown && run != RUN_SUMMARY)
 		opt_fail("--markdown needs --summary");
-	if (st.ind < argc)
-		input = argv[st.ind];
-	if (o.h_s == 0)
-		o.h_s = run == RUN_SCENARIO ? MVEM_H_DEFAULT : MVEM_H_STEADY;
 	if (run != RUN_SUMMARY && engine == NULL)
 		opt_fail("an engine definition is required (-e file)");
 	if ((run == RUN_SCENARIO || run == RUN_LOADCHAR) && eta == NULL)
 		opt_fail("an efficiency source is required (--eta src)");
-	if (run == RUN_SCENARIO && fabs(o.interval_s / o.h_s -
-	    round(o.interval_s / o.h_s)) > 1e-6 * o.interval_s / o.h_s + 1e-9)
-		opt_fail("--interval must be a whole number of steps (--step)");
+	if ((msg = mvem_run_finish(&o, run == RUN_SCENARIO)) != NULL)
+		opt_fail("%s", msg);
 	if (eta != NULL)
 		src = mvem_src_open(eta);
 	if (engine != NULL) {
@@ -216,7 +166,7 @@ main(int argc, char **argv)
 		o.par = &par;
 	}
 	o.src = src;
-	r = csv_open(input, delim, o.header);
+	r = csv_open(input, com.delim, o.header);
 	if (run == RUN_LOADCHAR)
 		mvem_load_char(&o, r, stdout);
 	else if (run == RUN_MAP)
@@ -230,6 +180,7 @@ main(int argc, char **argv)
 	if (e != NULL)
 		mvem_par_free(&par);
 	eng_free(e);
+	free(speeds);
 	efclose(stdout, "<stdout>");
 	return 0;
 }

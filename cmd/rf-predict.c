@@ -13,11 +13,7 @@ static const char synopsis[] =
     "                  [--eval] [--spread] [--quantiles q[,q...]]\n"
     "                  [--no-outside] [--no-compile] [file]";
 
-static void
-help(void)
-{
-	printf("usage: rf-predict %s\n\n", synopsis);
-	fputs(
+static const char help[] =
 "Append TARGET_pred (the mean of the trees), optional spread and quantiles,\n"
 "and TARGET_outside (1 outside the training envelope) to every row.\n\n"
 "  -m, --model FILE        forest model written by rf-train -o\n"
@@ -29,65 +25,50 @@ help(void)
 "      --no-compile        walk the trees even when a lookup table fits\n"
 "  -j, --threads N         threads (1); the output does not depend on N\n"
 "  -d, --delimiter C; -t, --tsv; -H, --no-header; -p, --precision N\n"
-"  -h, --help; -V, --version\n", stdout);
-}
+"  -h, --help; -V, --version\n";
 
 int
 main(int argc, char **argv)
 {
 	static const struct opt_long longopts[] = {
-		{ "help", OPT_NOARG, 'h' }, { "version", OPT_NOARG, 'V' },
-		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
-		{ "no-header", OPT_NOARG, 'H' }, { "precision", OPT_ARG, 'p' },
-		{ "model", OPT_ARG, 'm' }, { "threads", OPT_ARG, 'j' },
 		{ "target", OPT_ARG, 'y' }, { "eval", OPT_NOARG, 1 },
 		{ "spread", OPT_NOARG, 2 }, { "quantiles", OPT_ARG, 3 },
 		{ "no-outside", OPT_NOARG, 4 }, { "no-compile", OPT_NOARG, 5 },
 		{ NULL, 0, 0 }
 	};
-	struct opt_state st = { 1, NULL, NULL, 0, "" };
+	struct opt_state st;
+	struct opt_common com;
 	struct rf_pred_opts o;
 	struct rf_model *m;
-	const char *model = NULL;
+	const char *model;
 	double *q = NULL;
 	size_t outside, missing;
 	int c;
 
-	err_init("rf-predict");
-	opt_set_usage(synopsis);
+	opt_start(&st, &com, "rf-predict", synopsis, help);
 	memset(&o, 0, sizeof(o));
-	o.delim = ',';
-	o.header = 1;
 	o.outside_col = 1;
 	o.compile = 1;
-	while ((c = opt_next(&st, argc, argv, "Hhtd:p:m:j:y:", longopts))
+	while ((c = opt_next(&st, argc, argv, "Htd:p:m:j:y:", longopts))
 	    != -1) {
 		switch (c) {
-		case 'H': o.header = 0; break;
-		case 'h': help(); efclose(stdout, "<stdout>"); return 0;
-		case 't': o.delim = '\t'; break;
-		case 'V': opt_version();
-		case 'd': o.delim = opt_delim_arg(st.name, st.arg); break;
-		case 'p': o.digits = (int)opt_long_arg(st.name, st.arg, 1, 17);
-			break;
-		case 'm': model = st.arg; break;
-		case 'j': o.nthreads = opt_threads_arg(st.name, st.arg);
-			break;
 		case 'y': o.ycol = st.arg; break;
 		case 1: o.eval = 1; break;
 		case 2: o.spread = 1; break;
-		case 3: free(q); q = rf_parse_levels(st.name, st.arg, &o.nq);
+		case 3: free(q); q = opt_list_arg(st.name, st.arg, 0, 1, &o.nq);
 			o.q = q; break;
 		case 4: o.outside_col = 0; break;
 		case 5: o.compile = 0; break;
+		default: opt_common(&com, c, &st); break;
 		}
 	}
-	if (argc - st.ind > 1)
-		opt_fail("too many operands");
-	if (st.ind < argc)
-		o.input = argv[st.ind];
-	if (model == NULL)
+	o.input = opt_input(&st, argc, argv);
+	if ((model = com.model) == NULL)
 		opt_fail("a model is required (-m file)");
+	o.delim = com.delim;
+	o.header = com.header;
+	o.digits = com.digits;
+	o.nthreads = com.threads;
 	m = rf_load(model);
 	if (rf_model_params(m)->smooth != RF_SMOOTH_NONE &&
 	    (o.spread || o.nq > 0))

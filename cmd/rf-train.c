@@ -7,7 +7,6 @@
 #include "err.h"
 #include "num.h"
 #include "opt.h"
-#include "progress.h"
 #include "rf.h"
 #include "rfcli.h"
 
@@ -58,11 +57,59 @@ penalties(const char *name, const char *arg, double *x, double *y)
 	free(s);
 }
 
+/*
+ * --sweep P=A:B[:S] into o: P is trees, minleaf (min-leaf, min_leaf) or
+ * mtry, A <= B whole numbers from 1 to 1000000, the step S whole too.
+ */
 static void
-help(void)
+sweep_arg(const char *arg, struct rf_train_opts *o)
 {
-	printf("usage: rf-train %s\n\n", synopsis);
-	fputs(
+	static const char *const names[][2] = { { "trees", "trees" },
+		{ "minleaf", "minleaf" }, { "min-leaf", "minleaf" },
+		{ "min_leaf", "minleaf" }, { "mtry", "mtry" } };
+	const char *eq = strchr(arg, '=');
+	struct opt_range r;
+	size_t i, n;
+
+	if (eq == NULL)
+		opt_fail("--sweep wants P=A:B[:S], not '%s'", arg);
+	n = (size_t)(eq - arg);
+	for (i = 0; i < sizeof names / sizeof names[0]; i++)
+		if (strlen(names[i][0]) == n && strncmp(arg, names[i][0], n) == 0)
+			break;
+	if (i == sizeof names / sizeof names[0])
+		opt_fail("--sweep: unknown parameter '%.*s' (trees, minleaf, "
+		    "mtry)", (int)n, arg);
+	if (opt_range_parse(eq + 1, OPT_RANGE_STEP_OPT | OPT_RANGE_WHOLE, 1,
+	    1000000, &r) != 0)
+		opt_fail("--sweep: bad range '%s'", eq + 1);
+	o->sweep = names[i][1];
+	o->sweep_from = (long)r.from;
+	o->sweep_to = (long)r.to;
+	o->sweep_step = (long)r.step;
+}
+
+/* The checks of --sweep that need the other options. */
+static void
+sweep_check(const struct rf_train_opts *o, const char *arg)
+{
+	size_t p = 1;
+	const char *c;
+
+	if (o->oob_curve || o->model_out != NULL || o->split_out != NULL ||
+	    o->cv > 0)
+		opt_fail("--sweep goes alone (no --oob-curve, -o, --split-out, "
+		    "--cv)");
+	for (c = o->xcols; *c != '\0'; c++)
+		p += *c == ',';
+	if (strcmp(o->sweep, "mtry") == 0 && (size_t)o->sweep_to > p)
+		opt_fail("--sweep: bad range '%s'", strchr(arg, '=') + 1);
+	if (strcmp(o->sweep, "trees") == 0 && o->smooth != 0)
+		opt_fail("--sweep trees reads the plain forest's OOB curve; "
+		    "it does not go with a smooth forest");
+}
+
+static const char help[] =
 "Grow a random forest of CART regression trees (paper Eq. 2) on bootstrap\n"
 "samples and report OOB, training and test errors (Eq. 6-8) as key,value CSV.\n\n"
 "  -x, --inputs COLS       input columns (comma list, names or numbers)\n"
@@ -95,19 +142,14 @@ help(void)
 "      --penalty X[,Y]     the smoothing's ridge penalty on slopes (and\n"
 "                          quadratic terms, default X): >= 0 or inf\n"
 "  -d, --delimiter C; -t, --tsv; -H, --no-header; -p, --precision N\n"
-"  -h, --help; -V, --version\n", stdout);
-}
+"  -h, --help; -V, --version\n";
 
 int
 main(int argc, char **argv)
 {
 	static const struct opt_long longopts[] = {
-		{ "help", OPT_NOARG, 'h' }, { "version", OPT_NOARG, 'V' },
-		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
-		{ "no-header", OPT_NOARG, 'H' }, { "precision", OPT_ARG, 'p' },
 		{ "inputs", OPT_ARG, 'x' }, { "target", OPT_ARG, 'y' },
 		{ "trees", OPT_ARG, 'n' }, { "min-leaf", OPT_ARG, 'l' },
-		{ "seed", OPT_ARG, 's' }, { "threads", OPT_ARG, 'j' },
 		{ "output", OPT_ARG, 'o' }, { "mtry", OPT_ARG, 1 },
 		{ "holdout", OPT_ARG, 2 }, { "cv", OPT_ARG, 3 },
 		{ "oob-curve", OPT_NOARG, 4 }, { "sweep", OPT_ARG, 5 },
@@ -116,45 +158,33 @@ main(int argc, char **argv)
 		{ "no-replace", OPT_NOARG, 10 }, { "leaf-rule", OPT_ARG, 11 },
 		{ "no-normalize", OPT_NOARG, 12 },
 		{ "no-importance", OPT_NOARG, 13 },
-		{ "skip-missing", OPT_NOARG, 14 }, { "progress", OPT_NOARG, 15 },
+		{ "skip-missing", OPT_NOARG, 14 },
+		{ "progress", OPT_NOARG, OPT_PROGRESS },
+		{ "no-progress", OPT_NOARG, OPT_NO_PROGRESS },
 		{ "smooth", OPT_NOARG, 16 }, { "local", OPT_ARG, 17 },
 		{ "leaf", OPT_ARG, 18 }, { "penalty", OPT_ARG, 19 },
-		{ "no-progress", OPT_NOARG, 20 },
 		{ NULL, 0, 0 }
 	};
-	struct opt_state st = { 1, NULL, NULL, 0, "" };
+	struct opt_state st;
+	struct opt_common com;
 	struct rf_train_opts o;
+	const char *sweep = NULL;
 	unsigned local = 0, leaf = 0;
 	int c, smooth = 0;
 
-	err_init("rf-train");
-	opt_set_usage(synopsis);
+	opt_start(&st, &com, "rf-train", synopsis, help);
 	memset(&o, 0, sizeof(o));
-	o.delim = ',';
-	o.header = 1;
 	rf_params_default(&o.prm);
 	o.penalty = NUM_NAN;
-	o.prm.progress = PROGRESS_AUTO;
-	while ((c = opt_next(&st, argc, argv, "Hhtd:p:x:y:n:l:s:j:o:",
+	while ((c = opt_next(&st, argc, argv, "Htd:p:x:y:n:l:s:j:o:",
 	    longopts)) != -1) {
 		switch (c) {
-		case 'H': o.header = 0; break;
-		case 'h': help(); efclose(stdout, "<stdout>"); return 0;
-		case 't': o.delim = '\t'; break;
-		case 'V': opt_version();
-		case 'd': o.delim = opt_delim_arg(st.name, st.arg); break;
-		case 'p': o.digits = (int)opt_long_arg(st.name, st.arg, 1, 17);
-			break;
 		case 'x': o.xcols = st.arg; break;
 		case 'y': o.ycol = st.arg; break;
 		case 'n': o.prm.ntrees = (size_t)opt_long_arg(st.name, st.arg,
 			    1, 1000000); break;
 		case 'l': o.prm.minleaf = (size_t)opt_long_arg(st.name, st.arg,
 			    1, 0x7fffffff); break;
-		case 's': o.prm.seed = (uint64_t)opt_long_arg(st.name, st.arg,
-			    0, 0x7fffffffffffffffL); break;
-		case 'j': o.prm.nthreads = opt_threads_arg(st.name,
-			    st.arg); break;
 		case 'o': o.model_out = st.arg; break;
 		case 1: o.prm.mtry = (size_t)opt_long_arg(st.name, st.arg, 1,
 			    65535); break;
@@ -163,7 +193,7 @@ main(int argc, char **argv)
 		case 3: o.cv = (size_t)opt_long_arg(st.name, st.arg, 2, 1000);
 			break;
 		case 4: o.oob_curve = o.prm.oob_curve = 1; break;
-		case 5: o.sweep = st.arg; break;
+		case 5: sweep_arg(st.arg, &o); sweep = st.arg; break;
 		case 6: o.split_out = st.arg; break;
 		case 7: o.prm.max_depth = (size_t)opt_long_arg(st.name, st.arg,
 			    0, 100000); break;
@@ -182,8 +212,6 @@ main(int argc, char **argv)
 		case 12: o.prm.normalize = 0; break;
 		case 13: o.prm.importance = 0; break;
 		case 14: o.skip_missing = 1; break;
-		case 15: o.prm.progress = PROGRESS_ON; break;
-		case 20: o.prm.progress = PROGRESS_OFF; break;
 		case 16: smooth = 1; break;
 		case 17: local = 1u << choose(st.name, st.arg, "linear",
 			    RF_SMOOTH_LINEAR, "quadratic", RF_SMOOTH_QUADRATIC);
@@ -192,18 +220,18 @@ main(int argc, char **argv)
 			    "linear", 1) ? 1u << RF_SMOOTH_LEAF : 0; break;
 		case 19: penalties(st.name, st.arg, &o.penalty, &o.penalty2);
 			break;
+		default: opt_common(&com, c, &st); break;
 		}
 	}
-	if (argc - st.ind > 1)
-		opt_fail("too many operands");
-	if (st.ind < argc)
-		o.input = argv[st.ind];
+	o.input = opt_input(&st, argc, argv);
+	o.delim = com.delim;
+	o.header = com.header;
+	o.digits = com.digits;
+	o.prm.seed = com.seed;
+	o.prm.nthreads = com.threads;
+	o.prm.progress = com.progress;
 	if (o.xcols == NULL || o.ycol == NULL)
 		opt_fail("inputs and target are required (-x cols -y col)");
-	if (o.sweep != NULL && (o.oob_curve || o.model_out != NULL ||
-	    o.split_out != NULL || o.cv > 0))
-		opt_fail("--sweep goes alone (no --oob-curve, -o, --split-out, "
-		    "--cv)");
 	if (local != 0 && leaf != 0)
 		opt_fail("--local and --leaf linear do not go together");
 	o.smooth = local | leaf;
@@ -217,6 +245,8 @@ main(int argc, char **argv)
 		    "with a smooth forest");
 	if (o.oob_curve && o.cv > 0)
 		opt_fail("--oob-curve and --cv do not go together");
+	if (sweep != NULL)
+		sweep_check(&o, sweep);
 	rf_train_run(&o, stdout);
 	efclose(stdout, "<stdout>");
 	return 0;

@@ -1,4 +1,5 @@
 /* svg-plot: draw a table as a line, scatter, contour or surface chart (SVG). */
+#include <float.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,19 +24,15 @@ static const char synopsis[] =
     "                [--zlabel text] [--legend where] [--width px]\n"
     "                [--height px] [file]";
 
-static void help(void);
 static int parse_kind(const char *s, struct svgp_opts *o);
 static void parse_range(const char *name, const char *arg, double *lo,
     double *hi);
 static void parse_vline(struct svgp_opts *o, const char *arg);
 static void parse_view(struct svgp_opts *o, const char *arg);
-static void option(struct svgp_opts *o, int c, const struct opt_state *st);
+static void option(struct svgp_opts *o, struct opt_common *com, int c,
+    const struct opt_state *st);
 
-static void
-help(void)
-{
-	printf("usage: svg-plot %s\n\n", synopsis);
-	fputs(
+static const char help[] =
 "Read a table (CSV, or TSV with -t) and write one chart as standalone SVG 1.1\n"
 "on stdout.  Axis titles come from the column names (n_rpm -> n [r/min]).\n\n"
 "  line, scatter       -x COL -y COL[,COL...]: series by column and by -g group\n"
@@ -66,9 +63,7 @@ help(void)
 "  --title, --caption, --xlabel, --ylabel, --zlabel TEXT\n"
 "  --legend WHERE      auto, none, right, ne, nw, se or sw\n"
 "  --width, --height PX  page size\n"
-"  -d, --delimiter C; -t, --tsv; -H, --no-header; -h, --help; -V, --version\n",
-	    stdout);
-}
+"  -d, --delimiter C; -t, --tsv; -H, --no-header; -h, --help; -V, --version\n";
 
 static int
 parse_kind(const char *s, struct svgp_opts *o)
@@ -88,16 +83,12 @@ parse_kind(const char *s, struct svgp_opts *o)
 static void
 parse_range(const char *name, const char *arg, double *lo, double *hi)
 {
-	char buf[128];
-	const char *c = strchr(arg, ':');
+	struct opt_range r;
 
-	if (c == NULL || (size_t)(c - arg) >= sizeof buf)
-		opt_fail("%s: expected A:B", name);
-	memcpy(buf, arg, (size_t)(c - arg));
-	buf[c - arg] = '\0';
-	if (num_parse(buf, lo) != NUM_OK || num_parse(c + 1, hi) != NUM_OK ||
-	    !(*lo < *hi))
+	if (opt_range_parse(arg, OPT_RANGE_STRICT, -DBL_MAX, DBL_MAX, &r) != 0)
 		opt_fail("%s: expected A:B with A < B", name);
+	*lo = r.from;
+	*hi = r.to;
 }
 
 static void
@@ -132,9 +123,10 @@ parse_view(struct svgp_opts *o, const char *arg)
 	o->elevation_deg = opt_num_arg("--view", c + 1, 5, 85);
 }
 
-/* One option other than help, version and the delimiter ones. */
+/* One option but --overlay; the common ones go to com. */
 static void
-option(struct svgp_opts *o, int c, const struct opt_state *st)
+option(struct svgp_opts *o, struct opt_common *com, int c,
+    const struct opt_state *st)
 {
 	const char *a = st->arg;
 
@@ -182,6 +174,7 @@ option(struct svgp_opts *o, int c, const struct opt_state *st)
 	case 31: o->envelope = a; break;
 	case 28: o->free_y = 1; break;
 	case 29: o->stack = 1; break;
+	default: opt_common(com, c, st); break;
 	}
 }
 
@@ -189,9 +182,7 @@ int
 main(int argc, char **argv)
 {
 	static const struct opt_long longopts[] = {
-		{ "help", OPT_NOARG, 'h' }, { "version", OPT_NOARG, 'V' },
-		{ "tsv", OPT_NOARG, 't' }, { "delimiter", OPT_ARG, 'd' },
-		{ "no-header", OPT_NOARG, 'H' }, { "group-step", OPT_ARG, 1 },
+		{ "group-step", OPT_ARG, 1 },
 		{ "facet", OPT_ARG, 2 }, { "facet-step", OPT_ARG, 3 },
 		{ "band", OPT_ARG, 4 }, { "band-pct", OPT_ARG, 5 },
 		{ "ref", OPT_ARG, 6 }, { "style", OPT_ARG, 7 },
@@ -209,30 +200,24 @@ main(int argc, char **argv)
 		{ "levels-step", OPT_ARG, 30 }, { "envelope", OPT_ARG, 31 },
 		{ NULL, 0, 0 }
 	};
-	struct opt_state st = { 1, NULL, NULL, 0, "" };
+	struct opt_state st;
+	struct opt_common com;
 	struct svgp_opts o;
 	struct csv_reader *r, *ov = NULL;
-	const char *input = NULL, *overlay = NULL, *msg;
-	char delim = ',';
-	int c, header = 1, have_kind = 0;
+	const char *input, *overlay = NULL, *msg;
+	int c, have_kind = 0;
 
-	err_init("svg-plot");
-	opt_set_usage(synopsis);
+	opt_start(&st, &com, "svg-plot", synopsis, help);
 	svgp_defaults(&o);
 	if (argc > 1 && parse_kind(argv[1], &o)) {
 		have_kind = 1;
 		st.ind = 2;
 	}
-	while ((c = opt_next(&st, argc, argv, "Hhtd:x:y:z:g:", longopts)) != -1)
-		switch (c) {
-		case 'H': header = 0; break;
-		case 'h': help(); efclose(stdout, "<stdout>"); return 0;
-		case 't': delim = '\t'; break;
-		case 'V': opt_version();
-		case 'd': delim = opt_delim_arg(st.name, st.arg); break;
-		case 11: overlay = st.arg; break;
-		default: option(&o, c, &st); break;
-		}
+	while ((c = opt_next(&st, argc, argv, "Htd:x:y:z:g:", longopts)) != -1)
+		if (c == 11)
+			overlay = st.arg;
+		else
+			option(&o, &com, c, &st);
 	if (!have_kind) {
 		if (st.ind >= argc)
 			opt_fail("a chart type is required (line, scatter, "
@@ -241,17 +226,14 @@ main(int argc, char **argv)
 			opt_fail("unknown chart type '%s'", argv[st.ind]);
 		st.ind++;
 	}
-	if (argc - st.ind > 1)
-		opt_fail("too many operands");
-	if (st.ind < argc)
-		input = argv[st.ind];
+	input = opt_input(&st, argc, argv);
 	if (overlay != NULL && o.kind != SVGP_CONTOUR)
 		opt_fail("--overlay is for contour charts");
 	if ((msg = svgp_check(&o)) != NULL)
 		opt_fail("%s", msg);
-	r = csv_open(input, delim, header);
+	r = csv_open(input, com.delim, com.header);
 	if (overlay != NULL)
-		ov = csv_open(overlay, delim, header);
+		ov = csv_open(overlay, com.delim, com.header);
 	svgp_run(&o, r, ov, stdout);
 	csv_close(r);
 	csv_close(ov);

@@ -286,6 +286,33 @@ bsfc_load_full_load(struct bsfc_opts *o, const char *path,
 	csv_close(r);
 }
 
+void
+bsfc_defaults(struct bsfc_opts *o)
+{
+	double pmax = 0;
+	size_t i;
+
+	if (o->nfl == 0 && (o->speed.step == 0 || o->power.step == 0))
+		die("without a full-load curve the speed and power ranges "
+		    "are needed");
+	for (i = 0; i < o->nfl; i++)
+		if (o->fl_pe[i] > pmax)
+			pmax = o->fl_pe[i];
+	if (o->speed.step == 0) {
+		o->speed.from = o->fl_n[0];
+		o->speed.to = o->fl_n[o->nfl - 1];
+		o->speed.step = 10;
+	}
+	if (o->power.step == 0) {
+		o->power.step = pmax / 50;
+		o->power.from = o->power.step;
+		o->power.to = pmax;
+	}
+	if (o->mode == BSFC_PROPELLER && isnan(o->prop_k))
+		o->prop_k = eng_get(o->eng, ENG_K_rated_power_kw) /
+		    pow(eng_get(o->eng, ENG_K_rated_speed_rpm), 3);
+}
+
 double
 bsfc_full_load_kw(const struct bsfc_opts *o, double n_rpm)
 {

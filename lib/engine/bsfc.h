@@ -97,6 +97,16 @@ double bsfc_point(const struct bsfc_opts *o, double n_rpm, double pe_kw,
 void bsfc_load_full_load(struct bsfc_opts *o, const char *path,
     const char *speed_col);
 
+/*
+ * After the full-load curve is set (bsfc_load_full_load, or none for no
+ * envelope): a range not given (step 0) becomes its default, the speeds
+ * of the curve by 10 r/min, the powers by 1/50 of the highest full-load
+ * power up to it; in BSFC_PROPELLER mode a prop_k of NaN becomes the
+ * law P = k n^3 through the engine's rated point.  Dies when a range is
+ * missing and there is no curve to take it from.
+ */
+void bsfc_defaults(struct bsfc_opts *o);
+
 /* Full-load power [kW] at n_rpm from o's curve, NaN outside it;
  * infinite when o has no curve (no envelope). */
 double bsfc_full_load_kw(const struct bsfc_opts *o, double n_rpm);

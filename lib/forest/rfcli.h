@@ -47,7 +47,9 @@ struct rf_train_opts {
 	double holdout;		/* fraction of rows kept out for testing */
 	size_t cv;		/* k-fold cross-validation, 0: none */
 	int oob_curve;		/* print trees,oob_mse instead of the report */
-	const char *sweep;	/* "P=A:B[:S]", or NULL */
+	const char *sweep;	/* --sweep's parameter, trees, minleaf or
+				   mtry, or NULL */
+	long sweep_from, sweep_to, sweep_step;	/* its values, checked */
 	const char *model_out;	/* -o FILE, or NULL */
 	const char *split_out;	/* --split-out FILE, or NULL */
 	int skip_missing;	/* drop rows with a missing value */
@@ -88,8 +90,5 @@ struct rf_pred_opts {
  * decided once, a refusal stands for the rest of the input. */
 size_t rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o,
     FILE *out, size_t *missing);
-
-/* Parse a comma list of quantile levels in [0, 1]; opt_fail on error. */
-double *rf_parse_levels(const char *name, const char *arg, size_t *n);
 
 #endif

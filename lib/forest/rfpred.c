@@ -6,7 +6,6 @@
 #include "csv.h"
 #include "err.h"
 #include "num.h"
-#include "opt.h"
 #include "rf.h"
 #include "rfcli.h"
 #include "rfint.h"
@@ -39,25 +38,6 @@ static void run_block(struct blk *b, int nthreads);
 static void eval_report(const struct rf_model *m,
     const struct rf_pred_opts *o, const double *h, const double *y,
     size_t n, size_t outside, FILE *out);
-
-double *
-rf_parse_levels(const char *name, const char *arg, size_t *n)
-{
-	char *s = estrdup(arg), *p = s, *c;
-	double *q = NULL;
-
-	*n = 0;
-	do {
-		c = strchr(p, ',');
-		if (c != NULL)
-			*c = '\0';
-		q = ereallocarray(q, *n + 1, sizeof(*q));
-		q[(*n)++] = opt_num_arg(name, p, 0, 1);
-		p = c + 1;
-	} while (c != NULL);
-	free(s);
-	return q;
-}
 
 static void
 header(const struct rf_model *m, const struct rf_pred_opts *o,

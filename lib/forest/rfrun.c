@@ -7,7 +7,6 @@
 #include "err.h"
 #include "num.h"
 #include "ofile.h"
-#include "opt.h"
 #include "progress.h"
 #include "rf.h"
 #include "rfcli.h"
@@ -54,8 +53,8 @@ static void curve(const struct rf_train_opts *o, const struct rf_model *m,
     const struct rf_fit *fit, FILE *out);
 static void cross_validate(const struct rf_train_opts *o,
     const struct tab *t, double *pred);
-static void sweep(const struct rf_train_opts *o, const struct tab *t,
-    const struct set *tr, FILE *out);
+static void sweep(const struct rf_train_opts *o, const struct set *tr,
+    FILE *out);
 static void split_out(const struct rf_train_opts *o, const struct tab *t,
     const double *oob, const double *test);
 static double norm_mse(double mse, double ymin, double ymax);
@@ -377,36 +376,17 @@ cross_validate(const struct rf_train_opts *o, const struct tab *t,
 /* --sweep P=A:B[:S]: OOB error over trees (one run, read off the
  * curve), minleaf or mtry (one run per value). */
 static void
-sweep(const struct rf_train_opts *o, const struct tab *t,
-    const struct set *tr, FILE *out)
+sweep(const struct rf_train_opts *o, const struct set *tr, FILE *out)
 {
 	struct rf_params prm = o->prm;
 	struct csv_writer w;
 	struct rf_fit fit;
 	struct rf_model *m = NULL;
 	struct progress pg;
-	char *spec = estrdup(o->sweep), *eq = strchr(spec, '=');
-	const char *name;
-	long a, b, s = 1, v;
-	int trees;
+	const char *name = o->sweep;
+	long a = o->sweep_from, b = o->sweep_to, s = o->sweep_step, v;
+	int trees = strcmp(name, "trees") == 0;
 
-	if (eq == NULL)
-		opt_fail("--sweep wants P=A:B[:S], not '%s'", o->sweep);
-	*eq = '\0';
-	name = strcmp(spec, "min-leaf") == 0 || strcmp(spec, "min_leaf") == 0
-	    ? "minleaf" : spec;
-	if (strcmp(name, "minleaf") != 0 && strcmp(name, "trees") != 0 &&
-	    strcmp(name, "mtry") != 0)
-		opt_fail("--sweep: unknown parameter '%s' (trees, minleaf, "
-		    "mtry)", spec);
-	if (sscanf(eq + 1, "%ld:%ld:%ld", &a, &b, &s) < 2 || a < 1 || b < a
-	    || s < 1 || b > 1000000 ||
-	    (strcmp(name, "mtry") == 0 && (size_t)b > t->p))
-		opt_fail("--sweep: bad range '%s'", eq + 1);
-	trees = strcmp(name, "trees") == 0;
-	if (trees && o->smooth != 0)
-		opt_fail("--sweep trees reads the plain forest's OOB curve; "
-		    "it does not go with a smooth forest");
 	prm.importance = 0;
 	prm.oob_curve = trees;
 	csv_writer_init(&w, out, o->delim, o->digits);
@@ -448,7 +428,6 @@ sweep(const struct rf_train_opts *o, const struct tab *t,
 		rf_free(m);
 		rf_fit_free(&fit);
 	}
-	free(spec);
 }
 
 static void
@@ -501,7 +480,7 @@ rf_train_run(const struct rf_train_opts *o, FILE *out)
 	assign(o, &t);
 	make_set(&t, t.train, t.ntrain, &tr);
 	if (o->sweep != NULL)
-		sweep(o, &t, &tr, out);
+		sweep(o, &tr, out);
 	else {
 		m = train(o, &tr.d, &o->prm, &fit);
 		if (o->oob_curve)

@@ -9,6 +9,7 @@
 #include "mvemsrc.h"
 #include "mvemss.h"
 #include "num.h"
+#include "progress.h"
 #include "thread.h"
 
 /* One measured point and its simulated steady state. */
@@ -245,4 +246,35 @@ mvem_load_char(const struct mvem_run_opts *o, struct csv_reader *r,
 		warnx("%zu point%s reached no steady state in %g s "
 		    "(converged = 0)", bad, bad == 1 ? "" : "s",
 		    o->steady.t_max_s);
+}
+
+void
+mvem_run_defaults(struct mvem_run_opts *o)
+{
+	static const double paper_speeds[] = { 800, 1000, 1200, 1400, 1500 };
+
+	memset(o, 0, sizeof(*o));
+	o->header = 1;
+	o->threads = 1;
+	o->speeds = paper_speeds;
+	o->nspeeds = sizeof paper_speeds / sizeof paper_speeds[0];
+	o->speed_tol_rpm = 10;
+	o->load_dyno = 1;
+	o->interval_s = 0.1;
+	o->max_time_s = MVEM_MAX_TIME_DEFAULT;
+	o->progress = PROGRESS_AUTO;
+	mvem_steady_default(&o->steady);
+}
+
+const char *
+mvem_run_finish(struct mvem_run_opts *o, int scenario)
+{
+	double steps;
+
+	if (o->h_s == 0)
+		o->h_s = scenario ? MVEM_H_DEFAULT : MVEM_H_STEADY;
+	steps = o->interval_s / o->h_s;
+	if (scenario && fabs(steps - round(steps)) > 1e-6 * steps + 1e-9)
+		return "--interval must be a whole number of steps (--step)";
+	return NULL;
 }

@@ -36,6 +36,25 @@ struct mvem_run_opts {
 #define MVEM_MAX_TIME_DEFAULT	86400.0
 
 /*
+ * Set o to the defaults: no parameters and no source yet, one thread, a
+ * header, round-trip digits; the paper's speed lines 800, 1000, 1200,
+ * 1400 and 1500 r/min within 10 r/min; the dyno load, output every
+ * 0.1 s, scenarios up to MVEM_MAX_TIME_DEFAULT; the default steady-state
+ * criterion (mvem_steady_default); progress when stderr is a terminal;
+ * and no step yet (h_s 0, see mvem_run_finish).
+ */
+void mvem_run_defaults(struct mvem_run_opts *o);
+
+/*
+ * After the options: a step h_s of 0 becomes the run's default,
+ * MVEM_H_DEFAULT for a scenario, MVEM_H_STEADY for the steady runs.
+ * Returns NULL, or the message of options that do not fit together (a
+ * scenario's output interval is not a whole number of steps): a usage
+ * error for the caller.
+ */
+const char *mvem_run_finish(struct mvem_run_opts *o, int scenario);
+
+/*
  * A column of the input: by name, or without a header (-H) by its
  * 1-based position pos.
  */

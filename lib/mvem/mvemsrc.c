@@ -41,27 +41,39 @@ open_rf(struct mvem_src *s, const char *path)
 	s->rf = m;
 }
 
+enum mvem_src_kind
+mvem_src_parse(const char *spec, const char **arg, double *c)
+{
+	if (strncmp(spec, "const:", 6) == 0) {
+		*arg = spec + 6;
+		if (num_parse(*arg, c) != NUM_OK || !(*c > 0 && *c < 1))
+			opt_fail("--eta const:X needs 0 < X < 1, not '%s'",
+			    *arg);
+		return MVEM_SRC_CONST;
+	}
+	if (strncmp(spec, "map:", 4) == 0 && spec[4] != '\0') {
+		*arg = spec + 4;
+		return MVEM_SRC_MAP;
+	}
+	if (strncmp(spec, "rf:", 3) == 0 && spec[3] != '\0') {
+		*arg = spec + 3;
+		return MVEM_SRC_RF;
+	}
+	opt_fail("--eta: expected rf:FILE, map:FILE or const:X, not '%s'",
+	    spec);
+}
+
 struct mvem_src *
 mvem_src_open(const char *spec)
 {
 	struct mvem_src *s = ecalloc(1, sizeof(*s));
-	double c;
+	const char *path;
 
-	if (strncmp(spec, "const:", 6) == 0) {
-		s->kind = MVEM_SRC_CONST;
-		if (num_parse(spec + 6, &c) != NUM_OK || !(c > 0 && c < 1))
-			opt_fail("--eta const:X needs 0 < X < 1, not '%s'",
-			    spec + 6);
-		s->c = c;
-	} else if (strncmp(spec, "map:", 4) == 0 && spec[4] != '\0') {
-		s->kind = MVEM_SRC_MAP;
-		open_map(s, spec + 4);
-	} else if (strncmp(spec, "rf:", 3) == 0 && spec[3] != '\0') {
-		s->kind = MVEM_SRC_RF;
-		open_rf(s, spec + 3);
-	} else
-		opt_fail("--eta: expected rf:FILE, map:FILE or const:X, not "
-		    "'%s'", spec);
+	s->kind = mvem_src_parse(spec, &path, &s->c);
+	if (s->kind == MVEM_SRC_MAP)
+		open_map(s, path);
+	else if (s->kind == MVEM_SRC_RF)
+		open_rf(s, path);
 	return s;
 }
 

@@ -22,8 +22,17 @@ struct mvem_src {
 };
 
 /*
- * Open a source from its command-line spelling "rf:FILE", "map:FILE" or
- * "const:X" (0 < X < 1).  A bad spelling is a usage error (opt_fail); a
+ * Check a source's command-line spelling "rf:FILE", "map:FILE" or
+ * "const:X" (0 < X < 1), reading no file: return its kind, set *arg to
+ * what follows the colon and, for const:X, *c to X.  A bad spelling is a
+ * usage error (opt_fail), so that the tool calls this on the option,
+ * before it reads any input.
+ */
+enum mvem_src_kind mvem_src_parse(const char *spec, const char **arg,
+    double *c);
+
+/*
+ * Open a source from its command-line spelling (mvem_src_parse).  A
  * damaged file dies naming it.
  */
 struct mvem_src *mvem_src_open(const char *spec);
