@@ -66,14 +66,14 @@ int
 main(int argc, char **argv)
 {
 	static const struct opt_long longopts[] = {
-		{ "speed", OPT_ARG, 1 },
-		{ "power", OPT_ARG, 2 }, { "full-load", OPT_ARG, 3 },
-		{ "no-envelope", OPT_NOARG, 4 }, { "mark", OPT_NOARG, 5 },
-		{ "matrix", OPT_NOARG, 6 }, { "optimum", OPT_NOARG, 7 },
-		{ "propeller", OPT_NOARG, 8 }, { "propeller-k", OPT_ARG, 9 },
-		{ "speed-input", OPT_ARG, 10 }, { "power-input", OPT_ARG, 11 },
-		{ "measured", OPT_ARG, 12 }, { "line-gap", OPT_ARG, 13 },
-		{ "min-load", OPT_ARG, 14 }, { "skip-missing", OPT_NOARG, 15 },
+		{ "speed", OPT_ARG, 1 }, { "power", OPT_ARG, 2 },
+		{ "full-load", OPT_ARG, 3 }, { "no-envelope", OPT_NOARG, 4 },
+		{ "mark", OPT_NOARG, 5 }, { "matrix", OPT_NOARG, 6 },
+		{ "optimum", OPT_NOARG, 7 }, { "propeller", OPT_NOARG, 8 },
+		{ "propeller-k", OPT_ARG, 9 }, { "speed-input", OPT_ARG, 10 },
+		{ "power-input", OPT_ARG, 11 }, { "measured", OPT_ARG, 12 },
+		{ "line-gap", OPT_ARG, 13 }, { "min-load", OPT_ARG, 14 },
+		{ "skip-missing", OPT_NOARG, 15 },
 		{ NULL, 0, 0 }
 	};
 	struct opt_state st;

@@ -76,16 +76,15 @@ int
 main(int argc, char **argv)
 {
 	static const struct opt_long longopts[] = {
-		{ "eta", OPT_ARG, 'E' },
-		{ "load-char", OPT_NOARG, 'L' },
-		{ "build-map", OPT_NOARG, 'B' },
-		{ "summary", OPT_NOARG, 'S' }, { "step", OPT_ARG, 1 },
-		{ "interval", OPT_ARG, 2 }, { "load-mode", OPT_ARG, 3 },
-		{ "speeds", OPT_ARG, 4 }, { "speed-tol", OPT_ARG, 5 },
-		{ "window", OPT_ARG, 6 }, { "tol-dx", OPT_ARG, 7 },
-		{ "tol-rate", OPT_ARG, 8 }, { "timeout", OPT_ARG, 9 },
-		{ "markdown", OPT_NOARG, 10 }, { "max-time", OPT_ARG, 11 },
-		{ "set", OPT_ARG, 12 }, { "march", OPT_NOARG, 13 },
+		{ "eta", OPT_ARG, 'E' }, { "load-char", OPT_NOARG, 'L' },
+		{ "build-map", OPT_NOARG, 'B' }, { "summary", OPT_NOARG, 'S' },
+		{ "step", OPT_ARG, 1 }, { "interval", OPT_ARG, 2 },
+		{ "load-mode", OPT_ARG, 3 }, { "speeds", OPT_ARG, 4 },
+		{ "speed-tol", OPT_ARG, 5 }, { "window", OPT_ARG, 6 },
+		{ "tol-dx", OPT_ARG, 7 }, { "tol-rate", OPT_ARG, 8 },
+		{ "timeout", OPT_ARG, 9 }, { "markdown", OPT_NOARG, 10 },
+		{ "max-time", OPT_ARG, 11 }, { "set", OPT_ARG, 12 },
+		{ "march", OPT_NOARG, 13 },
 		{ "progress", OPT_NOARG, OPT_PROGRESS },
 		{ "no-progress", OPT_NOARG, OPT_NO_PROGRESS },
 		{ NULL, 0, 0 }

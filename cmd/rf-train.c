@@ -202,13 +202,8 @@ main(int argc, char **argv)
 		case 9: o.prm.sample_fraction = opt_num_arg(st.name, st.arg,
 			    1e-9, 1); break;
 		case 10: o.prm.replace = 0; break;
-		case 11:
-			if (strcmp(st.arg, "draws") != 0 &&
-			    strcmp(st.arg, "rows") != 0)
-				opt_fail("%s: expected 'draws' or 'rows', not "
-				    "'%s'", st.name, st.arg);
-			o.prm.leaf_rows = st.arg[0] == 'r';
-			break;
+		case 11: o.prm.leaf_rows = choose(st.name, st.arg, "draws", 0,
+			    "rows", 1); break;
 		case 12: o.prm.normalize = 0; break;
 		case 13: o.prm.importance = 0; break;
 		case 14: o.skip_missing = 1; break;

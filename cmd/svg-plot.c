@@ -182,22 +182,22 @@ int
 main(int argc, char **argv)
 {
 	static const struct opt_long longopts[] = {
-		{ "group-step", OPT_ARG, 1 },
-		{ "facet", OPT_ARG, 2 }, { "facet-step", OPT_ARG, 3 },
-		{ "band", OPT_ARG, 4 }, { "band-pct", OPT_ARG, 5 },
-		{ "ref", OPT_ARG, 6 }, { "style", OPT_ARG, 7 },
-		{ "vline", OPT_ARG, 8 }, { "levels", OPT_ARG, 9 },
-		{ "nlevels", OPT_ARG, 10 }, { "overlay", OPT_ARG, 11 },
-		{ "label", OPT_ARG, 12 }, { "overlay-label", OPT_ARG, 13 },
-		{ "inside", OPT_ARG, 14 }, { "view", OPT_ARG, 15 },
-		{ "xrange", OPT_ARG, 16 }, { "yrange", OPT_ARG, 17 },
-		{ "zrange", OPT_ARG, 18 }, { "title", OPT_ARG, 19 },
-		{ "caption", OPT_ARG, 20 }, { "xlabel", OPT_ARG, 21 },
-		{ "ylabel", OPT_ARG, 22 }, { "zlabel", OPT_ARG, 23 },
-		{ "legend", OPT_ARG, 24 }, { "width", OPT_ARG, 25 },
-		{ "height", OPT_ARG, 26 }, { "free-x", OPT_NOARG, 27 },
-		{ "free-y", OPT_NOARG, 28 }, { "stack", OPT_NOARG, 29 },
-		{ "levels-step", OPT_ARG, 30 }, { "envelope", OPT_ARG, 31 },
+		{ "group-step", OPT_ARG, 1 }, { "facet", OPT_ARG, 2 },
+		{ "facet-step", OPT_ARG, 3 }, { "band", OPT_ARG, 4 },
+		{ "band-pct", OPT_ARG, 5 }, { "ref", OPT_ARG, 6 },
+		{ "style", OPT_ARG, 7 }, { "vline", OPT_ARG, 8 },
+		{ "levels", OPT_ARG, 9 }, { "nlevels", OPT_ARG, 10 },
+		{ "overlay", OPT_ARG, 11 }, { "label", OPT_ARG, 12 },
+		{ "overlay-label", OPT_ARG, 13 }, { "inside", OPT_ARG, 14 },
+		{ "view", OPT_ARG, 15 }, { "xrange", OPT_ARG, 16 },
+		{ "yrange", OPT_ARG, 17 }, { "zrange", OPT_ARG, 18 },
+		{ "title", OPT_ARG, 19 }, { "caption", OPT_ARG, 20 },
+		{ "xlabel", OPT_ARG, 21 }, { "ylabel", OPT_ARG, 22 },
+		{ "zlabel", OPT_ARG, 23 }, { "legend", OPT_ARG, 24 },
+		{ "width", OPT_ARG, 25 }, { "height", OPT_ARG, 26 },
+		{ "free-x", OPT_NOARG, 27 }, { "free-y", OPT_NOARG, 28 },
+		{ "stack", OPT_NOARG, 29 }, { "levels-step", OPT_ARG, 30 },
+		{ "envelope", OPT_ARG, 31 },
 		{ NULL, 0, 0 }
 	};
 	struct opt_state st;

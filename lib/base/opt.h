@@ -20,8 +20,8 @@ struct opt_long {
 };
 
 /*
- * Parser state.  Initialise with { 1 } (start at argv[1]); after the last
- * option, ind is the index of the first operand.
+ * Parser state.  opt_start sets it to argv[1] (or initialise it with
+ * { 1 }); after the last option, ind is the index of the first operand.
  */
 struct opt_state {
 	int ind;
@@ -62,9 +62,10 @@ void opt_start(struct opt_state *st, struct opt_common *c, const char *prog,
  * options may be grouped (-Ht) and take attached or separate arguments
  * (-d';', -d ';').  -h, --help, -V and --version are every tool's; the
  * common options' long names (--tsv, --delimiter, --no-header,
- * --precision, --threads, --seed, --engine, --model) are known wherever their letter is in
- * shortopts, so longopts holds only the tool's own (and --progress,
- * --no-progress with the vals OPT_PROGRESS, OPT_NO_PROGRESS).  Long
+ * --precision, --threads, --seed, --engine, --model) are known wherever
+ * their letter is in shortopts, so longopts (may be NULL) holds only the
+ * tool's own, and --progress, --no-progress with the vals OPT_PROGRESS,
+ * OPT_NO_PROGRESS where the tool takes them.  Long
  * options must be spelled in full.  An unknown option or a missing
  * argument prints the message and the usage line and exits 2 (see
  * opt_usage).
@@ -105,6 +106,8 @@ long opt_long_arg(const char *name, const char *arg, long min, long max);
  * online processors is accepted and lowered to them (cpu_clamp_threads).
  */
 int opt_threads_arg(const char *name, const char *arg);
+
+/* As opt_long_arg, for a number (num_parse) in [min, max]. */
 double opt_num_arg(const char *name, const char *arg, double min,
     double max);
 
