@@ -149,6 +149,9 @@ main(int argc, char **argv)
 	o.progress = com.progress;
 	if (nsets > 0 && engine == NULL)
 		opt_fail("--set needs an engine definition (-e file)");
+	opt_die_is_usage(1);
+	eng_check_sets(sets, nsets);
+	opt_die_is_usage(0);
 	if (markdown && run != RUN_SUMMARY)
 		opt_fail("--markdown needs --summary");
 	if (run != RUN_SUMMARY && engine == NULL)

@@ -59,11 +59,36 @@ opt_start(struct opt_state *st, struct opt_common *c, const char *prog,
 	c->model = NULL;
 }
 
+static void
+put_usage(void)
+{
+	fprintf(stderr, "usage: %s %s\n", err_prog, usage_synopsis);
+}
+
 void
 opt_usage(void)
 {
-	fprintf(stderr, "usage: %s %s\n", err_prog, usage_synopsis);
+	put_usage();
 	exit(2);
+}
+
+/* die()'s cleanup while a die is a usage error; it ends as die does,
+ * with _Exit, so it runs at option time, before any cleanup of a file. */
+static void
+usage_after_die(void)
+{
+	put_usage();
+	fflush(NULL);
+	_Exit(2);
+}
+
+void
+opt_die_is_usage(int on)
+{
+	if (on)
+		err_atexit(usage_after_die);
+	else
+		err_atexit_remove(usage_after_die);
 }
 
 void

@@ -95,6 +95,14 @@ _Noreturn void opt_fail(const char *fmt, ...) ERR_PRINTF(1, 2);
 _Noreturn void opt_usage(void);
 
 /*
+ * From opt_die_is_usage(1) to opt_die_is_usage(0), a die() is a usage
+ * error: its message is followed by the usage line and the exit status
+ * is 2.  For checks of option strings that live in lib (eng_check_sets)
+ * and die as the file's errors do.
+ */
+void opt_die_is_usage(int on);
+
+/*
  * Parse the argument of option `name` completely as an integer or a
  * finite number in [min, max]; on failure opt_fail with a message naming
  * the option and the range.

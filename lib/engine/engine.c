@@ -271,6 +271,15 @@ eng_load_set(const char *path, const char *const *set, size_t nset)
 }
 
 void
+eng_check_sets(const char *const *set, size_t nset)
+{
+	struct eng *e = ecalloc(1, sizeof *e);
+
+	apply_sets(e, set, nset);
+	eng_free(e);
+}
+
+void
 eng_free(struct eng *e)
 {
 	int k;

@@ -67,6 +67,15 @@ struct eng *eng_load(const char *path);
  */
 struct eng *eng_load_set(const char *path, const char *const *set, size_t nset);
 
+/*
+ * Check the nset overrides "key=value" of set as eng_load_set will take
+ * them, without an engine file: the form, a known key, a value its key
+ * takes (a number in range, an integer, x:y pairs).  Dies on the first
+ * bad one with eng_load_set's message; a tool calls it on its options,
+ * under opt_die_is_usage, before any file is read.
+ */
+void eng_check_sets(const char *const *set, size_t nset);
+
 void eng_free(struct eng *e);
 
 /* Die "FILE: missing key 'k' (needed by ...)" for each absent key of
