@@ -40,7 +40,7 @@ static const char help[] =
 "  -p, --precision N     print N significant digits (default round-trip)\n"
 "  -d, --delimiter C     field delimiter (default ','); -t for TAB\n"
 "  -H, --no-header       no header in and out: columns by position\n"
-"      --step S          RK4 step in seconds (default 0.005; 0.02 for\n"
+"      --step S          RK4 step in seconds (default 0.005; 0.01 for\n"
 "                        --load-char and --build-map)\n"
 "      --interval S      output interval of a scenario (default 0.1)\n"
 "      --load-mode M     dyno (default), propeller or generator\n"

@@ -181,6 +181,8 @@ mvem_par_init(struct mvem_par *p, const struct eng *e)
 	p->rc = eng_get_or(e, ENG_K_compression_ratio, 14.5);
 	p->xi_q = eng_get_or(e, ENG_K_wall_loss_load, 0);
 	p->t_kexp = eng_get_or(e, ENG_K_turb_flow_exp, 2);
+	p->c_psi1 = eng_get_or(e, ENG_K_comp_psi_n1, 0);
+	p->c_psi2 = eng_get_or(e, ENG_K_comp_psi_n2, 0);
 	p->wg_area = eng_get_or(e, ENG_K_wg_area_m2, 0);
 	p->wg_p_open = eng_get_or(e, ENG_K_wg_p_open_kpa, 1000) * 1e3;
 	p->wg_p_full = eng_get_or(e, ENG_K_wg_p_full_kpa,
@@ -211,7 +213,7 @@ mvem_par_derive(struct mvem_par *p)
 {
 	p->ka = (p->g_a - 1) / p->g_a;
 	p->ke = (p->g_e - 1) / p->g_e;
-	p->kc_pimax = p->c_psi / (2 * p->cp_a * p->c_tref);
+	p->k_head = 1 / (2 * p->cp_a * p->c_tref);
 	p->pimax_35 = fabs(1 / p->ka - 3.5) < 1e-12;
 	p->sqrt_tref_taf = sqrt(p->c_tref / p->t_amb);
 	p->k_pic = 1 / ((1 - p->eps_ic) * p->p_amb * (1 - p->eps_af));
@@ -257,12 +259,32 @@ zero_flow_pr(const struct mvem_par *p, double y)
 	return pow(y, 1 / p->ka);
 }
 
+double
+mvem_comp_pimax(const struct mvem_par *p, double wc)
+{
+	double u = p->c_r * wc, dn = wc * p->inv_wn - 1;
+	double psi = p->c_psi + dn * (p->c_psi1 + dn * p->c_psi2);
+
+	psi = maxd(psi, 0.1 * p->c_psi);
+	return zero_flow_pr(p, 1 + psi * p->k_head * u * u);
+}
+
+double
+mvem_comp_mmax(const struct mvem_par *p, double n)
+{
+	/* above the highest speed fitted (N = 1) a falling parabola is
+	 * held: its extrapolation would choke the compressor */
+	if (n > 1 && p->c_a1 + 2 * p->c_a2 < 0)
+		n = 1;
+	return maxd(p->c_a0 + n * (p->c_a1 + n * p->c_a2), 1e-6);
+}
+
 /* (E1)-(E3): filter, compressor (ellipse speed lines), cooler. */
 static void
 compressor(const struct mvem_par *p, double p_im, double w_tc,
     struct mvem_out *o)
 {
-	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf, u = p->c_r * wc;
+	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf;
 	double pimax, mmax, ms, r, dev;
 
 	o->pi_c = maxd(p_im * p->k_pic, 1);
@@ -271,9 +293,8 @@ compressor(const struct mvem_par *p, double p_im, double w_tc,
 		tabulated_compressor(p, wc * 30 / NUM_PI, o);
 		return;
 	}
-	pimax = zero_flow_pr(p, 1 + p->kc_pimax * u * u);
-	mmax = maxd(p->c_a0 + o->n_corr * (p->c_a1 + o->n_corr * p->c_a2),
-	    1e-6);
+	pimax = mvem_comp_pimax(p, wc);
+	mmax = mvem_comp_mmax(p, o->n_corr);
 	r = o->pi_c / pimax;
 	ms = r < 1 ? mmax * sqrt(1 - r * r) : 0;
 	o->mu = ms / mmax;

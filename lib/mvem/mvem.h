@@ -54,6 +54,7 @@ struct mvem_par {
 	double r_a, cp_a, g_a, r_e, cp_e, g_e, afs;
 	double v_im, v_em, j_e, j_tc;
 	double c_r, c_psi, c_a0, c_a1, c_a2, c_wn, c_tref, c_pref;
+	double c_psi1, c_psi2;	/* Psi_max(N) slope and curvature at N = 1 */
 	double c_etamax, c_muopt, c_nopt, c_qmu, c_qn;
 	struct table *c_flow, *c_eta;	/* tabulated compressor, or NULL */
 	double cool_eff, ve0, ve1, ve2, rc;
@@ -65,7 +66,7 @@ struct mvem_par {
 	double n_gov_rpm, n_trip_rpm, t_em_lim;	/* t_em_lim 0: off */
 	double prop_k, gen_eff;
 	/* derived constants */
-	double ka, ke, kc_pimax, sqrt_tref_taf;
+	double ka, ke, k_head, sqrt_tref_taf;	/* k_head 1/(2 cp_a T_ref) */
 	int pimax_35;		/* gamma_air/(gamma_air - 1) is 3.5 */
 	double k_pic, k_wc, inv_wn, inv_nr, inv_ga, inv_rc1, k_we, k_smoke;
 	double hu_cpe;		/* products, reciprocals of the above */
@@ -77,6 +78,21 @@ struct mvem_par {
  * owned by e; free the maps with mvem_par_free.
  */
 void mvem_par_init(struct mvem_par *p, const struct eng *e);
+
+/*
+ * (E1) The compressor's zero-flow pressure ratio at the corrected rotor
+ * speed wc [rad/s]: (1 + Psi_max(N) U^2 / (2 cp_a T_ref))^(gamma/(gamma-1)),
+ * U = comp_r_m wc, N = wc / comp_w_n, and the head coefficient
+ * Psi_max(N) = comp_psi_max + comp_psi_n1 (N - 1) + comp_psi_n2 (N - 1)^2.
+ */
+double mvem_comp_pimax(const struct mvem_par *p, double wc);
+
+/*
+ * (E2) The speed line's flow semi-axis m_max(N) = a0 + a1 N + a2 N^2
+ * [kg/s, corrected] at corrected speed N, at least 1e-6; above N = 1 (the
+ * highest speed fitted) it is held at m_max(1) when it falls there.
+ */
+double mvem_comp_mmax(const struct mvem_par *p, double n);
 
 void mvem_par_free(struct mvem_par *p);
 

@@ -67,6 +67,8 @@ static const struct {
 	[FP_XIW] = { ENG_K_wall_loss_frac, 0, 0.6 },
 	[FP_XIQ] = { ENG_K_wall_loss_load, -0.5, 0.5 },
 	[FP_PSI] = { ENG_K_comp_psi_max, 0.3, 3 },
+	[FP_PSI1] = { ENG_K_comp_psi_n1, -3, 3 },
+	[FP_PSI2] = { ENG_K_comp_psi_n2, -3, 3 },
 	[FP_A0] = { ENG_K_comp_a0_kg_s, -10, 10 },
 	[FP_A1] = { ENG_K_comp_a1_kg_s, -10, 10 },
 	[FP_A2] = { ENG_K_comp_a2_kg_s, -10, 10 },
@@ -152,6 +154,8 @@ fit_set_par(struct mvem_par *p, const double *v)
 	p->xi_w = v[FP_XIW];
 	p->xi_q = v[FP_XIQ];
 	p->c_psi = v[FP_PSI];
+	p->c_psi1 = v[FP_PSI1];
+	p->c_psi2 = v[FP_PSI2];
 	p->c_a0 = v[FP_A0];
 	p->c_a1 = v[FP_A1];
 	p->c_a2 = v[FP_A2];
@@ -473,6 +477,10 @@ rules(struct fit *f)
 	set_default(f, ENG_K_comp_q_mu, 1.0, HOW_DEFAULT, "default");
 	set_default(f, ENG_K_comp_q_n, 0.4, HOW_DEFAULT, "default");
 	set_default(f, ENG_K_comp_psi_max, 1.4, HOW_DEFAULT, "start");
+	set_default(f, ENG_K_comp_psi_n1, 0, HOW_DEFAULT, "default: a head "
+	    "coefficient that does not change with speed");
+	set_default(f, ENG_K_comp_psi_n2, 0, HOW_DEFAULT, "default: a head "
+	    "coefficient that does not change with speed");
 	set_default(f, ENG_K_comp_a0_kg_s, 0.17 * pow(cr / 0.072, 2),
 	    HOW_SCALED, "start");
 	set_default(f, ENG_K_comp_a1_kg_s, 1.65 * pow(cr / 0.072, 2),
@@ -858,11 +866,99 @@ comp_cost(const struct mvem_par *p, const struct cp_point *c, size_t m,
 	return cost;
 }
 
+/* The points of the compressor refinement, and the model. */
+struct cp_fit {
+	const struct mvem_par *p;
+	const struct cp_point *c;
+	size_t m;
+};
+
+/* The refinement's residuals: the relative error of the speed line's
+ * pressure ratio at each point's corrected flow and speed (E1, E2), at
+ * v = Psi_max, its slope and curvature over N, and m_max's a0, a1, a2. */
+static int
+comp_resid(void *ctx, const double *v, double *r, size_t slot)
+{
+	const struct cp_fit *cf = ctx;
+	struct mvem_par q = *cf->p;
+	double n, mmax, mu, pic;
+	size_t i;
+
+	(void)slot;
+	q.c_psi = v[0];
+	q.c_psi1 = v[1];
+	q.c_psi2 = v[2];
+	q.c_a0 = v[3];
+	q.c_a1 = v[4];
+	q.c_a2 = v[5];
+	for (i = 0; i < cf->m; i++) {
+		n = cf->c[i].wc * q.inv_wn;
+		mmax = mvem_comp_mmax(&q, n);
+		mu = cf->c[i].ms / mmax;
+		pic = mu < 1 ? mvem_comp_pimax(&q, cf->c[i].wc) *
+		    sqrt(1 - mu * mu) : 0;
+		r[i] = pic / cf->c[i].pic - 1;
+	}
+	return 0;
+}
+
 /*
- * Stage 4, compressor flow (E2): each point's corrected flow, pressure
+ * Stage 4b: the speed lines and a head coefficient that changes with
+ * speed, Psi_max(N) (E1), by nonlinear least squares on the pressure
+ * ratio, from stage 4a's constant Psi_max.  A real compressor's head
+ * rises or falls with the tip Mach number; a constant one leaves a
+ * speed-dependent error of several per cent in boost.
+ */
+static void
+refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
+{
+	static const int key[6] = { FP_PSI, FP_PSI1, FP_PSI2, FP_A0, FP_A1,
+	    FP_A2 };
+	struct cp_fit cf = { &f->par, c, m };
+	struct lsq_problem pr;
+	struct lsq_result res;
+	double v[6], lo[6], hi[6], typ[6], w[6], best = HUGE_VAL;
+	int j, start;
+
+	for (j = 0; j < 6; j++) {
+		lo[j] = fp_info[key[j]].lo;
+		hi[j] = fp_info[key[j]].hi;
+		typ[j] = j < 3 ? 0.1 : fmax(fabs(f->v[FP_A0]),
+		    fabs(f->v[FP_A1]));
+	}
+	pr = (struct lsq_problem){ .np = 6, .nr = m, .resid = comp_resid,
+	    .ctx = &cf, .lo = lo, .hi = hi, .typ = typ, .threads = 1 };
+	/* two starts: stage 4a's speed lines, and a choke flow that does
+	 * not change with speed (its value at N = 1); the better wins */
+	for (start = 0; start < 2; start++) {
+		for (j = 0; j < 6; j++)
+			w[j] = f->v[key[j]];
+		if (start == 1 && !(f->o->fixed != NULL && (f->o->fixed[FP_A0] ||
+		    f->o->fixed[FP_A1] || f->o->fixed[FP_A2]))) {
+			w[3] = mvem_comp_mmax(&f->par, 1);
+			w[4] = w[5] = 0;
+		}
+		for (j = 0; j < 6; j++)
+			if (f->o->fixed != NULL && f->o->fixed[key[j]])
+				lo[j] = hi[j] = w[j];
+		if (lsq_fit(&pr, w, &res) == 0 && res.cost < best) {
+			best = res.cost;
+			memcpy(v, w, sizeof(v));
+		}
+	}
+	if (best == HUGE_VAL)
+		return;
+	for (j = 0; j < 6; j++)
+		stage_set(f, key[j], v[j]);
+	fit_set_par(&f->par, f->v);
+}
+
+/*
+ * Stage 4a, compressor flow (E2): each point's corrected flow, pressure
  * ratio and corrected speed lie on its speed line's ellipse; for a given
  * Psi_max the flow semi-axes m_max(N) follow by linear least squares, so
- * Psi_max is searched (a scan, then golden sections).
+ * Psi_max is searched (a scan, then golden sections).  Stage 4b then
+ * lets Psi_max change with speed.
  */
 static void
 stage_compressor(struct fit *f)
@@ -928,10 +1024,13 @@ stage_compressor(struct fit *f)
 		stage_set(f, FP_A0, coef[0]);
 		stage_set(f, FP_A1, coef[1]);
 		stage_set(f, FP_A2, coef[2]);
+		fit_set_par(&f->par, f->v);
+		refine_compressor(f, c, m);
 	}
 	free(c);
 	PROGRESS(f, "stage 4: compressor speed lines from %g points "
-	    "(Psi_max %g)", (double)m, f->v[FP_PSI]);
+	    "(Psi_max %g %+g (N - 1) %+g (N - 1)^2)", (double)m,
+	    f->v[FP_PSI], f->v[FP_PSI1], f->v[FP_PSI2]);
 }
 
 /*
@@ -1095,23 +1194,21 @@ pseudo_targets(struct fit *f)
 static double
 speed_line_mu(const struct mvem_par *p, double ms, double pic, double *mu)
 {
-	double lo = 0.05, hi = 3, n = 1, u, pimax, mmax, r, g;
+	double lo = 0.05, hi = 3, n = 1, pimax, mmax, r, g;
 	int it;
 
 	for (it = 0; it < 60; it++) {
 		n = (lo + hi) / 2;
-		u = p->c_r * n * p->c_wn;
-		pimax = pow(1 + p->kc_pimax * u * u, 1 / p->ka);
-		mmax = p->c_a0 + n * (p->c_a1 + n * p->c_a2);
+		pimax = mvem_comp_pimax(p, n * p->c_wn);
+		mmax = mvem_comp_mmax(p, n);
 		r = pic / pimax;
-		g = r < 1 && mmax > 0 ? (r * r + pow(ms / mmax, 2)) : 2;
+		g = r < 1 ? (r * r + pow(ms / mmax, 2)) : 2;
 		if (g > 1)
 			lo = n;
 		else
 			hi = n;
 	}
-	mmax = p->c_a0 + n * (p->c_a1 + n * p->c_a2);
-	*mu = mmax > 0 ? ms / mmax : 1;
+	*mu = ms / mvem_comp_mmax(p, n);
 	return n;
 }
 
@@ -1170,6 +1267,13 @@ choose_free(struct fit *f)
 		f->why_fixed[k] = "the efficiency island's shape needs the "
 		    "temperature after the compressor";
 	}
+	/* the head's change with speed comes from the compressor's own
+	 * measurements (stage 4b); moved by the whole-model fit as well,
+	 * it trades compressor against turbine error and the fit loses
+	 * its way on some subsets of the points */
+	f->free_[FP_PSI1] = f->free_[FP_PSI2] = 0;
+	f->why_fixed[FP_PSI1] = f->why_fixed[FP_PSI2] = "from stage 4 "
+	    "alone (in the whole-model fit it trades against the turbine)";
 	if (f->regime == 2) {
 		for (k = 0; k < FP_N; k++)
 			f->free_[k] = k == FP_AT || k == FP_WGA ||
@@ -1179,8 +1283,13 @@ choose_free(struct fit *f)
 				f->why_fixed[k] = "fuel-map regime: scaled";
 	} else {
 		if (!f->have[FO_PEM]) {
-			f->free_[FP_ETAT] = 0;
-			f->why_fixed[FP_ETAT] = "without p_em the turbine's "
+			/* the whole efficiency curve, not only its peak:
+			 * moved, its shape soaks up the compressor's
+			 * structural error and the fit finds other minima */
+			f->free_[FP_ETAT] = f->free_[FP_BSR] =
+			    f->free_[FP_CM] = 0;
+			f->why_fixed[FP_ETAT] = f->why_fixed[FP_BSR] =
+			    f->why_fixed[FP_CM] = "without p_em the turbine's "
 			    "efficiency and area are confounded: efficiency "
 			    "fixed";
 		}

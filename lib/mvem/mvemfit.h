@@ -28,7 +28,8 @@ enum fit_par {
 	FP_VE0, FP_VE1, FP_VE2,		/* volumetric efficiency */
 	FP_COOL, FP_TCOOL,		/* charge-air cooler */
 	FP_XIW, FP_XIQ,			/* wall-loss fraction */
-	FP_PSI, FP_A0, FP_A1, FP_A2,	/* compressor speed lines */
+	FP_PSI, FP_PSI1, FP_PSI2,	/* compressor head over speed */
+	FP_A0, FP_A1, FP_A2,		/* compressor speed lines' flow */
 	FP_MUOPT, FP_NOPT, FP_QMU, FP_QN,	/* compressor efficiency */
 	FP_AT, FP_TK, FP_ETAT, FP_BSR, FP_CM,	/* turbine */
 	FP_WGA, FP_WGO, FP_WGF,		/* wastegate */

@@ -21,6 +21,8 @@ static const char *const fp_data[FP_N] = {
 	[FP_XIW] = "stage 3 (t_em energy balance)",
 	[FP_XIQ] = "stage 3 (t_em energy balance)",
 	[FP_PSI] = "stage 4 (air flow, boost, n_tc)",
+	[FP_PSI1] = "stage 4 (air flow, boost, n_tc)",
+	[FP_PSI2] = "stage 4 (air flow, boost, n_tc)",
 	[FP_A0] = "stage 4 (air flow, boost, n_tc)",
 	[FP_A1] = "stage 4 (air flow, boost, n_tc)",
 	[FP_A2] = "stage 4 (air flow, boost, n_tc)",
@@ -52,7 +54,8 @@ written(enum eng_key k)
 {
 	return eng_keys[k].group == ENG_MVEM || k == ENG_K_wg_area_m2 ||
 	    k == ENG_K_wg_p_open_kpa || k == ENG_K_wg_p_full_kpa ||
-	    k == ENG_K_wall_loss_load || k == ENG_K_turb_flow_exp;
+	    k == ENG_K_wall_loss_load || k == ENG_K_turb_flow_exp ||
+	    k == ENG_K_comp_psi_n1 || k == ENG_K_comp_psi_n2;
 }
 
 /* The fit parameter of key k, or -1. */

@@ -11,7 +11,7 @@
  * fixed point and within 2e-7 of a 0.5 ms run at this step.
  */
 #define MVEM_H_DEFAULT 0.005
-#define MVEM_H_STEADY 0.02
+#define MVEM_H_STEADY 0.01
 
 /* An integration in progress. */
 struct mvem_sim {
