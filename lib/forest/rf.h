@@ -159,6 +159,9 @@ int rf_compile_work(struct rf_model *m, size_t max_bytes, size_t max_work);
 /* Whether m has a compiled table, and its size in bytes. */
 size_t rf_compiled_bytes(const struct rf_model *m);
 
+/* Most inputs of a smooth forest (rf_smooth_choose). */
+#define RF_SMOOTH_MAXP 8
+
 /* Training parameters (see rf_params_default for the defaults). */
 struct rf_params {
 	size_t ntrees;		/* number of trees, >= 1 (100) */
@@ -181,6 +184,8 @@ struct rf_params {
 	double penalty;		/* its slopes' ridge penalty, >= 0 or
 				   HUGE_VAL */
 	double penalty2;	/* local-quadratic's quadratic terms' */
+	double bandwidth[RF_SMOOTH_MAXP];	/* the Gaussian kernel's sd
+				   per input over the input's range (0) */
 };
 
 /*
@@ -193,7 +198,6 @@ struct rf_params {
  */
 enum { RF_SMOOTH_NONE, RF_SMOOTH_LINEAR, RF_SMOOTH_QUADRATIC,
 	RF_SMOOTH_LEAF };
-#define RF_SMOOTH_MAXP 8
 
 /* The name of a kind ("none", "local-linear", "local-quadratic",
  * "leaf-linear"), and the kind of a name (-1: none such). */
@@ -207,7 +211,13 @@ int rf_smooth_kind(const char *s);
  * penalty; only penalty and penalty2 when penalty is not NaN), each
  * training row's prediction from the trees that did not draw it; the
  * candidate of least OOB MSE wins (ties: the first, kinds in enum order,
- * penalties ascending).  Sets m's smooth, penalty, penalty2 and oob_mse;
+ * penalties ascending).  When the penalties are chosen and m has at most
+ * RF_SMOOTH_KERNEL_ROWS rows, LINEAR and QUADRATIC also try the trees
+ * convolved with a Gaussian kernel (rf_params' bandwidth): for each input
+ * in turn, each sd of a fixed grid (0.01 to 0.08 of its range) with the
+ * inputs before it at their best, every penalty with each; a kernel wins
+ * only by a smaller OOB MSE.  Sets m's smooth, penalty, penalty2,
+ * bandwidth and oob_mse;
  * oob (nrows, or NULL) gets the winner's OOB predictions (NaN for a row
  * no tree left out); return 1.  When the penalties were chosen and
  * infinite ones won (the plain forest, to rounding: so on large noisy
@@ -216,6 +226,24 @@ int rf_smooth_kind(const char *s);
  */
 int rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
     double penalty2, int nthreads, double *oob);
+
+/*
+ * Make m the smooth forest kind (not NONE) with penalties l1, l2 (>= 0
+ * or HUGE_VAL) and, for LINEAR and QUADRATIC, the kernel's sd per input
+ * over the input's range bw[0..rf_ninputs) in [0, 1] (NULL: none): no
+ * choice; m's OOB error becomes unknown (NaN).  Dies when m has more than
+ * RF_SMOOTH_MAXP inputs.
+ */
+void rf_smooth_set(struct rf_model *m, int kind, double l1, double l2,
+    const double *bw);
+
+/* Whether a smooth forest of np inputs with parameters p convolves its
+ * trees with a kernel (a bandwidth is not 0). */
+int rf_kernel(const struct rf_params *p, size_t np);
+
+/* Most training rows on which rf_smooth_choose tries kernels (their OOB
+ * predictions cost some 10 to 100 walks a tree each). */
+#define RF_SMOOTH_KERNEL_ROWS 4096
 
 /* The defaults above. */
 void rf_params_default(struct rf_params *p);

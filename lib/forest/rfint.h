@@ -107,9 +107,12 @@ void rf_parallel(int (*fn)(void *), void *args, size_t size, size_t n);
 
 /* Format identification (man/rf-model.5). */
 #define RF_MAGIC "mvem-rf-model"
-/* 3: a smooth forest (smooth, penalty); plain forests are written as 2 */
+/* 3: a smooth forest (smooth, penalty); plain forests are written as 2,
+ * kernel-smoothed ones (bandwidth) as 4 */
 #define RF_VERSION 3
 #define RF_VERSION_PLAIN 2
+#define RF_VERSION_KERNEL 4
+
 
 /* The tree's sample as counts over the n rows: draws with replacement
  * from r, or without (perm: n scratch entries); shared by training and

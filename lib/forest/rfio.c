@@ -56,6 +56,7 @@ static double r_double(struct rin *r);
 static void r_header(struct rin *r, struct rf_model *m, long ver, size_t *nodes,
     size_t *leaves, size_t *nbin);
 static void r_smooth(struct rin *r, struct rf_params *p);
+static void r_bandwidth(struct rin *r, struct rf_params *p, size_t np);
 static void r_params(struct rin *r, struct rf_model *m, long ver);
 static void r_hulls(struct rin *r, struct rf_model *m);
 struct regrow;
@@ -196,8 +197,9 @@ w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 	size_t i, k, leaves = 0;
 
 	/* a plain forest keeps version 2, which older tools read */
-	snprintf(buf, sizeof(buf), "%s %d\n", RF_MAGIC, p->smooth !=
-	    RF_SMOOTH_NONE ? RF_VERSION : RF_VERSION_PLAIN);
+	snprintf(buf, sizeof(buf), "%s %d\n", RF_MAGIC, p->smooth ==
+	    RF_SMOOTH_NONE ? RF_VERSION_PLAIN : rf_kernel(p, m->p) ?
+	    RF_VERSION_KERNEL : RF_VERSION);
 	w_text(w, buf);
 	w_key(w, "inputs", (double)m->p);
 	for (i = 0; i < m->p; i++)
@@ -220,6 +222,16 @@ w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 		w_text(w, "\n");
 		w_penalty(w, "penalty", p->penalty);
 		w_penalty(w, "penalty2", p->penalty2);
+		if (rf_kernel(p, m->p)) {
+			w_text(w, "bandwidth");
+			for (i = 0; i < m->p; i++) {
+				char num[NUM_BUFSZ];
+
+				w_text(w, " ");
+				w_text(w, num_format(num, p->bandwidth[i], 0));
+			}
+			w_text(w, "\n");
+		}
 	}
 	w_key(w, "oob_mse", m->oob_mse);
 	w_key(w, "rows", (double)m->nrows);
@@ -414,6 +426,26 @@ r_smooth(struct rin *r, struct rf_params *p)
 	p->penalty2 = r_penalty(r, "penalty2");
 }
 
+/* Version 4: the kernel's sd per input over its range, in [0, 1]. */
+static void
+r_bandwidth(struct rin *r, struct rf_params *p, size_t np)
+{
+	char *s = r_line(r);
+	size_t f;
+
+	if (strcmp(r_field(r, &s), "bandwidth") != 0)
+		bad(r, "damaged model file (expected 'bandwidth')");
+	for (f = 0; f < np; f++) {
+		if (s == NULL)
+			bad(r, "damaged model file (too few bandwidths)");
+		p->bandwidth[f] = r_num(r, &s, 0);
+		if (!(p->bandwidth[f] >= 0 && p->bandwidth[f] <= 1))
+			bad(r, "damaged model file (a bandwidth is not valid)");
+	}
+	if (s != NULL)
+		bad(r, "damaged model file (trailing text in the header)");
+}
+
 static double
 r_penalty(struct rin *r, const char *key)
 {
@@ -461,6 +493,8 @@ r_params(struct rin *r, struct rf_model *m, long ver)
 	p->seed = (uint64_t)seed;
 	if (ver >= 3)
 		r_smooth(r, p);
+	if (ver >= RF_VERSION_KERNEL)
+		r_bandwidth(r, p, m->p);
 	if (m->ntrees < 1 || p->mtry < 1 || p->minleaf < 1 ||
 	    !(p->sample_fraction > 0 && p->sample_fraction <= 1) ||
 	    !(p->mse_stop >= 0))
@@ -802,7 +836,7 @@ rf_parse(unsigned char *buf, size_t len, const char *name)
 	r.end = len - ENDLEN;
 	s = r_line(&r) + strlen(magic);
 	if (num_parse_long(s, 0, 1000000, &ver) != 0 || (ver != RF_VERSION && ver !=
-	    RF_VERSION_PLAIN))
+	    RF_VERSION_PLAIN && ver != RF_VERSION_KERNEL))
 		die_at(name, 0, "unsupported model version '%s'", s);
 	m = ecalloc(1, sizeof(*m));
 	r_header(&r, m, ver, &nodes, &leaves, &nbin);

@@ -198,6 +198,7 @@ put_params(struct csv_writer *w, const struct tab *t,
     const struct rf_params *prm, int smooth)
 {
 	char buf[32];
+	size_t i;
 
 	snprintf(buf, sizeof(buf), "%llu", (unsigned long long)prm->seed);
 	rf_put_kv(w, "target", csv_colname(t->r, t->ycol), 0);
@@ -220,6 +221,14 @@ put_params(struct csv_writer *w, const struct tab *t,
 	put_penalty(w, "penalty", prm->penalty);
 	if (prm->smooth == RF_SMOOTH_QUADRATIC)
 		put_penalty(w, "penalty2", prm->penalty2);
+	for (i = 0; rf_kernel(prm, t->p) && i < t->p; i++) {
+		char *key = emalloc(strlen(t->names[i]) + 11);
+
+		strcpy(key, "bandwidth_");
+		strcat(key, t->names[i]);
+		rf_put_kv(w, key, NULL, prm->bandwidth[i]);
+		free(key);
+	}
 }
 
 static void

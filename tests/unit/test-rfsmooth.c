@@ -179,6 +179,8 @@ test_choice_threads(void)
 	rf_smooth_choose(b, ALL, NUM_NAN, NUM_NAN, 3, ob);
 	CHECK(rf_model_params(a)->smooth == rf_model_params(b)->smooth &&
 	    rf_model_params(a)->penalty == rf_model_params(b)->penalty &&
+	    memcmp(rf_model_params(a)->bandwidth, rf_model_params(b)->
+	    bandwidth, sizeof(rf_model_params(a)->bandwidth)) == 0 &&
 	    rf_oob_mse(a) == rf_oob_mse(b) &&
 	    memcmp(oa, ob, s.n * sizeof(double)) == 0,
 	    "OOB choice identical for -j 1 and -j 3");
@@ -267,6 +269,91 @@ test_step(void)
 	free_map(&s);
 }
 
+/* One tree of one split at t, convolved with a Gaussian kernel of sd h:
+ * the weighted mean is Phi((t - x) / h) a + (1 - Phi) b (the closed form
+ * of Liu et al.); a vanishing kernel gives the walk's weights bit for
+ * bit. */
+static void
+test_kernel_stump(void)
+{
+	static char xn[] = "x";
+	char *names[1] = { xn };
+	double x[20], y[20], bw = 0.1, tiny = 1e-300, h = 0.1 * 19, w = 0;
+	double walk[20];
+	struct rf_params prm;
+	struct rf_data d;
+	struct rf_model *m;
+	size_t i, bad = 0;
+
+	for (i = 0; i < 20; i++) {
+		x[i] = (double)i;
+		y[i] = i < 10 ? 0.25 : 1.25;
+	}
+	d.n = 20;
+	d.p = 1;
+	d.x = x;
+	d.y = y;
+	d.names = names;
+	d.target = "y";
+	rf_params_default(&prm);
+	prm.ntrees = 1;
+	prm.replace = 0;
+	prm.mtry = 1;
+	prm.importance = 0;
+	m = rf_train(&d, &prm, NULL);
+	rf_smooth_set(m, RF_SMOOTH_LINEAR, HUGE_VAL, HUGE_VAL, NULL);
+	for (i = 0; i < 20; i++)
+		walk[i] = rf_predict(m, x + i);
+	rf_smooth_set(m, RF_SMOOTH_LINEAR, HUGE_VAL, HUGE_VAL, &bw);
+	for (i = 0; i < 20; i++) {
+		double q = 0.5 * erfc(-(9.5 - x[i]) / h / sqrt(2.0));
+		double e = fabs(rf_predict(m, x + i) - (0.25 * q + 1.25 *
+		    (1 - q)));
+
+		w = e > w || isnan(e) ? e : w;
+	}
+	CHECK(w < 1e-9, "a kernel-smoothed stump is its closed form");
+	rf_smooth_set(m, RF_SMOOTH_LINEAR, HUGE_VAL, HUGE_VAL, &tiny);
+	for (i = 0; i < 20; i++)
+		bad += rf_predict(m, x + i) != walk[i];
+	CHECK(bad == 0, "a vanishing kernel is the tree without one");
+	rf_free(m);
+}
+
+/* A kernel-smoothed forest survives its file as version 4. */
+static void
+test_kernel_file(void)
+{
+	struct map s;
+	struct rf_params prm;
+	struct rf_model *m, *l;
+	char path[] = "/tmp/test-rfsmooth-k.rf", line[32] = "";
+	double bw[2] = { 0.04, 0.01 };
+	FILE *fp;
+
+	make_map(&s, 100, 0, 6);
+	rf_params_default(&prm);
+	prm.importance = 0;
+	m = rf_train(&s.d, &prm, NULL);
+	rf_smooth_set(m, RF_SMOOTH_QUADRATIC, 0.01, 1, bw);
+	CHECK(rf_kernel(rf_model_params(m), 2), "a bandwidth makes a kernel");
+	rf_save(m, path);
+	fp = fopen(path, "r");
+	CHECK(fp != NULL && fgets(line, sizeof(line), fp) != NULL &&
+	    strcmp(line, "mvem-rf-model 4\n") == 0, "a kernel-smoothed "
+	    "forest is written as version 4");
+	if (fp != NULL)
+		fclose(fp);
+	l = rf_load(path);
+	CHECK(worst(l, m, s.x, s.n) == 0 && rf_model_params(l)->bandwidth[0]
+	    == 0.04 && rf_model_params(l)->bandwidth[1] == 0.01,
+	    "a kernel-smoothed forest survives its file");
+	remove(path);
+	rf_free(m);
+	rf_free(l);
+	free_map(&s);
+}
+
 static void
 test_names(void)
 {
@@ -287,6 +374,8 @@ main(void)
 	test_choice_threads();
 	test_file();
 	test_step();
+	test_kernel_stump();
+	test_kernel_file();
 	test_names();
 	return unit_done();
 }

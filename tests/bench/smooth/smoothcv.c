@@ -85,10 +85,12 @@ fit(const struct rf_data *d, const struct spec *sp)
 			rf_free(m);
 	}
 	if (getenv("SMOOTHCV_VERBOSE") != NULL)
-		fprintf(stderr, "%s l=%zu pen=%g oob=%g\n",
+		fprintf(stderr, "%s l=%zu pen=%g bw=%g,%g oob=%g\n",
 		    rf_smooth_name(rf_model_params(best)->smooth),
 		    rf_model_params(best)->minleaf,
-		    rf_model_params(best)->penalty, rf_oob_mse(best));
+		    rf_model_params(best)->penalty,
+		    rf_model_params(best)->bandwidth[0],
+		    rf_model_params(best)->bandwidth[1], rf_oob_mse(best));
 	return best;
 }
 
