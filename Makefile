@@ -111,7 +111,8 @@ GRID     = --speed 800:1500:20 --power 20:660:20 --min-load 0.1
 TNOGRID  = --speed 560:2000:40 --power 10:360:10 --min-load 0.05
 TNOCAP   = TNO HDV test-bed engine, VECTO 40t demo: MEASURED map (EUPL, data/tno-40t)
 FIGURES  = $(OUT)/fig3.svg $(OUT)/fig4.svg $(OUT)/fig5.svg $(OUT)/fig7.svg \
-           $(OUT)/fig8.svg $(OUT)/fig9.svg $(OUT)/fig10.svg $(OUT)/fig10-error.svg \
+           $(OUT)/fig8.svg $(OUT)/fig9.svg $(OUT)/fig9-smooth.svg $(OUT)/fig10.svg \
+           $(OUT)/fig10-error.svg \
            $(OUT)/transient.svg $(OUT)/tno-map.svg $(OUT)/tno-measured.svg \
            $(OUT)/airpath.svg $(OUT)/tno-fig10.svg
 
@@ -132,6 +133,14 @@ $(OUT)/eta.rf $(OUT)/paper-split.csv $(OUT)/paper-train.csv &: $(OUT)/paper-eta.
 	$(RFTRAIN) $(RFOPT) -o $(OUT)/eta.rf --split-out $(OUT)/paper-split.csv \
 	    $(OUT)/paper-eta.csv > $(OUT)/paper-train.csv.tmp && \
 	    mv $(OUT)/paper-train.csv.tmp $(OUT)/paper-train.csv
+
+# Beside it, not instead: rf-train --smooth on the same split (its kind,
+# penalties and kernel chosen on OOB error), for Fig. 9, Fig. 10 and the
+# report.
+$(OUT)/eta-smooth.rf $(OUT)/paper-train-smooth.csv &: $(OUT)/paper-eta.csv $(RFTRAIN)
+	$(RFTRAIN) $(RFOPT) --smooth -o $(OUT)/eta-smooth.rf $(OUT)/paper-eta.csv \
+	    > $(OUT)/paper-train-smooth.csv.tmp && \
+	    mv $(OUT)/paper-train-smooth.csv.tmp $(OUT)/paper-train-smooth.csv
 
 $(OUT)/tno.rf $(OUT)/tno-split.csv $(OUT)/tno-train.csv &: $(OUT)/tno-eta.csv $(RFTRAIN)
 	$(RFTRAIN) $(RFOPT) -o $(OUT)/tno.rf --split-out $(OUT)/tno-split.csv \
@@ -189,14 +198,25 @@ $(OUT)/fig8.svg: $(OUT)/paper-grid.csv $(SVGPLOT)
 	    --title 'Fig. 8: BSFC surface predicted by the forest' \
 	    --caption '$(SYN).' $(OUT)/paper-grid.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
+# Fig. 9 of either forest: its iso-BSFC lines over the measured ones.
+FIG9     = $(SVGPLOT) contour -x n_rpm -y pe_kw -z bsfc_g_kwh \
+           --levels 198,200,203,206,210,215,220,230,240,260,290 \
+           --envelope $(PE)/full-load.csv --overlay $(OUT)/paper-grid-measured.csv \
+           --overlay-label measured
+
 $(OUT)/fig9.svg: $(OUT)/paper-grid.csv $(OUT)/paper-grid-measured.csv $(PE)/full-load.csv $(SVGPLOT)
-	$(SVGPLOT) contour -x n_rpm -y pe_kw -z bsfc_g_kwh \
-	    --levels 198,200,203,206,210,215,220,230,240,260,290 \
-	    --envelope $(PE)/full-load.csv \
-	    --label 'predicted (forest)' --overlay $(OUT)/paper-grid-measured.csv \
-	    --overlay-label measured \
+	$(FIG9) --label 'predicted (forest)' \
 	    --title 'Fig. 9: iso-BSFC lines, predicted over measured' \
 	    --caption '$(SYN).' $(OUT)/paper-grid.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/paper-grid-smooth.csv: $(OUT)/eta-smooth.rf $(PE)/engine.conf $(PE)/full-load.csv $(BSFCGRID)
+	$(BSFCGRID) -e $(PE)/engine.conf -m $(OUT)/eta-smooth.rf $(GRID) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/fig9-smooth.svg: $(OUT)/paper-grid-smooth.csv $(OUT)/paper-grid-measured.csv $(PE)/full-load.csv $(SVGPLOT)
+	$(FIG9) --label 'predicted (smooth forest)' \
+	    --title 'Fig. 9 with the smooth forest: iso-BSFC lines, predicted over measured' \
+	    --caption '$(SYN). rf-train --smooth on the same split: kind, penalties and kernel chosen on OOB error.' \
+	    $(OUT)/paper-grid-smooth.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 # The measured TNO engine beside the synthetic one: the forest's BSFC map
 # over the measured map's iso-lines, and the measured map alone, both
@@ -231,34 +251,46 @@ $(OUT)/loadchar-rf.csv: $(OUT)/eta.rf $(OUT)/paper-split.csv $(PE)/engine.conf $
 	$(MVEMSIM) --load-char -j 2 -e $(PE)/engine.conf --eta rf:$(OUT)/eta.rf \
 	    $(OUT)/paper-split.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
-# Both methods side by side, one row per operating point.
-$(OUT)/fig10.csv: $(OUT)/loadchar-map.csv $(OUT)/loadchar-rf.csv
-	awk -F, 'FNR == 1 { for (i = 1; i <= NF; i++) c[$$i] = i; next } \
-	    NR == FNR { rf[FNR] = $$c["bsfc_sim_g_kwh"]; rfe[FNR] = $$c["err_pct"]; next } \
-	    FNR == 2 { print "n_line_rpm,pe_kw,bsfc_meas_g_kwh,bsfc_map_g_kwh,bsfc_rf_g_kwh,err_map_pct,err_rf_pct,set" } \
+$(OUT)/loadchar-rf-smooth.csv: $(OUT)/eta-smooth.rf $(OUT)/paper-split.csv $(PE)/engine.conf $(MVEMSIM)
+	$(MVEMSIM) --load-char -j 2 -e $(PE)/engine.conf --eta rf:$(OUT)/eta-smooth.rf \
+	    $(OUT)/paper-split.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+# Both methods side by side, one row per operating point; Method 2 with the
+# paper's forest (rf) and with the smooth forest (rfs).
+$(OUT)/fig10.csv: $(OUT)/loadchar-map.csv $(OUT)/loadchar-rf.csv $(OUT)/loadchar-rf-smooth.csv
+	awk -F, -v a=$(OUT)/loadchar-rf.csv -v b=$(OUT)/loadchar-rf-smooth.csv \
+	    'FNR == 1 { for (i = 1; i <= NF; i++) c[$$i] = i; next } \
+	    FILENAME == a { rf[FNR] = $$c["bsfc_sim_g_kwh"]; rfe[FNR] = $$c["err_pct"]; next } \
+	    FILENAME == b { rfs[FNR] = $$c["bsfc_sim_g_kwh"]; rfse[FNR] = $$c["err_pct"]; next } \
+	    FNR == 2 { print "n_line_rpm,pe_kw,bsfc_meas_g_kwh,bsfc_map_g_kwh,bsfc_rf_g_kwh,bsfc_rfs_g_kwh," \
+	      "err_map_pct,err_rf_pct,err_rfs_pct,set" } \
 	    { print $$c["n_line_rpm"] "," $$c["pe_kw"] "," $$c["bsfc_meas_g_kwh"] "," $$c["bsfc_sim_g_kwh"] "," \
-	      rf[FNR] "," $$c["err_pct"] "," rfe[FNR] "," $$c["set"] }' \
-	    $(OUT)/loadchar-rf.csv $(OUT)/loadchar-map.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+	      rf[FNR] "," rfs[FNR] "," $$c["err_pct"] "," rfe[FNR] "," rfse[FNR] "," $$c["set"] }' \
+	    $(OUT)/loadchar-rf.csv $(OUT)/loadchar-rf-smooth.csv $(OUT)/loadchar-map.csv > $@.tmp && \
+	    mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 $(OUT)/fig10.svg: $(OUT)/fig10.csv $(SVGPLOT)
-	$(SVGPLOT) line -x pe_kw -y bsfc_meas_g_kwh,bsfc_map_g_kwh,bsfc_rf_g_kwh --facet n_line_rpm \
+	$(SVGPLOT) line -x pe_kw -y bsfc_meas_g_kwh,bsfc_map_g_kwh,bsfc_rf_g_kwh,bsfc_rfs_g_kwh --facet n_line_rpm \
 	    --free-x --band-pct 5 --style bsfc_meas_g_kwh=markers,band,label='measured (5 % band)' \
 	    --style bsfc_map_g_kwh=dashed,label='Method 1 (map)' \
-	    --style bsfc_rf_g_kwh=line,label='Method 2 (forest)' --width 1000 --height 680 \
+	    --style bsfc_rf_g_kwh=line,label='Method 2 (forest)' \
+	    --style bsfc_rfs_g_kwh=dotted,label='Method 2 (smooth forest)' --width 1000 --height 680 \
 	    --title 'Fig. 10: simulated against measured BSFC on the load characteristics' \
 	    --caption '$(SYN). Speed imposed; steady state per point.' \
 	    $(OUT)/fig10.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 $(OUT)/fig10-error.svg: $(OUT)/fig10.csv $(SVGPLOT)
-	$(SVGPLOT) line -x pe_kw -y err_map_pct,err_rf_pct --facet n_line_rpm --free-x --yrange -6:6 \
+	$(SVGPLOT) line -x pe_kw -y err_map_pct,err_rf_pct,err_rfs_pct --facet n_line_rpm --free-x --yrange -6:6 \
 	    --style err_map_pct=dashed,markers,label='Method 1 (map)' \
-	    --style err_rf_pct=line,markers,label='Method 2 (forest)' --width 1000 --height 680 \
+	    --style err_rf_pct=line,markers,label='Method 2 (forest)' \
+	    --style err_rfs_pct=dotted,markers,label='Method 2 (smooth forest)' --width 1000 --height 680 \
 	    --ylabel 'BSFC error, simulated - measured [%]' \
 	    --title 'Fig. 10: BSFC simulation error of the two methods' \
 	    --caption '$(SYN). The paper: Method 2 within 5 %, Method 1 up to 5.96 %.' \
 	    $(OUT)/fig10.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
-$(OUT)/fig10-summary.md: $(OUT)/loadchar-map.csv $(OUT)/loadchar-rf.csv $(MVEMSIM) data/report.sh
+$(OUT)/fig10-summary.md: $(OUT)/loadchar-map.csv $(OUT)/loadchar-rf.csv $(OUT)/loadchar-rf-smooth.csv \
+    $(MVEMSIM) data/report.sh
 	sh data/report.sh -s $(MVEMSIM) $(OUT) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 # The air path mvem-fit calibrated (data/paper-engine/engine.conf is its
@@ -337,7 +369,8 @@ $(OUT)/transient.svg: $(OUT)/transient.csv $(SVGPLOT)
 	    $(OUT)/transient.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 # The numbers: the paper's beside ours, for the paper engine and the TNO map.
-$(OUT)/report.md: data/report.sh $(OUT)/paper-train.csv $(OUT)/tno-train.csv $(OUT)/fig3.csv \
+$(OUT)/report.md: data/report.sh $(OUT)/paper-train.csv $(OUT)/paper-train-smooth.csv \
+    $(OUT)/tno-train.csv $(OUT)/fig3.csv \
     $(OUT)/fig4.csv $(OUT)/fig10-summary.md $(OUT)/fit-reports.csv $(OUT)/tno-loadchar.csv
 	sh data/report.sh $(OUT) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 

@@ -2,17 +2,24 @@
 # report.sh: out/report.md from the outputs of `make figures`: the paper's
 # numbers beside ours.  usage: sh data/report.sh OUTDIR > report.md
 # Reads OUTDIR/paper-train.csv, tno-train.csv (rf-train key,value reports),
+# paper-train-smooth.csv (rf-train --smooth's, when present),
 # fig3.csv (trees,oob_mse), fig4.csv (minleaf,oob_mse) and, when present,
 # OUTDIR/fig10-summary.csv (the engine model's errors), tno-loadchar.csv
 # (Fig. 10 on the TNO map) and fit-reports.csv (mvem-fit per engine).
 #        sh data/report.sh -s MVEMSIM OUTDIR > fig10-summary.md
-# The second form makes the Fig. 10 error table from OUTDIR/loadchar-map.csv
-# and loadchar-rf.csv with `mvem-sim --summary`.
+# The second form makes the Fig. 10 error table from OUTDIR/loadchar-map.csv,
+# loadchar-rf.csv and, when present, loadchar-rf-smooth.csv with
+# `mvem-sim --summary`.
 set -eu
 if [ "$1" = -s ]; then
 	sim=$2 out=$3
 	"$sim" --summary "$out/loadchar-map.csv" > "$out/summary-map.csv.tmp"
 	"$sim" --summary "$out/loadchar-rf.csv" > "$out/summary-rf.csv.tmp"
+	if [ -f "$out/loadchar-rf-smooth.csv" ]; then
+		"$sim" --summary "$out/loadchar-rf-smooth.csv" > "$out/summary-rfs.csv.tmp"
+	else
+		: > "$out/summary-rfs.csv.tmp"
+	fi
 	cat <<EOF
 ## Engine model: BSFC on the load characteristics (Fig. 10)
 
@@ -23,26 +30,33 @@ takes eta_i from the eta_i(lambda, n) map built from the forest's training
 rows (\`mvem-sim --build-map\`, lambda from the test bed's measured
 column, as a test bed's map is made), which in use meets the model's
 lambda: they differ by the error of the air path mvem-fit calibrated.
-Method 2 from the forest (rf:out/eta.rf).  Error = 100 (simulated -
+Method 2 from the forest (rf:out/eta.rf), and beside it from the smooth
+forest (rf:out/eta-smooth.rf, \`rf-train --smooth\` on the same split; the
+paper's forest stays the one of the paper's numbers).  Error = 100 (simulated -
 measured) / measured; "train" rows are the forest's training points,
 "test" its held-out points.
 
 The paper reports Method 2 within 5 % (worst case -1.45 %) and Method 1 up
 to 5.96 %.
 
-| n [r/min] | set | points | Method 1 mean abs. error [%] | Method 1 worst [%] | Method 2 mean abs. error [%] | Method 2 worst [%] |
-|---|---|---|---|---|---|---|
+| n [r/min] | set | points | Method 1 mean abs. error [%] | Method 1 worst [%] | Method 2 mean abs. error [%] | Method 2 worst [%] | Method 2 smooth forest, mean abs. error [%] | Method 2 smooth forest, worst [%] |
+|---|---|---|---|---|---|---|---|---|
 EOF
-	awk -F, 'NR == FNR { if (FNR > 1) { m[$1 "," $2] = $4; w[$1 "," $2] = $6 }; next }
-		FNR > 1 { k = $1 "," $2
-			printf "| %s | %s | %d | %.2f | %+.2f | %.2f | %+.2f |\n", $1, $2, $3, m[k], w[k], $4, $6 }' \
-	    "$out/summary-map.csv.tmp" "$out/summary-rf.csv.tmp"
-	rm -f "$out/summary-map.csv.tmp" "$out/summary-rf.csv.tmp"
-	for f in map rf; do
+	awk -F, -v a="$out/summary-map.csv.tmp" -v b="$out/summary-rfs.csv.tmp" '
+		FNR == 1 { next }
+		FILENAME == a { m[$1 "," $2] = $4; w[$1 "," $2] = $6; next }
+		FILENAME == b { sm[$1 "," $2] = $4; sw[$1 "," $2] = $6; next }
+		{ k = $1 "," $2
+		  printf "| %s | %s | %d | %.2f | %+.2f | %.2f | %+.2f | %s | %s |\n", $1, $2, $3, m[k], w[k], $4, $6,
+		      k in sm ? sprintf("%.2f", sm[k]) : "n/a", k in sw ? sprintf("%+.2f", sw[k]) : "n/a" }' \
+	    "$out/summary-map.csv.tmp" "$out/summary-rfs.csv.tmp" "$out/summary-rf.csv.tmp"
+	rm -f "$out/summary-map.csv.tmp" "$out/summary-rf.csv.tmp" "$out/summary-rfs.csv.tmp"
+	for f in map rf rf-smooth; do
+		[ -f "$out/loadchar-$f.csv" ] || continue
 		awk -F, -v f=$f 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
 			{ n++; if ($c["converged"] != 1) bad++; if ($c["limiter"] != "none") lim++ }
 			END { printf "\n%s: %d points, %d not converged, %d with a limiter active.\n", \
-			    f == "map" ? "Method 1" : "Method 2", n, bad, lim }' "$out/loadchar-$f.csv"
+			    f == "map" ? "Method 1" : f == "rf" ? "Method 2" : "Method 2 (smooth forest)", n, bad, lim }' "$out/loadchar-$f.csv"
 	done
 	exit 0
 fi
@@ -131,6 +145,43 @@ awk -F, 'NR > 1 && (best == "" || $2 < best) { best = $2; at = $1 }
 		printf "The paper found its minimum at minleaf 1 and chose 1.\n"
 	}' "$out/fig4.csv"
 echo
+
+# kernel FILE: the kernel an rf-train --smooth report names, in words
+kernel() {
+	if [ "$(value "$1" bandwidth_n_rpm)" = n/a ]; then
+		echo "no kernel"
+	else
+		echo "a kernel of sd $(value "$1" bandwidth_n_rpm) of the speed range and" \
+		    "$(value "$1" bandwidth_pe_kw) of the power range"
+	fi
+}
+
+s=$out/paper-train-smooth.csv
+if [ -f "$s" ]; then
+	cat <<SMOOTH
+
+## The smooth forest beside the paper's forest, paper engine
+
+The same rows and split, \`rf-train --smooth\`: the forest's trees as
+above, what the forest returns at a point chosen on OOB error among local
+linear and local quadratic fits on the forest's weights, with and without
+a Gaussian kernel over the trees (see rf-train(1)).  Chosen:
+$(value "$s" smooth), slope penalty $(value "$s" penalty), quadratic
+penalty $(value "$s" penalty2), $(kernel "$s").  The paper's numbers above stay the paper's
+forest's; Fig. 9 with the smooth forest is out/fig9-smooth.svg, and
+Fig. 10 shows both.
+
+| metric | paper's forest, OOB | smooth forest, OOB | paper's forest, test rows | smooth forest, test rows |
+|---|---|---|---|---|
+SMOOTH
+	for m in rmse mae r2 rel_mae; do
+		case $m in
+		rmse) name="RMSE (Eq. 6)" ;; mae) name="MAE" ;;
+		r2) name="R2 (Eq. 7)" ;; rel_mae) name="relative MAE (Eq. 8)" ;;
+		esac
+		echo "| $name | $(fmt "$(value "$p" oob_$m)") | $(fmt "$(value "$s" oob_$m)") | $(fmt "$(value "$p" test_$m)") | $(fmt "$(value "$s" test_$m)") |"
+	done
+fi
 
 t=$out/tno-train.csv
 cat <<TNO

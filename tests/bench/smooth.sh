@@ -4,7 +4,8 @@
 # (inputs n_rpm, pe_kw), the same folds for every method.
 # usage: make bench BENCH=smooth   (or sh tests/bench/smooth.sh, B and TOP set)
 # Environment: SMOOTH_BENCH_MAPS (all four) map names; SMOOTH_BENCH_REFS
-# (1) 0 skips the references.  Installs nothing: see the message printed
+# (1) 0 skips the references; SMOOTH_BENCH_TRUTH and SMOOTH_BENCH_BIG (1)
+# 0 skip the paper-engine truth and the large surface.  Installs nothing: see the message printed
 # when a reference is missing.
 # Methods: the paper's forest (plain), rf-train --smooth (the library
 # calls rf-train makes: rf_train then rf_smooth_choose), its single
@@ -62,6 +63,8 @@ for map in $MAPS; do
 	[ $have_gam = 1 ] && { Rscript "$D/gam.R" "$work/$map.txt" "$work/$map.folds" >> "$work/$map.pred" || exit 1; }
 	awk -f "$D/agg.awk" "$work/$map.txt" "$work/$map.pred" > "$work/$map.agg"
 	awk -v map="$map" -v n="$npts" '{ printf "%-30s %6s %-22s %8s %7s %7s\n", map, n, $1, $2, $3, $4 }' "$work/$map.agg"
+	# where the errors sit: by load and speed, held-out mean in %
+	awk -v methods=plain,smooth,gp,gam -f "$D/where.awk" "$work/$map.txt" "$work/$map.pred"
 	# the target: rf-train --smooth no worse than the better smoother
 	awk -v map="$map" '
 	    { mean[$1] = $2; p95[$1] = $3 }
@@ -75,6 +78,45 @@ for map in $MAPS; do
 		    p95["smooth"], bp, p95["smooth"] <= bp ? "reached" : sprintf("short by %.2f", p95["smooth"] - bp)
 	    }' "$work/$map.agg"
 done
+
+# The synthetic paper engine against its noise-free truth: a map made to
+# data/README's recipe (paper-truth.awk: the shipped map's own generator
+# is not in the repository), scattered as the shipped one (2 r/min, 0.2 %
+# torque, 0.4 % BSFC), five scatter seeds; each forest's BSFC from
+# bsfc-grid over the envelope from 10 % load (the map's lowest; below it
+# the forests extrapolate) and over the whole envelope, against the truth
+# at the same grid points.  Target: mean <= 0.30 % from 10 % load.
+# SMOOTH_BENCH_TRUTH=0 skips it.
+if [ "${SMOOTH_BENCH_TRUTH:-1}" = 1 ]; then
+	E=$TOP/data/paper-engine/base.conf
+	printf '%-22s %-10s %9s %8s %9s %8s\n' set method mean_pct max_pct \
+	    mean_all max_all
+	for opt in plain --smooth; do
+		o=; [ "$opt" = plain ] || o=$opt
+		for seed in 1 2 3 4 5; do
+			awk -v mode=points -v seed=$seed -f "$D/paper-truth.awk" |
+			    eta-calc -e "$E" --inverse | awk -F, -f "$D/scatter.awk" |
+			    eta-calc -e "$E" > "$work/pt.csv" || exit 1
+			rf-train -x n_rpm,pe_kw -y eta_i $o -o "$work/pt.rf" \
+			    "$work/pt.csv" > /dev/null || exit 1
+			for lo in 0.1 0; do
+				bsfc-grid -e "$E" -m "$work/pt.rf" --min-load $lo \
+				    2>/dev/null | awk -F, -v mode=eta \
+				    -f "$D/paper-truth.awk" | awk -F, 'NR == 1 {
+				    print "n_rpm,pe_kw,bsfc_pred,eta_i"; next }
+				    { print $1 "," $2 "," $4 "," $5 }' |
+				    eta-calc -e "$E" --inverse | awk -F, -v lo=$lo '
+				    NR > 1 { e = ($3 - $NF) / $NF; e = e < 0 ? -e : e
+					s += e; n++; if (e > m) m = e }
+				    END { printf "%s %.6f %.6f\n", lo, s / n, m }'
+			done
+		done | awk -v m="$opt" '
+		    { s[$1] += $2; if ($3 > x[$1]) x[$1] = $3; n[$1]++ }
+		    END { printf "%-22s %-10s %9.3f %8.2f %9.3f %8.2f\n",
+			"paper-truth (5 seeds)", m, 100 * s[0.1] / n[0.1],
+			100 * x[0.1], 100 * s[0] / n[0], 100 * x[0] }'
+	done
+fi
 
 # The large synthetic surface of the rf bench (80,000 training rows, 20,000
 # test rows): test MSE and times of the plain forest and rf-train --smooth,
