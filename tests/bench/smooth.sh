@@ -5,14 +5,17 @@
 # usage: make bench BENCH=smooth   (or sh tests/bench/smooth.sh, B and TOP set)
 # Environment: SMOOTH_BENCH_MAPS (all four) map names; SMOOTH_BENCH_REFS
 # (1) 0 skips the references; SMOOTH_BENCH_TRUTH and SMOOTH_BENCH_BIG (1)
-# 0 skip the paper-engine truth and the large surface.  Installs nothing: see the message printed
-# when a reference is missing.
+# 0 skip the paper-engine truth and the large surface.  Installs nothing:
+# see the message printed when a reference is missing.
 # Methods: the paper's forest (plain), rf-train --smooth (the library
 # calls rf-train makes: rf_train then rf_smooth_choose), its single
 # variants, scikit-learn's GaussianProcessRegressor (constant x
 # anisotropic Matern 5/2 + white noise, 5 restarts) and R mgcv's
 # gam(y ~ s(n, p), method = "REML").  Errors are |pred - y| / y of each
-# held-out row, once per repetition: the mean, p95 and max in %.
+# held-out row, once per repetition: the mean, p95 and max in %; the
+# "# where" lines split the mean by load and speed (where.awk).  Then the
+# paper engine against its truth (paper-truth.awk) and the 80,000-row
+# surface.
 set -u
 B=${B:-build}
 TOP=${TOP:-$(cd "$(dirname "$0")/../.." && pwd)}
