@@ -212,11 +212,13 @@ int rf_smooth_kind(const char *s);
  * training row's prediction from the trees that did not draw it; the
  * candidate of least OOB MSE wins (ties: the first, kinds in enum order,
  * penalties ascending).  When the penalties are chosen and m has at most
- * RF_SMOOTH_KERNEL_ROWS rows, LINEAR and QUADRATIC also try the trees
+ * RF_SMOOTH_KERNEL_ROWS rows and RF_SMOOTH_KERNEL_MAXP inputs, LINEAR
+ * and QUADRATIC also try the trees
  * convolved with a Gaussian kernel (rf_params' bandwidth): for each input
  * in turn, each sd of a fixed grid (0.01 to 0.08 of its range) with the
  * inputs before it at their best, every penalty with each; a kernel wins
- * only by a smaller OOB MSE.  Sets m's smooth, penalty, penalty2,
+ * only when its OOB squared errors are smaller than the best so far by
+ * two standard errors of the paired differences.  Sets m's smooth, penalty, penalty2,
  * bandwidth and oob_mse;
  * oob (nrows, or NULL) gets the winner's OOB predictions (NaN for a row
  * no tree left out); return 1.  When the penalties were chosen and
@@ -241,9 +243,12 @@ void rf_smooth_set(struct rf_model *m, int kind, double l1, double l2,
  * trees with a kernel (a bandwidth is not 0). */
 int rf_kernel(const struct rf_params *p, size_t np);
 
-/* Most training rows on which rf_smooth_choose tries kernels (their OOB
- * predictions cost some 10 to 100 walks a tree each). */
-#define RF_SMOOTH_KERNEL_ROWS 4096
+/* Most training rows and inputs on which rf_smooth_choose tries kernels:
+ * a kernel's walk visits more leaves the more rows there are, so the
+ * choice costs about the square of the rows (some 3 s of CPU on 1000 rows
+ * of 2 inputs, 36 s on 4000). */
+#define RF_SMOOTH_KERNEL_ROWS 1000
+#define RF_SMOOTH_KERNEL_MAXP 3
 
 /* The defaults above. */
 void rf_params_default(struct rf_params *p);

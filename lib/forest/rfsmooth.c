@@ -742,7 +742,8 @@ rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
 	nt = nthreads < 1 ? 1 : nthreads > RF_MAXTHREADS ? RF_MAXTHREADS :
 	    (size_t)nthreads;
 	choice_pass(&c, NULL, nt, &b);
-	if (isnan(penalty) && n <= RF_SMOOTH_KERNEL_ROWS)
+	if (isnan(penalty) && n <= RF_SMOOTH_KERNEL_ROWS &&
+	    m->p <= RF_SMOOTH_KERNEL_MAXP)
 		choose_kernel(&c, kinds, nt, &b);
 	mtx_destroy(&c.mu);
 	/* infinite penalties and no kernel won: the plain forest, left as

@@ -354,6 +354,26 @@ test_kernel_file(void)
 	free_map(&s);
 }
 
+/* Past RF_SMOOTH_KERNEL_ROWS rows the choice tries no kernel. */
+static void
+test_kernel_limit(void)
+{
+	struct map s;
+	struct rf_params prm;
+	struct rf_model *m;
+
+	make_map(&s, RF_SMOOTH_KERNEL_ROWS + 1, 0, 7);
+	rf_params_default(&prm);
+	prm.importance = 0;
+	prm.ntrees = 20;
+	m = rf_train(&s.d, &prm, NULL);
+	rf_smooth_choose(m, ALL, NUM_NAN, NUM_NAN, 2, NULL);
+	CHECK(!rf_kernel(rf_model_params(m), 2), "no kernel past "
+	    "RF_SMOOTH_KERNEL_ROWS rows");
+	rf_free(m);
+	free_map(&s);
+}
+
 static void
 test_names(void)
 {
@@ -376,6 +396,7 @@ main(void)
 	test_step();
 	test_kernel_stump();
 	test_kernel_file();
+	test_kernel_limit();
 	test_names();
 	return unit_done();
 }
