@@ -8,9 +8,10 @@
 #include "num.h"
 #include "svg.h"
 #include "svgaxis.h"
+#include "svgcont.h"
 #include "svgenv.h"
 #include "svgmesh.h"
-#include "svgplot.h"
+#include "svgpage.h"
 #include "svgstyle.h"
 
 #define MAXLEVEL	100

@@ -8,7 +8,8 @@
 #include "num.h"
 #include "svg.h"
 #include "svgaxis.h"
-#include "svgplot.h"
+#include "svgpage.h"
+#include "svgpanel.h"
 #include "svgstyle.h"
 #include "svgxy.h"
 

@@ -9,7 +9,8 @@
 #include "svg.h"
 #include "svgaxis.h"
 #include "svgmesh.h"
-#include "svgplot.h"
+#include "svgpage.h"
+#include "svgsurf.h"
 
 #define BOX_HEIGHT	0.75	/* z extent of the box against x and y (1) */
 

@@ -10,7 +10,7 @@
 #include "num.h"
 #include "svg.h"
 #include "svgaxis.h"
-#include "svgplot.h"
+#include "svgpage.h"
 #include "svgstyle.h"
 #include "svgxy.h"
 

@@ -6,7 +6,7 @@
 
 #include "csv.h"
 #include "svgaxis.h"
-#include "svgplot.h"
+#include "svgpage.h"
 #include "svgstyle.h"
 
 #define MAXGROUP	64
