@@ -7,7 +7,7 @@
 #include "err.h"
 #include "lsq.h"
 #include "mvemfitint.h"
-#include "mvemrun.h"
+#include "mvemmap.h"
 #include "mvemss.h"
 #include "num.h"
 #include "ofile.h"

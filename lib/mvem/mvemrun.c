@@ -1,4 +1,4 @@
-/* mvemrun: load characteristics with the speed imposed (paper Fig. 10). */
+/* mvemrun: load characteristics, speed imposed (Fig. 10), and their errors. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -245,4 +245,124 @@ mvem_load_char(const struct mvem_run_opts *o, struct csv_reader *r,
 		warnx("%zu point%s reached no steady state in %g s "
 		    "(converged = 0)", bad, bad == 1 ? "" : "s",
 		    o->steady.t_max_s);
+}
+
+/* Accumulated errors of one (line, set) group. */
+struct sm_group {
+	double n_rpm;
+	char *set;
+	size_t n;
+	double sum_abs, max_abs, worst;
+};
+
+static struct sm_group *sm_find(struct sm_group **g, size_t *ng,
+    double n_rpm, const char *set);
+static void sm_add(struct sm_group *g, double err);
+static int cmp_group(const void *a, const void *b);
+static void sm_row(struct csv_writer *w, int markdown,
+    const char *const *cell, int n);
+
+static struct sm_group *
+sm_find(struct sm_group **g, size_t *ng, double n_rpm, const char *set)
+{
+	size_t i;
+
+	for (i = 0; i < *ng; i++)
+		if ((*g)[i].n_rpm == n_rpm && strcmp((*g)[i].set, set) == 0)
+			return &(*g)[i];
+	*g = ereallocarray(*g, *ng + 1, sizeof(**g));
+	memset(&(*g)[*ng], 0, sizeof(**g));
+	(*g)[*ng].n_rpm = n_rpm;
+	(*g)[*ng].set = estrdup(set);
+	return &(*g)[(*ng)++];
+}
+
+static void
+sm_add(struct sm_group *g, double err)
+{
+	g->n++;
+	g->sum_abs += fabs(err);
+	if (fabs(err) > g->max_abs) {
+		g->max_abs = fabs(err);
+		g->worst = err;
+	}
+}
+
+static int
+cmp_group(const void *a, const void *b)
+{
+	const struct sm_group *p = a, *q = b;
+	int c = strcmp(p->set, q->set);
+
+	if (c != 0)
+		return c;
+	return (p->n_rpm > q->n_rpm) - (p->n_rpm < q->n_rpm);
+}
+
+/* One row of cells, as CSV through w or as a markdown table row. */
+static void
+sm_row(struct csv_writer *w, int markdown, const char *const *cell, int n)
+{
+	int i;
+
+	for (i = 0; i < n; i++) {
+		if (markdown)
+			fprintf(w->fp, "| %s ", cell[i]);
+		else
+			csv_put_str(w, cell[i]);
+	}
+	if (markdown)
+		fputs("|\n", w->fp);
+	else
+		csv_end_row(w);
+}
+
+void
+mvem_summary(struct csv_reader *r, FILE *out, int digits, int markdown,
+    int header)
+{
+	static const char *const head[6] = { "n_rpm", "set", "points",
+		"mean_abs_err_pct", "max_abs_err_pct", "worst_err_pct" };
+	static const char *const rule[6] = { "---:", "---", "---:", "---:",
+		"---:", "---:" };
+	size_t cl = csv_col(r, header ? "n_line_rpm" : "17");
+	size_t ce = csv_col(r, header ? "err_pct" : "5"), i;
+	long cs = csv_find(r, header ? "set" : "16");
+	struct sm_group *g = NULL;
+	size_t ng = 0;
+	struct csv_writer w;
+	char b[6][NUM_BUFSZ];
+	const char *cell[6];
+	double err, line;
+
+	while (csv_read(r)) {
+		line = csv_num(r, cl);
+		err = csv_num(r, ce);
+		if (isnan(line) || isnan(err))
+			continue;
+		cell[1] = cs >= 0 ? csv_field(r, (size_t)cs) : "";
+		if (cell[1][0] == '\0')
+			cell[1] = "all";
+		sm_add(sm_find(&g, &ng, line, cell[1]), err);
+		sm_add(sm_find(&g, &ng, NUM_INF, cell[1]), err);
+	}
+	qsort(g, ng, sizeof(*g), cmp_group);
+	csv_writer_init(&w, out, csv_delim(r), digits);
+	if (header || markdown)
+		sm_row(&w, markdown, head, 6);
+	if (markdown)
+		sm_row(&w, markdown, rule, 6);
+	for (i = 0; i < ng; i++) {
+		cell[0] = isinf(g[i].n_rpm) ? "all" :
+		    num_format(b[0], g[i].n_rpm, 0);
+		cell[1] = g[i].set;
+		cell[2] = num_format(b[2], (double)g[i].n, 0);
+		cell[3] = num_format(b[3], g[i].sum_abs / (double)g[i].n,
+		    digits);
+		cell[4] = num_format(b[4], g[i].max_abs, digits);
+		cell[5] = num_format(b[5], g[i].worst, digits);
+		sm_row(&w, markdown, cell, 6);
+		free(g[i].set);
+	}
+	free(g);
 }

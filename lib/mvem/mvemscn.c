@@ -5,6 +5,7 @@
 
 #include "err.h"
 #include "mvemrun.h"
+#include "mvemscn.h"
 #include "mvemsrc.h"
 #include "mvemss.h"
 #include "num.h"
