@@ -74,17 +74,18 @@ range_arg(const char *name, const char *arg)
 static void
 default_ranges(struct bsfc_opts *o, int have_speed, int have_power)
 {
+	const struct eng_full_load *fl = &o->full_load;
 	double pmax = 0;
 	size_t i;
 
-	if (o->nfl == 0 && (!have_speed || !have_power))
+	if (fl->n == 0 && (!have_speed || !have_power))
 		die("--no-envelope needs --speed and --power");
-	for (i = 0; i < o->nfl; i++)
-		if (o->fl_pe[i] > pmax)
-			pmax = o->fl_pe[i];
+	for (i = 0; i < fl->n; i++)
+		if (fl->pe_kw[i] > pmax)
+			pmax = fl->pe_kw[i];
 	if (!have_speed) {
-		o->speed.from = o->fl_n[0];
-		o->speed.to = o->fl_n[o->nfl - 1];
+		o->speed.from = fl->n_rpm[0];
+		o->speed.to = fl->n_rpm[fl->n - 1];
 		o->speed.step = 10;
 	}
 	if (!have_power) {
@@ -195,8 +196,7 @@ main(int argc, char **argv)
 		warnx("%ld point%s outside the forest's training data: the "
 		    "forest holds its edge values there", outside,
 		    outside == 1 ? " lies" : "s lie");
-	free(o.fl_n);
-	free(o.fl_pe);
+	eng_full_load_free(&o.full_load);
 	if (m != NULL)
 		rf_free(m);
 	bsfc_free_lines(lines);

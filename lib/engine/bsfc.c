@@ -12,9 +12,6 @@
 #include "rf.h"
 #include "stats.h"
 
-/* A point on the full-load curve (to 0.001 %) counts as inside. */
-#define ENVELOPE_TOL 1e-5
-
 static double range_at(const struct bsfc_range *r, size_t i);
 static int is_inside(const struct bsfc_opts *o, double n, double p);
 static int model_outside(const struct bsfc_opts *o, double n, double p);
@@ -245,22 +242,15 @@ void
 bsfc_load_full_load(struct bsfc_opts *o, const char *path,
     const char *speed_col)
 {
-	const struct eng_curve *fl = &o->eng->full_load;
 	struct csv_reader *r;
-	size_t i, in;
+	size_t in;
 	long ip, it;
 
 	if (path == NULL) {
-		if (fl->n == 0)
+		if (o->eng->full_load.n == 0)
 			die("%s: no full_load_curve; give --full-load FILE or "
 			    "--no-envelope", o->eng->path);
-		o->nfl = fl->n;
-		o->fl_n = ecalloc(fl->n, sizeof(double));
-		o->fl_pe = ecalloc(fl->n, sizeof(double));
-		for (i = 0; i < fl->n; i++) {
-			o->fl_n[i] = fl->x[i];
-			o->fl_pe[i] = eng_power_kw(fl->y[i], fl->x[i]);
-		}
+		eng_full_load_copy(&o->full_load, &o->eng->full_load);
 		return;
 	}
 	r = csv_open(path, ',', 1);
@@ -274,27 +264,17 @@ bsfc_load_full_load(struct bsfc_opts *o, const char *path,
 		if (isnan(n) || isnan(v) || n <= 0 || v < 0)
 			die_at(csv_name(r), csv_line(r), "full-load curve needs "
 			    "a positive speed and power");
-		if (o->nfl > 0 && n <= o->fl_n[o->nfl - 1])
+		if (o->full_load.n > 0 &&
+		    n <= o->full_load.n_rpm[o->full_load.n - 1])
 			die_at(csv_name(r), csv_line(r), "speed must increase");
-		o->fl_n = ereallocarray(o->fl_n, o->nfl + 1, sizeof(double));
-		o->fl_pe = ereallocarray(o->fl_pe, o->nfl + 1, sizeof(double));
-		o->fl_n[o->nfl] = n;
-		o->fl_pe[o->nfl++] = ip >= 0 ? v : eng_power_kw(v, n);
+		if (ip >= 0)
+			eng_full_load_add_kw(&o->full_load, n, v);
+		else
+			eng_full_load_add(&o->full_load, n, v);
 	}
-	if (o->nfl == 0)
+	if (o->full_load.n == 0)
 		die_at(csv_name(r), 0, "no data rows");
 	csv_close(r);
-}
-
-double
-bsfc_full_load_kw(const struct bsfc_opts *o, double n_rpm)
-{
-	if (o->nfl == 0)
-		return NUM_INF;	/* --no-envelope */
-	if (n_rpm < o->fl_n[0] * (1 - ENVELOPE_TOL) ||
-	    n_rpm > o->fl_n[o->nfl - 1] * (1 + ENVELOPE_TOL))
-		return NUM_NAN;
-	return stats_interp(o->fl_n, o->fl_pe, o->nfl, n_rpm);
 }
 
 size_t
@@ -333,10 +313,7 @@ model_outside(const struct bsfc_opts *o, double n, double p)
 static int
 is_inside(const struct bsfc_opts *o, double n, double p)
 {
-	double full = bsfc_full_load_kw(o, n);
-
-	return p > 0 && p <= full * (1 + ENVELOPE_TOL) && (o->min_load <= 0 ||
-	    p >= o->min_load * full * (1 - ENVELOPE_TOL));
+	return eng_full_load_inside(&o->full_load, n, p, o->min_load);
 }
 
 /*

@@ -41,8 +41,7 @@ struct bsfc_opts {
 	enum bsfc_target target;
 	size_t in_speed, in_power;	/* model input index of n_rpm, pe_kw */
 	struct bsfc_range speed, power;
-	double *fl_n, *fl_pe;		/* full-load curve: power vs speed */
-	size_t nfl;
+	struct eng_full_load full_load;	/* the envelope; n 0: none */
 	double min_load;	/* points below min_load * full load are outside */
 	int mark;		/* keep points outside the envelope, flagged */
 	enum bsfc_mode mode;
@@ -89,17 +88,13 @@ double bsfc_point(const struct bsfc_opts *o, double n_rpm, double pe_kw,
     double *eta_i);
 
 /*
- * Set o's full-load curve from a table (columns speed_col and pe_max_kw,
- * or torque_max_nm when there is no power column), or, with path NULL,
- * from the engine definition's full_load_curve.  Dies when neither
- * exists.
+ * Set o's full-load curve (empty before) from a table (columns speed_col
+ * and pe_max_kw, or torque_max_nm when there is no power column), or,
+ * with path NULL, from the engine definition's full_load_curve.  Dies
+ * when neither exists.  Free it with eng_full_load_free.
  */
 void bsfc_load_full_load(struct bsfc_opts *o, const char *path,
     const char *speed_col);
-
-/* Full-load power [kW] at n_rpm from o's curve, NaN outside it;
- * infinite when o has no curve (no envelope). */
-double bsfc_full_load_kw(const struct bsfc_opts *o, double n_rpm);
 
 /*
  * Number of points of a range (from to `to` by step, with a tolerance of

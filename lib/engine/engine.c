@@ -28,6 +28,9 @@ static void read_curve_file(struct eng *e, const struct conf *c,
     enum eng_key file, enum eng_key scol, const char *sdef,
     enum eng_key tcol, const char *tdef, double sign,
     struct eng_curve *out);
+static void read_full_load(struct eng *e, const struct conf *c);
+static void full_load_point(struct eng_full_load *fl, double n_rpm,
+    double torque_nm, double pe_kw);
 static void derive(struct eng *e, const struct conf *c);
 static const char *str_or(const struct eng *e, enum eng_key k,
     const char *def);
@@ -204,10 +207,23 @@ derive(struct eng *e, const struct conf *c)
 		    "not 'quadratic' or 'drag'", fr);
 	}
 	if (e->set[ENG_K_full_load_curve])
-		read_curve_file(e, c, ENG_K_full_load_curve,
-		    ENG_K_full_load_speed_column, "n_rpm",
-		    ENG_K_full_load_torque_column, "torque_max_nm", 1,
-		    &e->full_load);
+		read_full_load(e, c);
+}
+
+/* The full_load_curve file: speed and torque, as every curve file. */
+static void
+read_full_load(struct eng *e, const struct conf *c)
+{
+	struct eng_curve cv = { NULL, NULL, 0 };
+	size_t i;
+
+	read_curve_file(e, c, ENG_K_full_load_curve,
+	    ENG_K_full_load_speed_column, "n_rpm",
+	    ENG_K_full_load_torque_column, "torque_max_nm", 1, &cv);
+	for (i = 0; i < cv.n; i++)
+		eng_full_load_add(&e->full_load, cv.x[i], cv.y[i]);
+	free(cv.x);
+	free(cv.y);
 }
 
 /* The --set overrides "key=value", after the file, before the checks. */
@@ -284,8 +300,7 @@ eng_free(struct eng *e)
 	}
 	free(e->drag.x);
 	free(e->drag.y);
-	free(e->full_load.x);
-	free(e->full_load.y);
+	eng_full_load_free(&e->full_load);
 	free(e->path);
 	free(e);
 }
@@ -386,14 +401,79 @@ eng_torque_nm(double pe_kw, double n_rpm)
 	return pe_kw * 1e3 * 30 / (NUM_PI * n_rpm);
 }
 
+static void
+full_load_point(struct eng_full_load *fl, double n_rpm, double torque_nm,
+    double pe_kw)
+{
+	fl->n_rpm = ereallocarray(fl->n_rpm, fl->n + 1, sizeof(double));
+	fl->torque_nm = ereallocarray(fl->torque_nm, fl->n + 1,
+	    sizeof(double));
+	fl->pe_kw = ereallocarray(fl->pe_kw, fl->n + 1, sizeof(double));
+	fl->n_rpm[fl->n] = n_rpm;
+	fl->torque_nm[fl->n] = torque_nm;
+	fl->pe_kw[fl->n] = pe_kw;
+	fl->n++;
+}
+
+void
+eng_full_load_add(struct eng_full_load *fl, double n_rpm, double torque_nm)
+{
+	full_load_point(fl, n_rpm, torque_nm, eng_power_kw(torque_nm, n_rpm));
+}
+
+void
+eng_full_load_add_kw(struct eng_full_load *fl, double n_rpm, double pe_kw)
+{
+	full_load_point(fl, n_rpm, eng_torque_nm(pe_kw, n_rpm), pe_kw);
+}
+
+void
+eng_full_load_copy(struct eng_full_load *dst, const struct eng_full_load *src)
+{
+	size_t i;
+
+	for (i = 0; i < src->n; i++)
+		full_load_point(dst, src->n_rpm[i], src->torque_nm[i],
+		    src->pe_kw[i]);
+}
+
+void
+eng_full_load_free(struct eng_full_load *fl)
+{
+	free(fl->n_rpm);
+	free(fl->torque_nm);
+	free(fl->pe_kw);
+	memset(fl, 0, sizeof *fl);
+}
+
+double
+eng_full_load_at_kw(const struct eng_full_load *fl, double n_rpm)
+{
+	if (fl->n == 0 || n_rpm < fl->n_rpm[0] * (1 - ENG_FULL_LOAD_TOL) ||
+	    n_rpm > fl->n_rpm[fl->n - 1] * (1 + ENG_FULL_LOAD_TOL))
+		return NUM_NAN;
+	return eng_power_kw(stats_interp(fl->n_rpm, fl->torque_nm, fl->n,
+	    n_rpm), n_rpm);
+}
+
+int
+eng_full_load_inside(const struct eng_full_load *fl, double n_rpm,
+    double pe_kw, double min_load)
+{
+	double full;
+
+	if (fl->n == 0)
+		return pe_kw > 0;
+	full = eng_full_load_at_kw(fl, n_rpm);
+	return pe_kw > 0 && pe_kw <= full * (1 + ENG_FULL_LOAD_TOL) &&
+	    (min_load <= 0 || pe_kw >= min_load * full *
+	    (1 - ENG_FULL_LOAD_TOL));
+}
+
 double
 eng_full_load_kw(const struct eng *e, double n_rpm)
 {
-	const struct eng_curve *fl = &e->full_load;
-
-	if (fl->n == 0 || n_rpm < fl->x[0] || n_rpm > fl->x[fl->n - 1])
-		return NUM_NAN;
-	return eng_power_kw(stats_interp(fl->x, fl->y, fl->n, n_rpm), n_rpm);
+	return eng_full_load_at_kw(&e->full_load, n_rpm);
 }
 
 double

@@ -34,6 +34,29 @@ struct eng_curve {
 	size_t n;
 };
 
+/*
+ * The one edge tolerance of a full-load curve, relative (0.001 %): a
+ * speed this close beyond the curve's first or last point is on it, a
+ * power this close above the curve (or below a minimum load) is inside.
+ * It absorbs the rounding of a grid step or of a torque-to-power
+ * conversion, so that a point exactly on the curve is never lost.
+ */
+#define ENG_FULL_LOAD_TOL 1e-5
+
+/*
+ * A full-load curve: points of speed, torque and brake power, speeds
+ * strictly increasing; the torque is linear in speed between two points
+ * (as VECTO reads a .vfld), so the power P = T n pi / 30e3 is quadratic
+ * there.  n 0: no curve.  Zeroed before the first eng_full_load_add.
+ */
+struct eng_full_load {
+	double *n_rpm;		/* speed of each point [r/min] */
+	double *torque_nm;	/* full-load brake torque there [N m] */
+	double *pe_kw;		/* its brake power [kW], as given or from
+				   the torque */
+	size_t n;
+};
+
 struct eng {
 	char *path;			/* the file, for messages */
 	unsigned char set[ENG_NKEYS];	/* key present in the file */
@@ -48,7 +71,7 @@ struct eng {
 	double lhv_kj_kg;
 	enum eng_friction friction;
 	struct eng_curve drag;		/* friction torque (positive) vs r/min */
-	struct eng_curve full_load;	/* full-load torque vs r/min; n 0: none */
+	struct eng_full_load full_load;	/* n 0: none */
 };
 
 /*
@@ -113,8 +136,44 @@ double eng_bsfc(const struct eng *e, double n_rpm, double pe_kw,
 double eng_power_kw(double torque_nm, double n_rpm);
 double eng_torque_nm(double pe_kw, double n_rpm);
 
-/* Full-load brake power [kW] at n_rpm, NaN when the definition has no
- * full-load curve or n_rpm is outside it. */
+/*
+ * Append a point given by its torque (eng_full_load_add) or by its power
+ * (eng_full_load_add_kw) to fl; the other is worked out.  n_rpm must be
+ * positive and above the last point's speed (the caller checks, to name
+ * its file and line).
+ */
+void eng_full_load_add(struct eng_full_load *fl, double n_rpm,
+    double torque_nm);
+void eng_full_load_add_kw(struct eng_full_load *fl, double n_rpm,
+    double pe_kw);
+
+/* Append every point of src to dst (zeroed), to own a copy. */
+void eng_full_load_copy(struct eng_full_load *dst,
+    const struct eng_full_load *src);
+
+/* Free the points of fl and zero it. */
+void eng_full_load_free(struct eng_full_load *fl);
+
+/*
+ * Full-load brake power [kW] at n_rpm: the torque interpolated linearly
+ * between the points around n_rpm, times the speed; within
+ * ENG_FULL_LOAD_TOL beyond an end, the end's torque.  NaN when fl has no
+ * points or n_rpm lies further outside.
+ */
+double eng_full_load_at_kw(const struct eng_full_load *fl, double n_rpm);
+
+/*
+ * 1 when brake power pe_kw at n_rpm lies inside the envelope: above 0,
+ * at most the full-load power there and, when min_load > 0, at least
+ * min_load times it, each to within ENG_FULL_LOAD_TOL; else 0 (also
+ * beyond the curve's speeds).  A curve with no points (n 0) is no
+ * envelope: every positive power is inside, whatever min_load.
+ */
+int eng_full_load_inside(const struct eng_full_load *fl, double n_rpm,
+    double pe_kw, double min_load);
+
+/* eng_full_load_at_kw of the definition's full_load_curve (NaN when it
+ * has none). */
 double eng_full_load_kw(const struct eng *e, double n_rpm);
 
 /*

@@ -95,10 +95,65 @@ test_drag_engine(void)
 	eng_free(e);
 }
 
+/* The one full-load curve type of engine.c and bsfc-grid: linear in
+ * torque between points, one edge tolerance for speed and power. */
+static void
+test_full_load(void)
+{
+	struct eng *e = eng_load(unit_datafile("tno-40t/engine.conf"));
+	struct eng_full_load fl = { NULL, NULL, NULL, 0 }, kw = fl, none = fl;
+	double t1040 = 1682.412 + 0.4 * (2291.831 - 1682.412), tol, p;
+
+	eng_full_load_copy(&fl, &e->full_load);
+	CHECK(fl.n == e->full_load.n && fl.n_rpm[0] == 498 &&
+	    fl.torque_nm[0] == 1140.93, "a copy holds every point");
+	CHECK(fl.pe_kw[1] == eng_power_kw(1179.168, 560),
+	    "a point's power from its torque");
+	CHECK_NEAR(eng_full_load_at_kw(&fl, 1040), eng_power_kw(t1040, 1040),
+	    1e-14, "torque, not power, is linear between two points");
+	CHECK(eng_full_load_at_kw(&fl, 1040) < 176.182 + 0.4 * (264.0 -
+	    176.182) - 1, "hence below the power chord there");
+	CHECK(eng_full_load_kw(e, 1040) == eng_full_load_at_kw(&fl, 1040),
+	    "eng_full_load_kw reads the definition's curve");
+	tol = 2000 * ENG_FULL_LOAD_TOL;
+	CHECK(eng_full_load_at_kw(&fl, 2000 + tol / 2) ==
+	    eng_power_kw(1471.2, 2000 + tol / 2),
+	    "a speed within the tolerance past the end is on the curve");
+	CHECK(isnan(eng_full_load_at_kw(&fl, 2000 + 2 * tol)) &&
+	    isnan(eng_full_load_at_kw(&fl, 498 * (1 - 2 * ENG_FULL_LOAD_TOL))),
+	    "further out there is no full load");
+	p = eng_full_load_at_kw(&fl, 1200);
+	CHECK(p == fl.pe_kw[8] && fl.n_rpm[8] == 1200, "at a point its power");
+	CHECK(eng_full_load_inside(&fl, 1200, p * (1 + ENG_FULL_LOAD_TOL / 2),
+	    0) && !eng_full_load_inside(&fl, 1200, p *
+	    (1 + 2 * ENG_FULL_LOAD_TOL), 0), "inside up to the curve, to the "
+	    "tolerance");
+	CHECK(eng_full_load_inside(&fl, 1200, 0.1 * p * (1 -
+	    ENG_FULL_LOAD_TOL / 2), 0.1) && !eng_full_load_inside(&fl, 1200,
+	    0.1 * p * (1 - 2 * ENG_FULL_LOAD_TOL), 0.1) &&
+	    !eng_full_load_inside(&fl, 1200, 0, 0),
+	    "a minimum load is a lower edge; no power is never inside");
+	CHECK(!eng_full_load_inside(&fl, 2100, 1, 0),
+	    "beyond the curve's speeds is outside");
+	CHECK(eng_full_load_inside(&none, 5000, 1e9, 0) &&
+	    !eng_full_load_inside(&none, 5000, 0, 0) &&
+	    isnan(eng_full_load_at_kw(&none, 1000)),
+	    "no curve: every positive power is inside, no full-load power");
+	eng_full_load_add_kw(&kw, 1000, 176.182);
+	eng_full_load_add_kw(&kw, 1100, 264);
+	CHECK(kw.pe_kw[1] == 264 && kw.torque_nm[1] == eng_torque_nm(264, 1100),
+	    "a point given by its power keeps it, its torque worked out");
+	eng_full_load_free(&kw);
+	CHECK(kw.n == 0 && kw.n_rpm == NULL, "freed and zeroed");
+	eng_full_load_free(&fl);
+	eng_free(e);
+}
+
 int
 main(void)
 {
 	test_paper_engine();
 	test_drag_engine();
+	test_full_load();
 	return unit_done();
 }
