@@ -17,10 +17,36 @@
 # modules: from the library's object files (nm), which module uses which
 # other module's symbols; prints every circle of modules that depend on
 # each other, directly or around a loop, with the symbols of each step.
-# It reports and exits 0: the circles are known and not yet removed.
+# Exits 1 on a circle with a step (a module using another's symbols) that
+# is not between the two modules of a pair of ALLOW below (a line "fail:
+# circle ..." names the circle and those steps), and on a pair of ALLOW
+# that is in no circle any more ("fail: allowed pair ..."), so that the
+# list shrinks as the circles go and a circle once gone cannot come back.
+# LAYERS_ALLOW, when set (even empty), replaces ALLOW (the script's own
+# tests use it).
 set -u
 
 BELOW='base:;forest:base;engine:base forest;mvem:base forest engine;plot:base'
+
+# The allow-list: circles known and being removed in work on other
+# branches, one pair of modules that depend on each other a line.  The
+# check reports them and does not fail on a step between the two (either
+# way); take a pair's line out when its circle is gone (the check fails
+# until you do), and leave the list empty when all are.
+#
+#   forest/rf <-> forest/rfcomp: rf_predict calls rf_table_lookup and
+#     rf_table_free, and rfcomp.c's memo code calls rf_predict back
+#     (issue 14: the memo code moves, in the forest work).
+#   forest/rf <-> forest/rfsmooth: rf_predict calls rf_smooth_predict,
+#     which calls rf.c's rf_walk, rf_zorder and rf_parallel back (the
+#     smooth forest's work; rf_parallel goes to base in the forest work).
+#   mvem/mvemfit <-> mvem/mvemfitout: the fit calls the writers, which
+#     call fit_model_value, fit_out_name and fit_par_key back (the lead
+#     engineer's mvem-fit files; one module split in two, or the three
+#     helpers in a module below both).
+ALLOW='forest/rf forest/rfcomp
+forest/rf forest/rfsmooth
+mvem/mvemfit mvem/mvemfitout'
 
 includes() {	# top
 	cd "$1" || return 1
@@ -82,15 +108,27 @@ modules() {	# builddir
 		return 0
 	fi
 	for o in "$1"/lib/*/*.o; do
-		[ -f "$o" ] || { echo "no object files in $1/lib" >&2; return 1; }
+		[ -f "$o" ] && break
+		echo "no object files in $1/lib" >&2
+		return 1
+	done
+	allow=$(printf '%s\n' "${LAYERS_ALLOW-$ALLOW}" | tr '\n' ';')
+	out=$(for o in "$1"/lib/*/*.o; do
 		m=${o#"$1"/lib/}
 		nm -P -g "$o" | awk -v m="${m%.o}" '{ print m, $1, $2 }'
-	done | sort -u | awk '
+	done | sort -u | awk -v allow="$allow" '
 	# lines: module symbol type, sorted
 	!($1 in mods) { mods[$1] = 1; name[++n] = $1 }
 	$3 == "U" { un++; um[un] = $1; us[un] = $2; next }
 	$3 ~ /^[TDBRCVWGS]$/ { def[$2] = $1 }
 	END {
+		np = split(allow, al, ";")
+		for (i = 1; i <= np; i++)
+			if (split(al[i], pr, " ") == 2) {
+				pa[++na] = pr[1]
+				pb[na] = pr[2]
+				allowed[pr[1], pr[2]] = allowed[pr[2], pr[1]] = 1
+			}
 		for (u = 1; u <= un; u++) {
 			if (!(us[u] in def) || def[us[u]] == um[u])
 				continue
@@ -98,19 +136,29 @@ modules() {	# builddir
 			edge[e] = edge[e] " " us[u]
 			reach[e] = 1
 		}
-		for (k = 1; k <= n; k++)	# transitive closure (Warshall)
-			for (i = 1; i <= n; i++)
-				if ((name[i], name[k]) in reach)
-					for (j = 1; j <= n; j++)
-						if ((name[k], name[j]) in reach)
-							reach[name[i], name[j]] = 1
+		closure(reach)
 		for (i = 1; i <= n; i++)
 			if (!(name[i] in done) && (name[i], name[i]) in reach)
 				circle(name[i])
 		print "~\t2" (circles + 0) " circle(s) between library modules"
+		for (i = 1; i <= na; i++)
+			if (!((pa[i], pb[i]) in reach && (pb[i], pa[i]) in reach))
+				print "~\t3fail: allowed pair " pa[i] " " pb[i] \
+				    ": in no circle any more; take it out of " \
+				    "ALLOW in tests/layers.sh"
+	}
+	# Transitive closure of the relation r (Warshall).
+	function closure(r,	i, j, k) {
+		for (k = 1; k <= n; k++)
+			for (i = 1; i <= n; i++)
+				if ((name[i], name[k]) in r)
+					for (j = 1; j <= n; j++)
+						if ((name[k], name[j]) in r)
+							r[name[i], name[j]] = 1
 	}
 	# One circle: the modules that a reaches and that reach a, each step
-	# printed with the circle as its sort key.
+	# printed with the circle as its sort key; a failure when a step is
+	# not between the two modules of an allowed pair.
 	function circle(a,	j, b, key, e, ab, member) {
 		for (j = 1; j <= n; j++) {
 			b = name[j]
@@ -122,11 +170,21 @@ modules() {	# builddir
 		print key "\t0circle:" key
 		for (e in edge) {
 			split(e, ab, SUBSEP)
-			if (ab[1] in member && ab[2] in member)
-				print key "\t1  " ab[1] " -> " ab[2] ":" edge[e]
+			if (!(ab[1] in member && ab[2] in member))
+				continue
+			print key "\t1  " ab[1] " -> " ab[2] ":" edge[e]
+			if (!(e in allowed))
+				print "~\t4fail: circle" key ": the step " ab[1] \
+				    " -> " ab[2] " is in no pair of ALLOW " \
+				    "(tests/layers.sh)"
 		}
 		circles++
-	}' | sort | sed 's/^[^	]*	[012]//'
+	}' | sort | sed 's/^[^	]*	[01234]//')
+	printf '%s\n' "$out"
+	case $out in
+	fail:*|*"
+fail:"*) return 1 ;;
+	esac
 }
 
 case ${1:-} in
