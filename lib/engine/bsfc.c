@@ -225,7 +225,7 @@ bsfc_point(const struct bsfc_opts *o, double n_rpm, double pe_kw,
 	}
 	x[o->in_speed] = n_rpm;
 	x[o->in_power] = pe_kw;
-	y = rf_predict(o->model, x);
+	y = rf_predict(o->model, x);	/* the paper's Eq. 10: f(n, P) */
 	if (o->target == BSFC_TARGET_BSFC) {
 		bsfc = y;
 		*eta_i = eng_eta_i(o->eng, n_rpm, pe_kw, bsfc);

@@ -235,6 +235,8 @@ rf_bootstrap(uint32_t *cnt, uint32_t *perm, size_t n, size_t draws,
 
 	memset(cnt, 0, n * sizeof(*cnt));
 	if (replace) {
+		/* the paper's Eq. 1: n draws of n (the default) miss a row
+		 * with probability (1 - 1/n)^n, about 1/e: its OOB rows */
 		uint64_t th = rng_threshold(n);
 
 		for (i = 0; i < draws; i++)

@@ -46,29 +46,147 @@ enum {
 	MVEM_LIM_OVERSPEED = 8	/* governor speed limit: fuel cut */
 };
 
-/* Parameters in SI units, derived once from an engine definition. */
+/*
+ * Parameters in SI units, derived once from an engine definition.  Each
+ * field: its unit, its symbol in mvem(7) with the engine.conf(5) key it
+ * comes from, and the equations (E1-E14 of mvem(7)) it enters.  [-] is
+ * dimensionless, [p.u.] per unit of the rated injection q_r.
+ */
 struct mvem_par {
-	const struct eng *eng;
-	double z, vd_m3, hu_j_kg, n_r_rpm, p_r_w, q_r_kg;
-	double p_amb, t_amb, t_cool, eps_af, eps_ic, p_es;
-	double r_a, cp_a, g_a, r_e, cp_e, g_e, afs;
-	double v_im, v_em, j_e, j_tc;
-	double c_r, c_psi, c_a0, c_a1, c_a2, c_wn, c_tref, c_pref;
-	double c_etamax, c_muopt, c_nopt, c_qmu, c_qn;
-	struct table *c_flow, *c_eta;	/* tabulated compressor, or NULL */
-	double cool_eff, ve0, ve1, ve2, rc;
-	double t_area, t_pilin, t_kexp, t_r, t_etamax, t_bsropt, t_cm, xi_w, xi_q;
-	double wg_area, wg_p_open, wg_p_full;
-	const struct eng_curve *qmax;
-	double lambda_min, kp, ti_s, droop, fc_tau_s;
-	double act_tau_s, tem_tau_s;	/* optional lags, 0: off */
-	double n_gov_rpm, n_trip_rpm, t_em_lim;	/* t_em_lim 0: off */
-	double prop_k, gen_eff;
-	/* derived constants */
-	double ka, ke, kc_pimax, sqrt_tref_taf;
-	int pimax_35;		/* gamma_air/(gamma_air - 1) is 3.5 */
-	double k_pic, k_wc, inv_wn, inv_nr, inv_ga, inv_rc1, k_we, k_smoke;
-	double hu_cpe;		/* products, reciprocals of the above */
+	const struct eng *eng;	/* the definition: friction T_f (E9) */
+	/* the engine */
+	double z;		/* [-] cylinders z (E6, E7) */
+	double vd_m3;		/* [m^3] swept volume V_d, all cylinders (E4) */
+	double hu_j_kg;		/* [J/kg] lower heating value Hu, lhv_kj_kg
+				   (E9, E10) */
+	double n_r_rpm;		/* [r/min] rated speed n_r, rated_speed_rpm
+				   (E4, E6) */
+	double p_r_w;		/* [W] rated brake power P_r, rated_power_kw:
+				   the fuel controller's scale (E6) */
+	double q_r_kg;		/* [kg] rated injection q_r per cylinder and
+				   cycle, q_rated_mg: 1 p.u. of fuel (E6,
+				   E7) */
+	/* ambient and gases */
+	double p_amb;		/* [Pa] ambient pressure p_amb (E1) */
+	double t_amb;		/* [K] ambient temperature T_amb = T_af at the
+				   compressor inlet (E1, E2) */
+	double t_cool;		/* [K] coolant temperature T_cool (E3) */
+	double eps_af;		/* [-] air filter's relative pressure loss
+				   eps_af (E1) */
+	double eps_ic;		/* [-] charge-air cooler's relative pressure
+				   loss eps_ic (E2) */
+	double p_es;		/* [Pa] turbine outlet pressure p_es (E11) */
+	double r_a;		/* [J/(kg K)] gas constant of air R_a (E4,
+				   E5) */
+	double cp_a;		/* [J/(kg K)] heat capacity of air cp_a (E2) */
+	double g_a;		/* [-] heat capacity ratio of air gamma_a (E2,
+				   E4) */
+	double r_e;		/* [J/(kg K)] gas constant of the exhaust R_e
+				   (E11, E12) */
+	double cp_e;		/* [J/(kg K)] heat capacity of the exhaust
+				   cp_e (E10, E11) */
+	double g_e;		/* [-] heat capacity ratio of the exhaust
+				   gamma_e (E11) */
+	double afs;		/* [-] stoichiometric air-fuel ratio AFs,
+				   afr_stoich (E6, E7) */
+	/* volumes and inertias */
+	double v_im;		/* [m^3] intake manifold V_im (E5) */
+	double v_em;		/* [m^3] exhaust manifold V_em (E12) */
+	double j_e;		/* [kg m^2] crank train and load J_e (E14) */
+	double j_tc;		/* [kg m^2] turbocharger J_tc (E13) */
+	/* compressor (E2), keys comp_... */
+	double c_r;		/* [m] wheel radius R_c: tip speed U */
+	double c_psi;		/* [-] head coefficient Psi_max: Pi_max */
+	double c_a0, c_a1, c_a2;	/* [kg/s] corrected flow at zero
+					   pressure rise over the speed line,
+					   m_max = a0 + a1 N + a2 N^2 */
+	double c_wn;		/* [rad/s] corrected speed of N = 1, w_N */
+	double c_tref;		/* [K] reference temperature T_ref */
+	double c_pref;		/* [Pa] reference pressure p_ref */
+	double c_etamax;	/* [-] peak efficiency eta_c,max */
+	double c_muopt;		/* [-] mu (position on the speed line) of
+				   peak efficiency, mu_opt */
+	double c_nopt;		/* [-] N of peak efficiency, N_opt */
+	double c_qmu;		/* [-] efficiency fall-off in mu, q_mu */
+	double c_qn;		/* [-] efficiency fall-off in N, q_N */
+	struct table *c_flow;	/* supplier map instead of the ellipses:
+				   corrected flow [kg/s] over (Pi_c,
+				   corrected r/min), comp_flow_map, or NULL */
+	struct table *c_eta;	/* and its efficiency [-], comp_eta_map */
+	/* cooler and cylinders */
+	double cool_eff;	/* [-] cooler effectiveness eps_cool (E3) */
+	double ve0, ve1, ve2;	/* [-] volumetric efficiency e0 + e1 nu +
+				   e2 nu^2 over nu = n / n_r, ve_e0.. (E4) */
+	double rc;		/* [-] compression ratio r_c: residual gas
+				   (E4) */
+	/* turbine and wastegate (E11), keys turb_..., wg_... */
+	double t_area;		/* [m^2] effective area A_t */
+	double t_pilin;		/* [-] pressure ratio Pi_lin where the flow
+				   law turns linear */
+	double t_kexp;		/* [-] exponent K of the flow law sqrt(1 -
+				   Pi_t^K), turb_flow_exp (2: the ellipse) */
+	double t_r;		/* [m] wheel radius R_t: blade speed ratio */
+	double t_etamax;	/* [-] peak efficiency eta_t,max */
+	double t_bsropt;	/* [-] blade speed ratio of peak efficiency
+				   BSR_opt */
+	double t_cm;		/* [-] efficiency fall-off in BSR, c_m */
+	double xi_w;		/* [-] fuel energy lost to the walls at rated
+				   fuel, xi_w, wall_loss_frac (E10) */
+	double xi_q;		/* [1/p.u.] its change with the fuel, the
+				   loss xi_w + xi_q (q - 1), wall_loss_load
+				   (E10) */
+	double wg_area;		/* [m^2] wastegate area A_wg, 0: none */
+	double wg_p_open;	/* [Pa] intake pressure where it starts to
+				   open, p_open */
+	double wg_p_full;	/* [Pa] and where it is fully open, p_full */
+	/* fuel: governor, fuel controller, limiters (E6) */
+	const struct eng_curve *qmax;	/* [p.u.] over [r/min]: full-load
+					   fuel q_max(n), q_max_curve; owned
+					   by eng */
+	double lambda_min;	/* [-] smoke limit lambda_min */
+	double kp;		/* [p.u. fuel / p.u. speed] governor gain Kp,
+				   gov_kp */
+	double ti_s;		/* [s] governor integral time Ti, gov_ti_s */
+	double droop;		/* [-] governor droop delta, gov_droop */
+	double fc_tau_s;	/* [s] fuel controller time constant tau_fc,
+				   fuelctl_tau_s (speed imposed) */
+	double act_tau_s;	/* [s] fuel actuator lag tau_act,
+				   fuel_act_tau_s; 0: off */
+	double tem_tau_s;	/* [s] exhaust thermal lag tau_T, t_em_tau_s;
+				   0: off (E10, E11) */
+	double n_gov_rpm;	/* [r/min] fuel cut with the crank free,
+				   overspeed_gov times n_r */
+	double n_trip_rpm;	/* [r/min] a scenario stops here,
+				   overspeed_trip times n_r */
+	double t_em_lim;	/* [K] exhaust temperature limit T_lim,
+				   t_em_limit_c; 0: off (E10) */
+	/* the load (E14) */
+	double prop_k;		/* [N m/(r/min)^2] propeller law k_p,
+				   prop_k_nm_rpm2 */
+	double gen_eff;		/* [-] alternator efficiency eta_gen */
+	/* derived constants (mvem_par_derive), for the hot path */
+	double ka;		/* [-] (gamma_a - 1) / gamma_a (E2) */
+	double ke;		/* [-] (gamma_e - 1) / gamma_e (E11) */
+	double kc_pimax;	/* [s^2/m^2] Psi_max / (2 cp_a T_ref):
+				   Pi_max = (1 + kc_pimax U^2)^(1 / ka)
+				   (E2) */
+	int pimax_35;		/* 1 / ka is 3.5 (air's 1.4): Pi_max without
+				   pow (E2) */
+	double sqrt_tref_taf;	/* [-] sqrt(T_ref / T_af): corrected speed
+				   and flow (E2) */
+	double k_pic;		/* [1/Pa] 1 / ((1 - eps_ic) p_af): Pi_c =
+				   p_im k_pic (E1, E2) */
+	double k_wc;		/* [-] (p_af / p_ref) sqrt(T_ref / T_af):
+				   W_c = m* k_wc (E2) */
+	double inv_wn;		/* [s/rad] 1 / w_N (E2) */
+	double inv_nr;		/* [min] 1 / n_r (E4) */
+	double inv_ga;		/* [-] 1 / gamma_a (E4) */
+	double inv_rc1;		/* [-] 1 / (r_c - 1) (E4) */
+	double k_we;		/* [kg K min/(Pa s)] V_d / (120 R_a): W_e =
+				   eta_v p_im k_we n / T_im (E4) */
+	double k_smoke;		/* [s/(kg min)] 120 / (z lambda_min AFs
+				   q_r): q_smoke = W_e k_smoke / n (E6) */
+	double hu_cpe;		/* [K] Hu / cp_e (E10) */
 };
 
 /*

@@ -95,7 +95,7 @@ mvem_src_eta(const struct mvem_src *s, double lambda, double n_rpm,
 			    n_rpm);
 		return table_lookup(s->map, lambda, n_rpm);
 	case MVEM_SRC_RF:
-		/* Method 2 */
+		/* Method 2, the paper's Eq. 10: eta_i = f(n, P) */
 		x[0] = n_rpm;
 		x[1] = pe_kw;
 		return rf_predict(s->rf, x);
@@ -116,5 +116,6 @@ mvem_src_eta_box(const struct mvem_src *s, double n_rpm, double pe_kw,
 	}
 	x[0] = n_rpm;
 	x[1] = pe_kw;
+	/* Eq. 10 of the paper, eta_i = f(n, P), by the forest's cells */
 	return rf_predict_memo(s->rf, x, lo, hi, memo);
 }
