@@ -1,4 +1,4 @@
-/* engine: engine definitions, friction (Eq. 11-13) and efficiencies (Eq. 3-4). */
+/* engine: definitions, full-load curves, friction (Eq. 11-13), Eq. 3-4. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -477,7 +477,7 @@ eng_full_load_kw(const struct eng *e, double n_rpm)
 }
 
 double
-eng_eq12_torque(double force_n, double crank_radius_m, double rod_ratio,
+eng_crank_torque_nm(double force_n, double crank_radius_m, double rod_ratio,
     double theta)
 {
 	double s = sin(theta);

@@ -1,4 +1,4 @@
-/* engine: engine definitions, friction (Eq. 11-13) and efficiencies (Eq. 3-4). */
+/* engine: definitions, full-load curves, friction (Eq. 11-13), Eq. 3-4. */
 #ifndef ENGINE_H
 #define ENGINE_H
 
@@ -177,11 +177,13 @@ int eng_full_load_inside(const struct eng_full_load *fl, double n_rpm,
 double eng_full_load_kw(const struct eng *e, double n_rpm);
 
 /*
- * Instantaneous friction torque of one cylinder by the gas-force mode of
- * Eq. 12 at crank angle theta [rad]: F R (sin t + L sin 2t /
- * (2 sqrt(1 - L^2 sin^2 t))), with L the crank-to-rod ratio.
+ * Instantaneous torque [N m] on the crank of a force force_n [N] along
+ * one cylinder's axis at crank angle theta [rad], the paper's Eq. 12 (its
+ * friction torque, of the friction force): F R (sin t + L sin 2t /
+ * (2 sqrt(1 - L^2 sin^2 t))), with R the crank radius and L the
+ * crank-to-rod ratio.
  */
-double eng_eq12_torque(double force_n, double crank_radius_m,
+double eng_crank_torque_nm(double force_n, double crank_radius_m,
     double rod_ratio, double theta);
 
 #endif

@@ -11,14 +11,14 @@
 
 /* Crank-angle mean of |Eq. 12| over one revolution, midpoint rule. */
 static double
-eq12_mean(double force, double radius, double ratio)
+crank_torque_mean(double force, double radius, double ratio)
 {
 	int i, n = 200000;
 	double sum = 0, th;
 
 	for (i = 0; i < n; i++) {
 		th = (i + 0.5) * 2 * NUM_PI / n;
-		sum += fabs(eng_eq12_torque(force, radius, ratio, th));
+		sum += fabs(eng_crank_torque_nm(force, radius, ratio, th));
 	}
 	return sum / n;
 }
@@ -43,7 +43,7 @@ test_paper_engine(void)
 	 * (F = pf A / 4): its crank-angle mean is pf Vd / (4 pi) per
 	 * cylinder, the torque the tools use. */
 	area = NUM_PI / 4 * 0.17 * 0.17;
-	CHECK_NEAR(8 * eq12_mean(0.15125e6 * area / 4, 0.185 / 2, 0.25),
+	CHECK_NEAR(8 * crank_torque_mean(0.15125e6 * area / 4, 0.185 / 2, 0.25),
 	    eng_friction_torque_nm(e, 1500), 1e-8,
 	    "Eq. 12 crank-angle mean equals the cycle-mean torque");
 	eta = 3.6e6 * (647 + pf) / (206.5 * 647 * 42000);
