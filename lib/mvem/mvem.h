@@ -55,7 +55,7 @@ enum {
 struct mvem_par {
 	const struct eng *eng;	/* the definition: friction T_f (E9) */
 	/* the engine */
-	double z;		/* [-] cylinders z (E6, E7) */
+	double z;		/* [-] cylinders z: q_smoke and m_f (E6) */
 	double vd_m3;		/* [m^3] swept volume V_d, all cylinders (E4) */
 	double hu_j_kg;		/* [J/kg] lower heating value Hu, lhv_kj_kg
 				   (E9, E10) */
@@ -64,8 +64,7 @@ struct mvem_par {
 	double p_r_w;		/* [W] rated brake power P_r, rated_power_kw:
 				   the fuel controller's scale (E6) */
 	double q_r_kg;		/* [kg] rated injection q_r per cylinder and
-				   cycle, q_rated_mg: 1 p.u. of fuel (E6,
-				   E7) */
+				   cycle, q_rated_mg: 1 p.u. of fuel (E6) */
 	/* ambient and gases */
 	double p_amb;		/* [Pa] ambient pressure p_amb (E1) */
 	double t_amb;		/* [K] ambient temperature T_amb = T_af at the
