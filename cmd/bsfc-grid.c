@@ -150,8 +150,7 @@ main(int argc, char **argv)
 		warnx("%ld point%s outside the forest's training data: the "
 		    "forest holds its edge values there", outside,
 		    outside == 1 ? " lies" : "s lie");
-	free(o.fl_n);
-	free(o.fl_pe);
+	eng_full_load_free(&o.full_load);
 	if (m != NULL)
 		rf_free(m);
 	bsfc_free_lines(lines);

@@ -29,9 +29,10 @@ test_bsfc(void)
 	o.power.step = 50;
 	bsfc_load_full_load(&o, NULL, "n_rpm");
 	bsfc_defaults(&o);
-	for (i = 0; i < o.nfl; i++)
-		pmax = fmax(pmax, o.fl_pe[i]);
-	CHECK(o.speed.from == o.fl_n[0] && o.speed.to == o.fl_n[o.nfl - 1] &&
+	for (i = 0; i < o.full_load.n; i++)
+		pmax = fmax(pmax, o.full_load.pe_kw[i]);
+	CHECK(o.speed.from == o.full_load.n_rpm[0] &&
+	    o.speed.to == o.full_load.n_rpm[o.full_load.n - 1] &&
 	    o.speed.step == 10, "speeds: the full-load curve's, by 10 r/min");
 	CHECK(o.power.from == 100 && o.power.to == 200 && o.power.step == 50,
 	    "a power range given stays");
@@ -44,8 +45,7 @@ test_bsfc(void)
 	CHECK(o.power.step == pmax / 50 && o.power.from == o.power.step &&
 	    o.power.to == pmax, "powers: by 1/50 of the most, up to it");
 	CHECK(o.prop_k == 1e-7, "a propeller constant given stays");
-	free(o.fl_n);
-	free(o.fl_pe);
+	eng_full_load_free(&o.full_load);
 	eng_free(e);
 }
 
