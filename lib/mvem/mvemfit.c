@@ -18,6 +18,8 @@
 #include "table.h"
 
 #define MIN_POINTS 8		/* points a sub-model needs */
+#define LAMBDA_FLOOR 1.3	/* fuel-map regime: the leanest full load */
+#define FLOOR_WEIGHT 5		/* its residual's weight in the fit */
 
 /* A line on standard error per stage, with --progress. */
 #define PROGRESS(f, ...) do { \
@@ -120,6 +122,8 @@ static void whole_fit(struct fit *f);
 static int gf_resid(void *ctx, const double *p, double *r, size_t slot);
 static void gf_accept(void *ctx, size_t slot);
 static size_t gf_nresid(const struct fit *f);
+static int lambda_floored(const struct fit *f, size_t i);
+static int in_fit(const struct fit *f, size_t i);
 static void finish(struct fit *f);
 static void second_states(struct fit *f);
 static void errors(struct fit *f);
@@ -630,7 +634,7 @@ solve_chain(struct fit *f, const struct mvem_par *p, int all)
 	mvem_cold_state(p, f->pt[ord[0]].n_rpm, 0.1, x);
 	for (i = 0; i < f->npt; i++) {
 		j = ord[i];
-		if (!all && !f->pt[j].train)
+		if (!all && !in_fit(f, j))
 			continue;
 		f->conv[j] = solve_point(p, &f->pt[j], x, &f->out[j]) >= 0;
 		if (!f->conv[j]) {
@@ -1339,17 +1343,38 @@ max_target(const struct fit *f, int k)
 	return m;
 }
 
-/* The number of residuals: one per fitted point and target. */
+/* In the fuel-map regime no full-load point's lambda may fall below
+ * LAMBDA_FLOOR, held out or not (a design rule, not a measurement): a
+ * one-sided residual, 0 above it.  Without it the fit trades the lowest
+ * speed's boost (where the exhaust has the least energy) for the
+ * others', and the engine smokes there. */
+static int
+lambda_floored(const struct fit *f, size_t i)
+{
+	return f->regime == 2 && is_full_load(f, i);
+}
+
+/* The number of residuals: one per fitted point and target, and the
+ * lambda floors. */
 static size_t
 gf_nresid(const struct fit *f)
 {
 	size_t i, n = 0;
 	int k;
 
-	for (i = 0; i < f->npt; i++)
+	for (i = 0; i < f->npt; i++) {
 		for (k = 0; k < FO_NMEAS && f->pt[i].train; k++)
 			n += !isnan(target(f, i, k));
+		n += lambda_floored(f, i);
+	}
 	return n;
+}
+
+/* A point the whole-model fit solves: fitted, or under the floor. */
+static int
+in_fit(const struct fit *f, size_t i)
+{
+	return f->pt[i].train || lambda_floored(f, i);
 }
 
 static int
@@ -1373,19 +1398,22 @@ gf_resid(void *ctx, const double *pv, double *r, size_t slot)
 	for (i = 0; i < f->npt; i++) {
 		struct mvem_out o;
 
-		if (!f->pt[i].train)
+		if (!in_fit(f, i))
 			continue;
 		x = s->x + i * MVEM_NX;
 		memcpy(x, c->xbase + i * MVEM_NX, MVEM_NX * sizeof(double));
 		if (solve_point(&s->par, &f->pt[i], x, &o) < 0)
 			return -1;
-		for (k = 0; k < FO_NMEAS; k++) {
+		for (k = 0; k < FO_NMEAS && f->pt[i].train; k++) {
 			double t = target(f, i, k);
 
 			if (!isnan(t))
 				r[n++] = (fit_model_value(&f->pt[i], &o, x, k) - t) /
 				    t;
 		}
+		if (lambda_floored(f, i))
+			r[n++] = FLOOR_WEIGHT * fmax(LAMBDA_FLOOR - o.lambda, 0) /
+			    LAMBDA_FLOOR;
 	}
 	return 0;
 }
