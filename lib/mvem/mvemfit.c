@@ -119,6 +119,8 @@ static void pseudo_targets(struct fit *f);
 static void size_compressor(struct fit *f);
 static void choose_free(struct fit *f);
 static void whole_fit(struct fit *f);
+static void wastegate_start(struct gf_ctx *c, double *p, const double *lo,
+    const double *hi, size_t nr);
 static int gf_resid(void *ctx, const double *p, double *r, size_t slot);
 static void gf_accept(void *ctx, size_t slot);
 static size_t gf_nresid(const struct fit *f);
@@ -1428,6 +1430,42 @@ gf_accept(void *ctx, size_t slot)
 }
 
 /*
+ * The wastegate's opening pressure from the best of a few starts.
+ * Stage 5 starts it just below the highest boost, which misses a
+ * wastegate too small to hold the boost: its opening lies far below the
+ * highest boost, and Levenberg-Marquardt does not cross the kink where
+ * the plateau begins.  p holds the free parameters (c->idx).
+ */
+static void
+wastegate_start(struct gf_ctx *c, double *p, const double *lo,
+    const double *hi, size_t nr)
+{
+	static const double frac[] = { 0.85, 0.75, 0.65, 0.55 };
+	double *r, best, bv, pmax;
+	size_t j, m;
+
+	for (j = 0; j < c->nfree && c->idx[j] != FP_WGO; j++)
+		;
+	if (j == c->nfree)
+		return;
+	r = emalloc(nr * sizeof(double));
+	pmax = max_target(c->f, FO_PIM) / 1e3;
+	bv = p[j];
+	best = gf_resid(c, p, r, 0) == 0 ? lsq_sumsq(r, nr) : HUGE_VAL;
+	for (m = 0; m < sizeof(frac) / sizeof(frac[0]); m++) {
+		p[j] = fmin(fmax(frac[m] * pmax, lo[j]), hi[j]);
+		if (gf_resid(c, p, r, 0) == 0 && lsq_sumsq(r, nr) < best) {
+			best = lsq_sumsq(r, nr);
+			bv = p[j];
+		}
+	}
+	p[j] = bv;
+	free(r);
+	PROGRESS(c->f, "whole-model fit: the wastegate starts to open at "
+	    "%g kPa", bv);
+}
+
+/*
  * The whole model against every target at once (weighted least squares
  * on relative errors, Wahlstrom & Eriksson 2011), started from the
  * stages: sub-model errors travel around the turbocharger loop.
@@ -1477,7 +1515,7 @@ whole_fit(struct fit *f)
 		 * is a closed wastegate): the fit cannot lose it at a
 		 * bound where no point feels it */
 		if (k == FP_WGO) {
-			lo[j] = fmax(lo[j], 0.7 * max_target(f, FO_PIM) / 1e3);
+			lo[j] = fmax(lo[j], 0.5 * max_target(f, FO_PIM) / 1e3);
 			hi[j] = fmin(hi[j], 1.2 * max_target(f, FO_PIM) / 1e3);
 		}
 		if (k == FP_WGO || k == FP_WGF)
@@ -1502,6 +1540,7 @@ whole_fit(struct fit *f)
 	pr.threads = f->o->threads;
 	PROGRESS(f, "whole-model fit: %g parameters, %g residuals",
 	    (double)pr.np, (double)pr.nr);
+	wastegate_start(&c, p, lo, hi, pr.nr);
 	if (lsq_fit(&pr, p, &res) != 0)
 		die("the whole-model fit found no steady state at its start "
 		    "(the sub-model fits left the model outside its domain)");
