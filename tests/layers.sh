@@ -40,13 +40,8 @@ BELOW='base:;forest:base;engine:base forest;mvem:base forest engine;plot:base'
 #   forest/rf <-> forest/rfsmooth: rf_predict calls rf_smooth_predict,
 #     which calls rf.c's rf_walk, rf_zorder and rf_parallel back (the
 #     smooth forest's work; rf_parallel goes to base in the forest work).
-#   mvem/mvemfit <-> mvem/mvemfitout: the fit calls the writers, which
-#     call fit_model_value, fit_out_name and fit_par_key back (the lead
-#     engineer's mvem-fit files; one module split in two, or the three
-#     helpers in a module below both).
 ALLOW='forest/rf forest/rfcomp
-forest/rf forest/rfsmooth
-mvem/mvemfit mvem/mvemfitout'
+forest/rf forest/rfsmooth'
 
 includes() {	# top
 	cd "$1" || return 1

@@ -27,10 +27,6 @@
 		warnx(__VA_ARGS__); \
 } while (0)
 
-const char *const fit_out_name[FO_N] = {
-	"boost", "air", "lambda", "t_em", "n_tc", "t_im", "p_em", "bsfc"
-};
-
 /* Measured columns: name, accepted range in the column's unit, what a
  * value outside it suggests, and the factor and offset to SI. */
 static const struct {
@@ -48,44 +44,6 @@ static const struct {
 	[FO_TIM] = { "t_im_c", -40, 150, "degrees C (not kelvin)", 1, T0 },
 	[FO_PEM] = { "p_em_bar", 0.5, 10, "absolute bar (not kPa, not "
 	    "gauge)", 1e5, 0 },
-};
-
-/*
- * The fit parameters: key, bounds in the key's unit.  The efficiency
- * shapes are bounded to what turbochargers have (a turbine's efficiency
- * over blade-speed ratio falls off about as eta_max / BSR_opt^2, c_m
- * near 1.5): a narrower peak gives the model a second, stalled steady
- * state with the turbocharger slow and the smoke limiter on.
- */
-static const struct {
-	enum eng_key key;
-	double lo, hi;
-} fp_info[FP_N] = {
-	[FP_VE0] = { ENG_K_ve_e0, 0.3, 1.3 },
-	[FP_VE1] = { ENG_K_ve_e1, -1, 1 },
-	[FP_VE2] = { ENG_K_ve_e2, -1, 1 },
-	[FP_COOL] = { ENG_K_cool_eff, 0.3, 0.99 },
-	[FP_TCOOL] = { ENG_K_t_cool_k, 250, 360 },
-	[FP_XIW] = { ENG_K_wall_loss_frac, 0, 0.6 },
-	[FP_XIQ] = { ENG_K_wall_loss_load, -0.5, 0.5 },
-	[FP_PSI] = { ENG_K_comp_psi_max, 0.3, 3 },
-	[FP_PSI1] = { ENG_K_comp_psi_n1, -3, 3 },
-	[FP_PSI2] = { ENG_K_comp_psi_n2, -3, 3 },
-	[FP_A0] = { ENG_K_comp_a0_kg_s, -10, 10 },
-	[FP_A1] = { ENG_K_comp_a1_kg_s, -10, 10 },
-	[FP_A2] = { ENG_K_comp_a2_kg_s, -10, 10 },
-	[FP_MUOPT] = { ENG_K_comp_mu_opt, 0.4, 0.8 },
-	[FP_NOPT] = { ENG_K_comp_n_opt, 0.6, 1.1 },
-	[FP_QMU] = { ENG_K_comp_q_mu, 0.2, 3 },
-	[FP_QN] = { ENG_K_comp_q_n, 0, 3 },
-	[FP_AT] = { ENG_K_turb_area_m2, 1e-5, 1 },
-	[FP_TK] = { ENG_K_turb_flow_exp, 1, 10 },
-	[FP_ETAT] = { ENG_K_turb_eta_max, 0.4, 0.9 },
-	[FP_BSR] = { ENG_K_turb_bsr_opt, 0.5, 0.9 },
-	[FP_CM] = { ENG_K_turb_c_m, 0.5, 3 },
-	[FP_WGA] = { ENG_K_wg_area_m2, 0, 1 },
-	[FP_WGO] = { ENG_K_wg_p_open_kpa, 50, 2000 },
-	[FP_WGF] = { ENG_K_wg_p_full_kpa, 50, 2000 },
 };
 
 /* The whole-model fit's workspace: one per Jacobian column, one for
@@ -139,63 +97,8 @@ stage_set(struct fit *f, enum fit_par k, double v)
 	if (f->o->fixed != NULL && f->o->fixed[k])
 		return 0;
 	f->v[k] = v;
-	f->how[fp_info[k].key] = HOW_STAGE;
+	f->how[fit_par_info[k].key] = HOW_STAGE;
 	return 1;
-}
-
-enum eng_key
-fit_par_key(enum fit_par k)
-{
-	return fp_info[k].key;
-}
-
-void
-fit_set_par(struct mvem_par *p, const double *v)
-{
-	p->ve0 = v[FP_VE0];
-	p->ve1 = v[FP_VE1];
-	p->ve2 = v[FP_VE2];
-	p->cool_eff = v[FP_COOL];
-	p->t_cool = v[FP_TCOOL];
-	p->xi_w = v[FP_XIW];
-	p->xi_q = v[FP_XIQ];
-	p->c_psi = v[FP_PSI];
-	p->c_psi1 = v[FP_PSI1];
-	p->c_psi2 = v[FP_PSI2];
-	p->c_a0 = v[FP_A0];
-	p->c_a1 = v[FP_A1];
-	p->c_a2 = v[FP_A2];
-	p->c_muopt = v[FP_MUOPT];
-	p->c_nopt = v[FP_NOPT];
-	p->c_qmu = v[FP_QMU];
-	p->c_qn = v[FP_QN];
-	p->t_area = v[FP_AT];
-	p->t_kexp = v[FP_TK];
-	p->t_etamax = v[FP_ETAT];
-	p->t_bsropt = v[FP_BSR];
-	p->t_cm = v[FP_CM];
-	p->wg_area = v[FP_WGA];
-	p->wg_p_open = v[FP_WGO] * 1e3;
-	p->wg_p_full = v[FP_WGF] * 1e3;
-	mvem_par_derive(p);
-}
-
-void
-mvem_fit_parse_fix(const char *list, unsigned char *fixed)
-{
-	char *s = estrdup(list), *tok;
-	int k;
-
-	for (tok = strtok(s, ","); tok != NULL; tok = strtok(NULL, ",")) {
-		for (k = 0; k < FP_N; k++)
-			if (strcmp(eng_keys[fp_info[k].key].key, tok) == 0)
-				break;
-		if (k == FP_N)
-			opt_fail("--fix: '%s' is not a fitted key (see "
-			    "mvem-fit(1))", tok);
-		fixed[k] = 1;
-	}
-	free(s);
 }
 
 /* The points: speed, power (or torque), BSFC, any air-path columns. */
@@ -561,7 +464,7 @@ load_engine(struct fit *f)
 	f->e = eng_load_set(f->o->base, set, n);
 	mvem_par_init(&f->par, f->e);
 	for (k = 0; k < FP_N; k++)
-		f->v0[k] = f->e->num[fp_info[k].key];
+		f->v0[k] = f->e->num[fit_par_info[k].key];
 	memcpy(f->v, f->v0, sizeof(f->v));
 }
 
@@ -654,23 +557,6 @@ solve_chain(struct fit *f, const struct mvem_par *p, int all)
 	}
 	free(ord);
 	return bad;
-}
-
-/* The model's value of output k at a solved point (SI). */
-double
-fit_model_value(const struct fit_point *pt, const struct mvem_out *o,
-    const double *x, int k)
-{
-	switch (k) {
-	case FO_PIM: return x[MVEM_PIM];
-	case FO_AIR: return o->w_e;
-	case FO_LAMBDA: return o->w_e / (o->mf_kg_s * 14.5);
-	case FO_TEM: return o->t_em;
-	case FO_NTC: return x[MVEM_WTC];
-	case FO_TIM: return o->t_im;
-	case FO_PEM: return x[MVEM_PEM];
-	default: return pt->bsfc_g_kwh;
-	}
 }
 
 /* The measured value, or NaN: air from lambda and fuel when only lambda
@@ -773,10 +659,10 @@ stage_cooler(struct fit *f)
 	/* without a spread of compressor temperatures only eps is fitted */
 	if (m >= MIN_POINTS && tmax - tmin > 20 && lsq_linear(a, b, m, 2, c)
 	    == 0 && c[0] < 1 && c[0] > 0) {
-		stage_set(f, FP_COOL, fmin(fmax(1 - c[0], fp_info[FP_COOL].lo),
-		    fp_info[FP_COOL].hi));
+		stage_set(f, FP_COOL, fmin(fmax(1 - c[0], fit_par_info[FP_COOL].lo),
+		    fit_par_info[FP_COOL].hi));
 		stage_set(f, FP_TCOOL, fmin(fmax(c[1] / (1 - c[0]),
-		    fp_info[FP_TCOOL].lo), fp_info[FP_TCOOL].hi));
+		    fit_par_info[FP_TCOOL].lo), fit_par_info[FP_TCOOL].hi));
 		PROGRESS(f, "stage 2: charge-air cooler from %zu points (eps "
 		    "%g, coolant %g K)", m, f->v[FP_COOL], f->v[FP_TCOOL]);
 	}
@@ -819,10 +705,10 @@ stage_wall_loss(struct fit *f)
 	    c) == 0) {
 		if (!(qmax - qmin > 0.2))
 			c[1] = 0;
-		stage_set(f, FP_XIW, fmin(fmax(c[0], fp_info[FP_XIW].lo),
-		    fp_info[FP_XIW].hi));
-		stage_set(f, FP_XIQ, fmin(fmax(c[1], fp_info[FP_XIQ].lo),
-		    fp_info[FP_XIQ].hi));
+		stage_set(f, FP_XIW, fmin(fmax(c[0], fit_par_info[FP_XIW].lo),
+		    fit_par_info[FP_XIW].hi));
+		stage_set(f, FP_XIQ, fmin(fmax(c[1], fit_par_info[FP_XIQ].lo),
+		    fit_par_info[FP_XIQ].hi));
 		PROGRESS(f, "stage 3: wall-loss fraction from %zu points (xi_w "
 		    "%g, per p.u. fuel %g)", m, f->v[FP_XIW], f->v[FP_XIQ]);
 	}
@@ -927,8 +813,8 @@ refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 	int j, start;
 
 	for (j = 0; j < 6; j++) {
-		lo[j] = fp_info[key[j]].lo;
-		hi[j] = fp_info[key[j]].hi;
+		lo[j] = fit_par_info[key[j]].lo;
+		hi[j] = fit_par_info[key[j]].hi;
 		typ[j] = j < 3 ? 0.1 : fmax(fabs(f->v[FP_A0]),
 		    fabs(f->v[FP_A1]));
 	}
@@ -1496,8 +1382,8 @@ whole_fit(struct fit *f)
 	for (j = 0; j < c.nfree; j++) {
 		k = c.idx[j];
 		p[j] = f->v[k];
-		lo[j] = fp_info[k].lo;
-		hi[j] = fp_info[k].hi;
+		lo[j] = fit_par_info[k].lo;
+		hi[j] = fit_par_info[k].hi;
 		if (k == FP_WGF) {
 			/* the width of the wastegate's band [kPa] */
 			/* at least 5 % of the opening pressure: a narrower
@@ -1547,11 +1433,11 @@ whole_fit(struct fit *f)
 	for (j = 0; j < c.nfree; j++) {
 		k = c.idx[j];
 		f->v[k] = p[j];
-		if (f->how[fp_info[k].key] != HOW_BASE)
-			f->how[fp_info[k].key] = f->how[fp_info[k].key] ==
+		if (f->how[fit_par_info[k].key] != HOW_BASE)
+			f->how[fit_par_info[k].key] = f->how[fit_par_info[k].key] ==
 			    HOW_STAGE ? HOW_STAGE : HOW_FITTED;
 		else
-			f->how[fp_info[k].key] = HOW_FITTED;
+			f->how[fit_par_info[k].key] = HOW_FITTED;
 	}
 	if (f->free_[FP_WGO] || f->free_[FP_WGF])
 		f->v[FP_WGF] += f->v[FP_WGO];

@@ -6,6 +6,7 @@
 
 #include "csv.h"
 #include "mvemfit.h"
+#include "mvemfitpar.h"
 
 #define T0 273.15		/* 0 C in kelvin */
 
@@ -53,12 +54,6 @@ struct fit {
 	double *bsfc_sim;		/* npt, through the fuel loop */
 };
 
-/* Set the parameters v (engine-file units) into p. */
-void fit_set_par(struct mvem_par *p, const double *v);
-
-/* The key of parameter k. */
-enum eng_key fit_par_key(enum fit_par k);
-
 /* Write the engine file (base keys, then every MVEM key with how it was
  * obtained) and, when asked, the report. */
 void fit_write_engine(const struct fit *f, FILE *out);
@@ -67,12 +62,5 @@ void fit_write_report(const struct fit *f, FILE *out);
 /* One row per point: measured and simulated outputs, in the columns'
  * units, and its set (train, test). */
 void fit_write_points(const struct fit *f, FILE *out);
-
-/* The model's value of output k (SI) at a solved point. */
-double fit_model_value(const struct fit_point *pt, const struct mvem_out *o,
-    const double *x, int k);
-
-/* The names of the outputs in reports: boost, air, lambda, ... */
-extern const char *const fit_out_name[FO_N];
 
 #endif
