@@ -1,11 +1,9 @@
 /* rfcomp: the compiled form: a lookup table over the grid of split thresholds. */
-#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "err.h"
-#include "num.h"
 #include "rf.h"
 #include "rfint.h"
 
@@ -16,11 +14,7 @@ struct box {
 };
 
 static int dbl_cmp(const void *a, const void *b);
-static void collect_cuts(const struct rf_model *m, double **t, size_t *n);
-static int cell_box(const struct rf_model *m, const double *x, double *lo,
-    double *hi, uint32_t *k);
 static int thresholds(struct rf_model *m, struct rf_table *t);
-static size_t lower_bound(const double *t, size_t n, double x);
 static void fill_leaf(struct rf_table *tb, const struct box *b, double v,
     double inv);
 static void fill_tree(struct rf_table *tb, const struct rf_tree *tree,
@@ -34,10 +28,8 @@ dbl_cmp(const void *a, const void *b)
 	return (u > v) - (u < v);
 }
 
-/* Each input's sorted distinct thresholds into the p arrays t (sizes
- * n), allocated here. */
-static void
-collect_cuts(const struct rf_model *m, double **t, size_t *n)
+void
+rf_collect_cuts(const struct rf_model *m, double **t, size_t *n)
 {
 	size_t f, k, i;
 
@@ -76,7 +68,7 @@ thresholds(struct rf_model *m, struct rf_table *tb)
 
 	m->table_sorts++;
 	m->table_bytes = m->table_cells = SIZE_MAX;
-	collect_cuts(m, tb->t, tb->nt);
+	rf_collect_cuts(m, tb->t, tb->nt);
 	for (f = 0; f < m->p; f++)
 		tbytes += tb->nt[f] * sizeof(double);
 	for (f = m->p; f-- > 0;) {
@@ -92,10 +84,8 @@ thresholds(struct rf_model *m, struct rf_table *tb)
 	return 1;
 }
 
-/* The number of thresholds below x: x lies in the cell
- * (t[k-1], t[k]], the side x <= t of every threshold from k on. */
-static size_t
-lower_bound(const double *t, size_t n, double x)
+size_t
+rf_lower_bound(const double *t, size_t n, double x)
 {
 	size_t lo = 0, hi = n;
 
@@ -152,7 +142,7 @@ fill_tree(struct rf_table *tb, const struct rf_tree *tree, double inv,
 			continue;
 		}
 		f = (size_t)nd->feat;
-		k = lower_bound(tb->t[f], tb->nt[f], nd->v);
+		k = rf_lower_bound(tb->t[f], tb->nt[f], nd->v);
 		if (b.hi[f] > k) {
 			stack[sp] = b;
 			stack[sp].node = (size_t)nd->right;
@@ -218,89 +208,8 @@ rf_table_lookup(const struct rf_table *tb, const double *x)
 	size_t f, c = 0;
 
 	for (f = 0; f < tb->dim; f++)
-		c += lower_bound(tb->t[f], tb->nt[f], x[f]) * tb->stride[f];
+		c += rf_lower_bound(tb->t[f], tb->nt[f], x[f]) * tb->stride[f];
 	return tb->val[c];
-}
-
-void
-rf_build_cuts(struct rf_model *m)
-{
-	if (m->cut != NULL)
-		return;
-	m->cut = ecalloc(m->p, sizeof(*m->cut));
-	m->ncut = ecalloc(m->p, sizeof(*m->ncut));
-	collect_cuts(m, m->cut, m->ncut);
-}
-
-/* The box of the grid cell holding x, its cell indices into k (when
- * not NULL); 0 when there is no box (no cuts, or a NaN input). */
-static int
-cell_box(const struct rf_model *m, const double *x, double *lo, double *hi,
-    uint32_t *k)
-{
-	size_t f, i;
-	int ok = m->cut != NULL;
-
-	for (f = 0; f < m->p; f++) {
-		if (!ok || isnan(x[f])) {
-			lo[f] = hi[f] = NUM_NAN;
-			ok = 0;
-			continue;
-		}
-		i = lower_bound(m->cut[f], m->ncut[f], x[f]);
-		lo[f] = i > 0 ? m->cut[f][i - 1] : -HUGE_VAL;
-		hi[f] = i < m->ncut[f] ? m->cut[f][i] : HUGE_VAL;
-		if (k != NULL && f < RF_COMPILE_MAXDIM)
-			k[f] = (uint32_t)i;
-	}
-	return ok;
-}
-
-double
-rf_predict_box(const struct rf_model *m, const double *x, double *lo,
-    double *hi)
-{
-	size_t f;
-
-	if (m->prm.smooth != RF_SMOOTH_NONE) {
-		/* not constant on a cell: an empty box */
-		for (f = 0; f < m->p; f++)
-			lo[f] = hi[f] = NUM_NAN;
-		return rf_predict(m, x);
-	}
-	cell_box(m, x, lo, hi, NULL);
-	return rf_predict(m, x);
-}
-
-void
-rf_memo_clear(struct rf_memo *c)
-{
-	size_t i;
-
-	memset(c->key, 0, sizeof(c->key));
-	for (i = 0; i < RF_MEMO_SIZE; i++)
-		c->val[i] = NUM_NAN;
-}
-
-double
-rf_predict_memo(const struct rf_model *m, const double *x, double *lo,
-    double *hi, struct rf_memo *memo)
-{
-	uint32_t k[RF_COMPILE_MAXDIM] = { 0 };
-	uint64_t h = 0;
-	size_t f, slot;
-
-	if (memo == NULL || m->p > RF_COMPILE_MAXDIM ||
-	    m->prm.smooth != RF_SMOOTH_NONE || !cell_box(m, x, lo, hi, k))
-		return rf_predict_box(m, x, lo, hi);
-	for (f = 0; f < m->p; f++)
-		h = (h ^ k[f]) * 0x9e3779b97f4a7c15u;
-	slot = (size_t)(h >> 51) & (RF_MEMO_SIZE - 1);
-	if (!isnan(memo->val[slot]) &&
-	    memcmp(memo->key[slot], k, sizeof(k)) == 0)
-		return memo->val[slot];
-	memcpy(memo->key[slot], k, sizeof(k));
-	return memo->val[slot] = rf_predict(m, x);
 }
 
 size_t

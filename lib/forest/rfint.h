@@ -113,7 +113,8 @@ void rf_parallel(int (*fn)(void *), void *args, size_t size, size_t n);
 
 /* The tree's sample as counts over the n rows: draws with replacement
  * from r, or without (perm: n scratch entries); shared by training and
- * loading, which regenerates each tree's sample from the seed. */
+ * loading, which regenerates each tree's sample from the seed
+ * (rfsample.c, as the next two). */
 void rf_bootstrap(uint32_t *cnt, uint32_t *perm, size_t n, size_t draws,
     int replace, struct rng *r);
 
@@ -128,7 +129,8 @@ double rf_midpoint(double a, double b);
  * when all are equal (so that pure leaves are exact). */
 double rf_leaf_value(const struct rf_leafrow *e, size_t k, const double *y);
 
-/* Walk one tree (its first node) to its leaf. */
+/* Walk one tree (its first node) to its leaf (rfwalk.c, as the next
+ * three). */
 const struct rf_node *rf_walk(const struct rf_node *tree, const double *x);
 
 /* The leaf values (v, unless NULL) and leaf node indices (leaf, unless
@@ -140,6 +142,17 @@ void rf_walk_block(const struct rf_node *tree, const double *x,
  * allocated). */
 uint32_t *rf_zorder(const struct rf_model *m, const double *x, size_t n);
 
+/* A row and its Z-order key. */
+struct rf_rowkey {
+	uint64_t key;
+	size_t row;
+};
+
+/* The rows x[0..n) sorted by Z-order key, ties in row order (n + 1
+ * entries allocated). */
+struct rf_rowkey *rf_zorder_keys(const struct rf_model *m, const double *x,
+    size_t n);
+
 /* Allocate the model's derived arrays (inv) once trees are in place,
  * and sum the trees' maxleaf into maxleaf_sum. */
 void rf_finish(struct rf_model *m);
@@ -148,9 +161,17 @@ void rf_finish(struct rf_model *m);
  * m's ranges, values and ranks. */
 void rf_env_build(struct rf_model *m, const double *x, size_t n);
 
-/* Drop m's compiled table (rfcomp.c). */
+/* Drop m's compiled table (rfcomp.c, as the next three). */
 void rf_table_free(struct rf_table *t);
 double rf_table_lookup(const struct rf_table *t, const double *x);
+
+/* Each input's sorted distinct split thresholds into the p arrays t
+ * (sizes n), allocated here. */
+void rf_collect_cuts(const struct rf_model *m, double **t, size_t *n);
+
+/* The number of thresholds t[0..n) below x: x lies in the cell
+ * (t[k-1], t[k]], the side x <= t of every threshold from k on. */
+size_t rf_lower_bound(const double *t, size_t n, double x);
 
 /* Parameter names shared by writer and reader. */
 const char *rf_leafrule_name(int leaf_rows);
