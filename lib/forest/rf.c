@@ -9,6 +9,7 @@
 #include "rf.h"
 #include "rfint.h"
 #include "rng.h"
+#include "thread.h"
 
 /* Rows per block in rf_predict_rows: a tree's top stays in cache. */
 #define BLOCK 4096
@@ -201,21 +202,6 @@ share_run(void *arg)
 }
 
 void
-rf_parallel(int (*fn)(void *), void *args, size_t size, size_t n)
-{
-	thrd_t th[RF_MAXTHREADS];
-	size_t k;
-
-	for (k = 1; k < n; k++)
-		if (thrd_create(th + k, fn, (char *)args + k * size) !=
-		    thrd_success)
-			die("cannot create a thread");
-	fn(args);
-	for (k = 1; k < n; k++)
-		thrd_join(th[k], NULL);
-}
-
-void
 rf_predict_rows(const struct rf_model *m, const double *x, size_t n,
     double *out)
 {
@@ -252,7 +238,7 @@ rf_predict_rows_mt(const struct rf_model *m, const double *x, size_t n,
 		die("cannot create a mutex");
 	for (k = 0; k < nt; k++)
 		arg[k] = &sh;
-	rf_parallel(share_run, arg, sizeof(*arg), nt);
+	thr_run(share_run, arg, sizeof(*arg), nt);
 	mtx_destroy(&sh.mu);
 	free(idx);
 }

@@ -5,8 +5,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "cpu.h"
 #include "rf.h"
 #include "rng.h"
+#include "thread.h"	/* thr_run: the rf*.c modules that run threads */
 
 /*
  * One node, 16 bytes.  Trees are stored depth-first in pre-order, so a
@@ -98,12 +100,8 @@ double rf_smooth_predict(const struct rf_model *m, const double *x);
 /* Fill m->zs from the training values and ranks. */
 void rf_smooth_prepare(struct rf_model *m);
 
-/* Most threads any rf function uses. */
-#define RF_MAXTHREADS 64
-
-/* Run fn on args[0..n) (each size bytes), args[0] on the calling thread
- * and the others on their own threads; return when all are done. */
-void rf_parallel(int (*fn)(void *), void *args, size_t size, size_t n);
+/* Most threads any rf function uses (thr_run's limit). */
+#define RF_MAXTHREADS CPU_MAX_THREADS
 
 /* Format identification (man/rf-model.5). */
 #define RF_MAGIC "mvem-rf-model"

@@ -139,7 +139,7 @@ run_block(struct blk *b, int nthreads)
 		pt[k].hi = b->n * (k + 1) / nt;
 		pt[k].id = k;
 	}
-	rf_parallel(compute_thread, pt, sizeof(*pt), nt);
+	thr_run(compute_thread, pt, sizeof(*pt), nt);
 }
 
 static void

@@ -465,7 +465,7 @@ rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
 	    (size_t)nthreads;
 	for (k = 0; k < nt; k++)
 		arg[k] = &c;
-	rf_parallel(choice_run, arg, sizeof(*arg), nt);
+	thr_run(choice_run, arg, sizeof(*arg), nt);
 	mtx_destroy(&c.mu);
 	/* sums in row order, ties to the first candidate: the same choice
 	 * for any thread count */

@@ -831,7 +831,7 @@ rf_train(const struct rf_data *d, const struct rf_params *prm,
 	w = ereallocarray(NULL, nth, sizeof(*w));
 	for (i = 0; i < nth; i++)
 		work_init(w + i, &c);
-	rf_parallel(worker, w, sizeof(*w), nth);
+	thr_run(worker, w, sizeof(*w), nth);
 	for (i = 0; i < nth; i++)
 		work_free(w + i);
 	free(w);
