@@ -145,13 +145,31 @@ double rf_predict_memo(const struct rf_model *m, const double *x,
  * bit-identical predictions with one binary search per input.  Return 1
  * when m now has a table.  The table's size is remembered with m, so a
  * refusal by size or work costs nothing after the first (which sorts
- * every threshold).  Not thread-safe against concurrent queries.
+ * every threshold; on a forest of many nodes, first only its largest
+ * tree's, whose table alone may already be too large).  Not thread-safe
+ * against concurrent queries.
  */
 int rf_compile(struct rf_model *m, size_t max_bytes);
 
 /* As rf_compile, but only when building the table costs at most
  * max_work cell updates (cells times trees; 2^24 take some 20 ms). */
 int rf_compile_work(struct rf_model *m, size_t max_bytes, size_t max_work);
+
+/*
+ * rf_compile for a caller that will predict at least rows more rows:
+ * build the table only when that costs less than walking them through
+ * the trees would (cells times trees against rows times the nodes a walk
+ * passes, one step counted as RF_STEP_CELLS cell updates).  Return 1
+ * when m has a table, 0 when it does not pay yet (ask again with more
+ * rows: no sort again), -1 when no table fits max_bytes (that refusal
+ * stands).  Not thread-safe against concurrent queries.
+ */
+int rf_compile_for(struct rf_model *m, size_t max_bytes, size_t rows);
+
+/* What one node of a walk costs in cell updates of a table's fill (about
+ * 2.4 ns against 0.8, measured on the paper's forest; rounded down, to
+ * err towards walking). */
+#define RF_STEP_CELLS 2
 
 /* What rf_load allows the automatic compilation. */
 #define RF_COMPILE_WORK ((size_t)1 << 24)

@@ -7,6 +7,13 @@
 #include "rf.h"
 #include "rfint.h"
 
+/* Nodes of a forest from which a refusal is first judged from one tree
+ * (bound_refuses): below, sorting all thresholds takes a few ms. */
+#define BOUND_NODES ((size_t)1 << 18)
+
+/* Bytes of table cells filled by all trees at a time (rf_compile_work). */
+#define TILE_BYTES ((size_t)256 << 10)
+
 /* A node with the box of grid cells that reach it (inclusive ranges). */
 struct box {
 	size_t node;
@@ -14,11 +21,17 @@ struct box {
 };
 
 static int dbl_cmp(const void *a, const void *b);
+static void cuts_of(const struct rf_model *m, size_t t0, size_t t1,
+    double **t, size_t *n);
+static int table_size(const size_t *nt, size_t p, size_t *stride,
+    size_t *cells, size_t *bytes);
+static int bound_refuses(struct rf_model *m, size_t max_bytes,
+    size_t max_work);
 static int thresholds(struct rf_model *m, struct rf_table *t);
 static void fill_leaf(struct rf_table *tb, const struct box *b, double v,
     double inv);
 static void fill_tree(struct rf_table *tb, const struct rf_tree *tree,
-    double inv, struct box *stack);
+    double inv, struct box *stack, size_t lo0, size_t hi0);
 
 static int
 dbl_cmp(const void *a, const void *b)
@@ -28,20 +41,22 @@ dbl_cmp(const void *a, const void *b)
 	return (u > v) - (u < v);
 }
 
-void
-rf_collect_cuts(const struct rf_model *m, double **t, size_t *n)
+/* rf_collect_cuts over the trees [t0, t1) only. */
+static void
+cuts_of(const struct rf_model *m, size_t t0, size_t t1, double **t,
+    size_t *n)
 {
 	size_t f, k, i;
 
 	memset(n, 0, m->p * sizeof(*n));
-	for (k = 0; k < m->ntrees; k++)
+	for (k = t0; k < t1; k++)
 		for (i = 0; i < m->tree[k].nnodes; i++)
 			if (m->tree[k].node[i].feat >= 0)
 				n[m->tree[k].node[i].feat]++;
 	for (f = 0; f < m->p; f++)
 		t[f] = ereallocarray(NULL, n[f] + 1, sizeof(double));
 	memset(n, 0, m->p * sizeof(*n));
-	for (k = 0; k < m->ntrees; k++)
+	for (k = t0; k < t1; k++)
 		for (i = 0; i < m->tree[k].nnodes; i++) {
 			const struct rf_node *nd = m->tree[k].node + i;
 
@@ -59,28 +74,82 @@ rf_collect_cuts(const struct rf_model *m, double **t, size_t *n)
 	}
 }
 
+void
+rf_collect_cuts(const struct rf_model *m, double **t, size_t *n)
+{
+	cuts_of(m, 0, m->ntrees, t, n);
+}
+
+/* The cells and bytes of a table of nt[0..p) thresholds per input, and
+ * its strides (when not NULL); 0 when they overflow a size_t. */
+static int
+table_size(const size_t *nt, size_t p, size_t *stride, size_t *cells,
+    size_t *bytes)
+{
+	size_t f, tbytes = 0;
+
+	*cells = 1;
+	for (f = 0; f < p; f++)
+		tbytes += nt[f] * sizeof(double);
+	for (f = p; f-- > 0;) {
+		if (stride != NULL)
+			stride[f] = *cells;
+		if (*cells > SIZE_MAX / sizeof(double) / (nt[f] + 1))
+			return 0;
+		*cells *= nt[f] + 1;
+	}
+	if (*cells * sizeof(double) > SIZE_MAX - tbytes)
+		return 0;
+	*bytes = *cells * sizeof(double) + tbytes;
+	return 1;
+}
+
+/*
+ * Whether the table surely exceeds the budget, judged from the largest
+ * tree's thresholds alone (the forest has at least as many): on a large
+ * forest that spares the sort of every threshold.  A refusal remembers
+ * that lower bound of the size in m; it counts as a sort.
+ */
+static int
+bound_refuses(struct rf_model *m, size_t max_bytes, size_t max_work)
+{
+	double *t[RF_COMPILE_MAXDIM];
+	size_t nt[RF_COMPILE_MAXDIM], k, f, big = 0, all = 0, cells, bytes;
+	int fits;
+
+	for (k = 0; k < m->ntrees; k++) {
+		all += m->tree[k].nnodes;
+		if (m->tree[k].nnodes > m->tree[big].nnodes)
+			big = k;
+	}
+	if (all < BOUND_NODES)
+		return 0;
+	m->table_sorts++;
+	cuts_of(m, big, big + 1, t, nt);
+	for (f = 0; f < m->p; f++)
+		free(t[f]);
+	if (!table_size(nt, m->p, NULL, &cells, &bytes))
+		cells = bytes = SIZE_MAX;
+	fits = bytes <= max_bytes && cells <= max_work / m->ntrees;
+	if (!fits) {
+		m->table_bytes = bytes;
+		m->table_cells = cells;
+	}
+	return !fits;
+}
+
 /* The sorted distinct thresholds per input and the table's size, also
  * remembered in m (SIZE_MAX when it overflows); 0 on overflow. */
 static int
 thresholds(struct rf_model *m, struct rf_table *tb)
 {
-	size_t f, cells = 1, tbytes = 0;
-
 	m->table_sorts++;
 	m->table_bytes = m->table_cells = SIZE_MAX;
 	rf_collect_cuts(m, tb->t, tb->nt);
-	for (f = 0; f < m->p; f++)
-		tbytes += tb->nt[f] * sizeof(double);
-	for (f = m->p; f-- > 0;) {
-		tb->stride[f] = cells;
-		if (cells > SIZE_MAX / sizeof(double) / (tb->nt[f] + 1))
-			return 0;
-		cells *= tb->nt[f] + 1;
-	}
-	if (cells * sizeof(double) > SIZE_MAX - tbytes)
+	if (!table_size(tb->nt, m->p, tb->stride, &tb->cells, &tb->bytes))
 		return 0;
-	tb->cells = m->table_cells = cells;
-	tb->bytes = m->table_bytes = cells * sizeof(double) + tbytes;
+	m->table_cells = tb->cells;
+	m->table_bytes = tb->bytes;
 	return 1;
 }
 
@@ -120,9 +189,11 @@ fill_leaf(struct rf_table *tb, const struct box *b, double v, double inv)
 		}
 }
 
+/* One tree's leaves into the cells whose first index is in [lo0, hi0]:
+ * its boxes clipped to that slab. */
 static void
 fill_tree(struct rf_table *tb, const struct rf_tree *tree, double inv,
-    struct box *stack)
+    struct box *stack, size_t lo0, size_t hi0)
 {
 	size_t sp = 0, f;
 
@@ -131,6 +202,8 @@ fill_tree(struct rf_table *tb, const struct rf_tree *tree, double inv,
 		stack[0].lo[f] = 0;
 		stack[0].hi[f] = tb->nt[f];
 	}
+	stack[0].lo[0] = lo0;
+	stack[0].hi[0] = hi0;
 	sp = 1;
 	while (sp > 0) {
 		struct box b = stack[--sp];
@@ -171,7 +244,7 @@ rf_compile_work(struct rf_model *m, size_t max_bytes, size_t max_work)
 {
 	struct rf_table *tb;
 	struct box *stack;
-	size_t t, big = 0;
+	size_t t, big = 0, slab, i0;
 
 	m->table_tries++;
 	rf_table_free(m->table);
@@ -179,9 +252,11 @@ rf_compile_work(struct rf_model *m, size_t max_bytes, size_t max_work)
 	if (max_bytes == 0 || m->p > RF_COMPILE_MAXDIM || m->ntrees == 0 ||
 	    m->prm.smooth != RF_SMOOTH_NONE)	/* not constant on cells */
 		return 0;
-	/* Once the size is known, a refusal costs no sort. */
+	/* Once the size (or a bound of it) is known, a refusal costs no
+	 * sort. */
 	if (m->table_bytes > max_bytes ||
-	    (m->table_bytes != 0 && m->table_cells > max_work / m->ntrees))
+	    (m->table_bytes != 0 && m->table_cells > max_work / m->ntrees) ||
+	    bound_refuses(m, max_bytes, max_work))
 		return 0;
 	tb = ecalloc(1, sizeof(*tb));
 	tb->dim = m->p;
@@ -195,11 +270,39 @@ rf_compile_work(struct rf_model *m, size_t max_bytes, size_t max_work)
 		if (m->tree[t].nnodes > big)
 			big = m->tree[t].nnodes;
 	stack = ereallocarray(NULL, big + 1, sizeof(*stack));
-	for (t = 0; t < m->ntrees; t++)
-		fill_tree(tb, m->tree + t, m->inv[t], stack);
+	/* Slab by slab of the first input's cells, each slab small enough to
+	 * stay in the cache while every tree adds to it (the whole table,
+	 * tree after tree, would come from memory each time); every cell
+	 * still takes the trees in order, so the values do not change. */
+	slab = TILE_BYTES / sizeof(double) / tb->stride[0];
+	slab = slab > 0 ? slab : 1;
+	for (i0 = 0; i0 <= tb->nt[0]; i0 += slab) {
+		size_t hi0 = tb->nt[0] - i0 < slab ? tb->nt[0] : i0 + slab - 1;
+
+		for (t = 0; t < m->ntrees; t++)
+			fill_tree(tb, m->tree + t, m->inv[t], stack, i0, hi0);
+	}
 	free(stack);
 	m->table = tb;
 	return 1;
+}
+
+int
+rf_compile_for(struct rf_model *m, size_t max_bytes, size_t rows)
+{
+	double walk;
+
+	if (m->table != NULL)
+		return 1;
+	if (m->walk_steps == 0)
+		m->walk_steps = rf_walk_steps(m);
+	walk = (double)rows * m->walk_steps * RF_STEP_CELLS;
+	if (rf_compile_work(m, max_bytes, walk < 0x1p63 ? (size_t)walk :
+	    SIZE_MAX))
+		return 1;
+	return m->table_bytes > max_bytes || max_bytes == 0 ||
+	    m->p > RF_COMPILE_MAXDIM || m->ntrees == 0 ||
+	    m->prm.smooth != RF_SMOOTH_NONE ? -1 : 0;
 }
 
 double

@@ -82,11 +82,15 @@ struct rf_model {
 	struct rf_hull *hull;
 	struct rf_table *table;
 	size_t table_bytes;	/* what the table of these trees needs
-				   (SIZE_MAX: more than any budget), 0
-				   before rf_compile first sized it */
-	size_t table_cells;
+				   (SIZE_MAX: more than any budget), or
+				   a lower bound that exceeded the
+				   budget; 0 before rf_compile first
+				   sized it */
+	size_t table_cells;	/* the same in cells */
 	size_t table_tries;	/* calls of rf_compile (tests count them) */
-	size_t table_sorts;	/* times it sorted the thresholds */
+	double walk_steps;	/* rf_walk_steps, 0 before rf_compile_for */
+	size_t table_sorts;	/* times it sorted the thresholds (all, or
+				   the largest tree's for a bound) */
 	double **cut;		/* p sorted distinct split thresholds, or NULL
 				   before rf_build_cuts */
 	size_t *ncut;
@@ -139,6 +143,10 @@ void rf_walk_block(const struct rf_node *tree, const double *x,
 /* The rows x[0..n) in Z-order of their inputs in m's ranges (n < 2^32;
  * allocated). */
 uint32_t *rf_zorder(const struct rf_model *m, const double *x, size_t n);
+
+/* The nodes a row passes on its walk through every tree: the sum over
+ * the trees of the mean depth of their leaves. */
+double rf_walk_steps(const struct rf_model *m);
 
 /* A row and its Z-order key. */
 struct rf_rowkey {

@@ -12,8 +12,14 @@
 #include "rfint.h"
 #include "stats.h"
 
-/* Rows read, predicted and written at a time. */
-#define BLOCK 4096
+/* Rows read, predicted and written at a time: many, so that a block's
+ * rows in Z-order lie close and share their paths through each tree
+ * (100,000 rows of the 40,000-row forest: 1.4 s of walks in blocks of
+ * 4096, 0.8 s in blocks of 65536), but within BLOCK_BYTES of numbers. */
+#define BLOCK 65536
+#define BLOCK_BYTES ((size_t)4 << 20)
+/* Rows after which an input is long enough to pay for a compiled table. */
+#define LONG_INPUT 4096
 
 /* One block of rows in flight. */
 struct blk {
@@ -166,7 +172,7 @@ rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o, FILE *out,
 	struct rf_recs recs;
 	struct blk b;
 	size_t i, j, k, p = rf_ninputs(m), *col, ycol = 0, outside = 0;
-	size_t nall = 0, cap = 0;
+	size_t nall = 0, cap = 0, nread = 0, rows;
 	double *h = NULL, *yall = NULL;
 	int more = 1, nth = o->nthreads > 1 ? o->nthreads : 1;
 	int decided = !o->compile;
@@ -181,12 +187,15 @@ rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o, FILE *out,
 		ycol = csv_col(r, o->ycol != NULL ? o->ycol : rf_target_name(m));
 	b.m = m;
 	b.o = o;
-	b.x = ereallocarray(NULL, BLOCK, p * sizeof(*b.x));
-	b.pred = ereallocarray(NULL, BLOCK, sizeof(*b.pred));
-	b.sd = ereallocarray(NULL, BLOCK, sizeof(*b.sd));
-	b.y = ereallocarray(NULL, BLOCK, sizeof(*b.y));
-	b.q = ereallocarray(NULL, BLOCK, (o->nq + 1) * sizeof(*b.q));
-	b.out = emalloc(BLOCK);
+	rows = BLOCK_BYTES / ((p + o->nq + 4) * sizeof(double) + 1);
+	rows = rows < BLOCK ? rows : BLOCK;
+	rows = rows > LONG_INPUT ? rows : LONG_INPUT;
+	b.x = ereallocarray(NULL, rows, p * sizeof(*b.x));
+	b.pred = ereallocarray(NULL, rows, sizeof(*b.pred));
+	b.sd = ereallocarray(NULL, rows, sizeof(*b.sd));
+	b.y = ereallocarray(NULL, rows, sizeof(*b.y));
+	b.q = ereallocarray(NULL, rows, (o->nq + 1) * sizeof(*b.q));
+	b.out = emalloc(rows);
 	b.scratch = ecalloc((size_t)nth, sizeof(*b.scratch));
 	for (k = 0; o->nq > 0 && k < (size_t)nth; k++)
 		b.scratch[k] = emalloc(rf_quantile_scratch(m));
@@ -194,7 +203,7 @@ rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o, FILE *out,
 	if (!o->eval)
 		header(m, o, &w, r);
 	while (more) {
-		for (b.n = 0; b.n < BLOCK && (more = csv_read(r)); b.n++) {
+		for (b.n = 0; b.n < rows && (more = csv_read(r)); b.n++) {
 			for (j = 0; j < p; j++)
 				b.x[b.n * p + j] = csv_num(r, col[j]);
 			if (o->eval)
@@ -202,11 +211,15 @@ rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o, FILE *out,
 			else
 				rf_recs_add(&recs, r);
 		}
-		/* A long input pays for the compiled table (bit-identical),
-		 * decided once: a refusal stands for the rest. */
-		if (more && !decided && rf_compiled_bytes(m) == 0)
-			rf_compile(m, RF_COMPILE_BYTES);
-		decided |= more;
+		/* A long input pays for the compiled table (bit-identical):
+		 * when this block, and as many rows again as read so far if
+		 * the input goes on, would walk the trees longer than the
+		 * table takes to build.  A table too large is refused once
+		 * for the rest of the input. */
+		nread += b.n;
+		if (!decided && nread >= LONG_INPUT)
+			decided = rf_compile_for(m, RF_COMPILE_BYTES, b.n +
+			    (more ? nread : 0)) != 0;
 		run_block(&b, nth);
 		for (i = 0; i < b.n; i++) {
 			outside += b.out[i];

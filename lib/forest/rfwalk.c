@@ -21,53 +21,53 @@ static void radix_sort(struct rf_rowkey *a, size_t n);
 /*
  * Walking a deep tree is a chain of dependent loads that miss the cache,
  * so walk GROUP rows at once: their chains are independent and their
- * misses overlap.
+ * misses overlap.  A lane whose row reaches its leaf takes the next row
+ * at once, so that no lane idles while the deepest walk of a group ends.
  */
 void
 rf_walk_block(const struct rf_node *tree, const double *x, size_t stride,
     size_t n, double *v, uint32_t *leaf)
 {
+	const double *xr[GROUP];
 	uint32_t ix[GROUP];
-	size_t i, k;
+	size_t row[GROUP], next, k, live;
 
-	for (i = 0; i + GROUP <= n; i += GROUP) {
-		const double *xr = x + i * stride;
-		int busy;
+	for (live = 0; live < GROUP && live < n; live++) {
+		row[live] = live;
+		xr[live] = x + live * stride;
+		ix[live] = 0;
+	}
+	next = live;
+	while (live > 0)
+		for (k = 0; k < live; k++) {
+			const struct rf_node *a = tree + ix[k];
+			uint32_t go, msk;
 
-		for (k = 0; k < GROUP; k++)
-			ix[k] = 0;
-		do {
-			busy = 0;
-			for (k = 0; k < GROUP; k++) {
-				const struct rf_node *a = tree + ix[k];
-				uint32_t go, msk;
-
-				if (a->feat < 0)
+			if (a->feat < 0) {
+				if (v != NULL)
+					v[row[k]] = a->v;
+				if (leaf != NULL)
+					leaf[row[k]] = ix[k];
+				if (next < n) {
+					row[k] = next;
+					xr[k] = x + next++ * stride;
+					ix[k] = 0;
 					continue;
-				busy = 1;
-				/* Branch-free: the direction is a coin toss
-				 * that a predictor would miss half the time. */
-				go = xr[k * stride + (size_t)a->feat] <= a->v;
-				msk = 0u - go;
-				ix[k] = ((ix[k] + 1) & msk) |
-				    ((uint32_t)a->right & ~msk);
+				}
+				/* no row left: the last lane takes this one */
+				live--;
+				row[k] = row[live];
+				xr[k] = xr[live];
+				ix[k] = ix[live];
+				k--;	/* wraps at 0: the loop's k++ undoes it */
+				continue;
 			}
-		} while (busy);
-		for (k = 0; k < GROUP; k++) {
-			if (v != NULL)
-				v[i + k] = tree[ix[k]].v;
-			if (leaf != NULL)
-				leaf[i + k] = ix[k];
+			/* Branch-free: the direction is a coin toss that a
+			 * predictor would miss half the time. */
+			go = xr[k][a->feat] <= a->v;
+			msk = 0u - go;
+			ix[k] = ((ix[k] + 1) & msk) | ((uint32_t)a->right & ~msk);
 		}
-	}
-	for (; i < n; i++) {
-		const struct rf_node *nd = rf_walk(tree, x + i * stride);
-
-		if (v != NULL)
-			v[i] = nd->v;
-		if (leaf != NULL)
-			leaf[i] = (uint32_t)(nd - tree);
-	}
 }
 
 const struct rf_node *
@@ -191,4 +191,33 @@ rf_zorder(const struct rf_model *m, const double *x, size_t n)
 		r[i] = (uint32_t)idx[i].row;
 	free(idx);
 	return r;
+}
+
+double
+rf_walk_steps(const struct rf_model *m)
+{
+	size_t t, i, sp, leaves, sum;
+	uint32_t *depth;
+	double steps = 0;
+
+	for (t = 0; t < m->ntrees; t++) {
+		const struct rf_tree *tr = m->tree + t;
+		uint32_t d = 0;
+
+		/* pre-order: a split's left child follows at d + 1, its right
+		 * one waits on the stack at the same depth */
+		depth = ereallocarray(NULL, tr->nnodes + 1, sizeof(*depth));
+		sp = leaves = sum = 0;
+		for (i = 0; i < tr->nnodes; i++)
+			if (tr->node[i].feat >= 0)
+				depth[sp++] = ++d;
+			else {
+				sum += d;
+				leaves++;
+				d = sp > 0 ? depth[--sp] : 0;
+			}
+		free(depth);
+		steps += leaves > 0 ? (double)sum / (double)leaves : 0;
+	}
+	return steps;
 }

@@ -539,6 +539,61 @@ test_compile_once(void)
 	free_ds(&s2);
 }
 
+/* A forest of many nodes judges a refusal from its largest tree first:
+ * one sort of that tree's thresholds, a lower bound of the size kept,
+ * and the exact size (sorting them all) no smaller. */
+static void
+test_compile_bound(void)
+{
+	struct ds s;
+	struct rf_params prm;
+	struct rf_model *m;
+	size_t sorts, bound, nodes;
+
+	make_ds(&s, 2000, 2, 47, 0);
+	rf_params_default(&prm);
+	prm.ntrees = 120;
+	prm.importance = 0;
+	m = rf_train(&s.d, &prm, NULL);
+	nodes = rf_nnodes(m);
+	sorts = m->table_sorts;
+	CHECK(nodes > (size_t)1 << 18 && !rf_compile(m, (size_t)1 << 20) &&
+	    m->table_sorts == sorts + 1 && m->table_bytes > (size_t)1 << 20,
+	    "a large forest's refusal is judged from one tree");
+	bound = m->table_bytes;
+	CHECK(!rf_compile(m, (size_t)1 << 20) && m->table_sorts == sorts + 1,
+	    "the bound's refusal is remembered");
+	rf_compile(m, bound);
+	CHECK(m->table_sorts == sorts + 3 && m->table_bytes >= bound,
+	    "a budget above the bound sorts every threshold: the exact size is "
+	    "no smaller");
+	rf_free(m);
+	free_ds(&s);
+}
+
+/* The table is built when the rows to come would walk the trees longer
+ * than the build takes, and a table too large is refused for good. */
+static void
+test_compile_for(void)
+{
+	struct ds s;
+	struct rf_params prm;
+	struct rf_model *m;
+
+	make_ds(&s, 300, 2, 53, 0);
+	rf_params_default(&prm);
+	prm.ntrees = 20;
+	m = rf_train(&s.d, &prm, NULL);
+	CHECK(rf_compile_for(m, RF_COMPILE_BYTES, 1) == 0 &&
+	    rf_compiled_bytes(m) == 0, "one row does not pay for a table");
+	CHECK(rf_compile_for(m, 64, (size_t)1 << 30) == -1 &&
+	    rf_compiled_bytes(m) == 0, "a table too large is refused for good");
+	CHECK(rf_compile_for(m, RF_COMPILE_BYTES, (size_t)1 << 30) == 1 &&
+	    rf_compiled_bytes(m) > 0, "a billion rows pay for it");
+	rf_free(m);
+	free_ds(&s);
+}
+
 static void
 test_quantiles(void)
 {
@@ -760,6 +815,8 @@ main(int argc, char **argv)
 	test_compiled();
 	test_box_memo();
 	test_compile_once();
+	test_compile_bound();
+	test_compile_for();
 	test_quantiles();
 	test_envelope();
 	test_leaf_rules();
