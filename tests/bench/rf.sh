@@ -3,7 +3,8 @@
 # usage: make bench BENCH=rf   (or sh tests/bench/rf.sh with B and TOP set)
 # Environment: RF_BENCH_REPS (3) repetitions with seeds 1, 2, ...: times
 # are medians, errors are means over the seeds;
-# RF_BENCH_SETS (paper surf friedman big) data sets; RF_BENCH_BIG=1 runs
+# RF_BENCH_SETS (paper surf friedman big) data sets (set but empty: none);
+# RF_BENCH_BIG=1 runs
 # the references on the 1,000,000-row set too (minutes, gigabytes);
 # RF_BENCH_THREADS ("1 2"); RF_BENCH_PAPER_SEEDS (1000) seeds on the paper
 # set, whose test set is small (see run).  Installs nothing: see the message printed
@@ -11,11 +12,13 @@
 # fit (each tool reads VmHWM after its first fit: what a single training
 # run needs, without the allocator's fragmentation over repetitions);
 # peak_all_MB is the whole process's (/usr/bin/time), for reference.
+# The last table times rf-predict from the command line beside
+# scikit-learn (RF_BENCH_CLI, see there).
 set -u
 B=${B:-build}
 TOP=${TOP:-$(cd "$(dirname "$0")/../.." && pwd)}
 REPS=${RF_BENCH_REPS:-3}
-SETS=${RF_BENCH_SETS:-paper surf friedman big}
+SETS=${RF_BENCH_SETS-paper surf friedman big}
 THREADS=${RF_BENCH_THREADS:-1 2}
 BIG=${RF_BENCH_BIG:-0}
 PAPER_SEEDS=${RF_BENCH_PAPER_SEEDS:-1000}
@@ -173,3 +176,100 @@ END {
 		    v(l, "oob_mse") / bo[k], rt,
 		    rt * sqrt((v(l, "test_se") / v(l, "test_mse"))^2 + (bse[k] / bte[k])^2) }
 }' "$work/results"
+
+# rf-predict from the command line (issue 13), RF_BENCH_CLI (paper surf40k
+# friedman): each forest trained once (100 trees, seed 1), then
+# RF_BENCH_CLI_REPS (5) rounds side by side of rf-predict (default: the
+# compiled table when it fits), rf-predict --no-compile and scikit-learn,
+# each on 100,000 query rows, one thread.  rf-predict's times are whole
+# runs (process start, model load, CSV in and out); scikit-learn's are its
+# predict on rows in memory (the issue's yardstick) and, as cli, the same
+# way a command line goes (pickle load, CSV in, predict, CSV out).
+# The rounds interleave the tools, so that a shared machine's load falls
+# on all alike.  Medians of wall and CPU (user + system) seconds.  surf40k is the issue's
+# forest: 40,000 training rows of the surface, 2 inputs, minimum leaf 1.
+CLI_SETS=${RF_BENCH_CLI:-paper surf40k friedman}
+CLI_REPS=${RF_BENCH_CLI_REPS:-5}
+
+clock() {	# name tool cmd...: one line "name tool wall cpu"; cmd's
+	n=$1 t=$2	# output is dropped
+	shift 2
+	/usr/bin/time -f "%e %U %S" -o "$work/clock" "$@" >/dev/null 2>&1 ||
+	    return 1
+	awk -v n="$n" -v t="$t" '{ print n, t, $1, $2 + $3 }' "$work/clock"
+}
+
+cli_set() {	# name mtry
+	[ -f "$work/$1.train.csv" ] || case $1 in
+	paper) gen_paper ;;
+	friedman) gen_friedman ;;
+	surf40k) gen_surface surf40k 50000
+		awk 'BEGIN { srand(11); print "x1,x2"
+		    for (i = 0; i < 100000; i++)
+			printf "%.6f,%.6f\n", 600 + 900 * rand(), 20 + 780 * rand() }' \
+		    >"$work/surf40k.query.csv" ;;
+	esac
+	cols=$(head -n 1 "$work/$1.train.csv" | sed 's/,[^,]*$//')
+	y=$(head -n 1 "$work/$1.train.csv" | sed 's/.*,//')
+	rf-train -x "$cols" -y "$y" --mtry "$2" -s 1 --no-importance \
+	    -o "$work/cli.rf" "$work/$1.train.csv" >/dev/null || return 1
+	rf-predict -m "$work/cli.rf" "$work/$1.query.csv" 2>/dev/null >"$work/a"
+	rf-predict --no-compile -m "$work/cli.rf" "$work/$1.query.csv" 2>/dev/null \
+	    >"$work/b"
+	cmp -s "$work/a" "$work/b" || echo "# $1: --no-compile's output differs"
+	[ $have_sk = 1 ] && { $PY "$D/skcli.py" fit "$work/$1.train.csv" 100 \
+	    "$2" "$work/cli.pkl" || return 1; }
+	r=0
+	while [ $r -lt "$CLI_REPS" ]; do
+		clock "$1" rf-predict rf-predict -m "$work/cli.rf" -j 1 \
+		    "$work/$1.query.csv"
+		clock "$1" no-compile rf-predict --no-compile -m "$work/cli.rf" \
+		    -j 1 "$work/$1.query.csv"
+		[ $have_sk = 1 ] && $PY "$D/skcli.py" time "$work/cli.pkl" \
+		    "$work/$1.query.csv" "$work/c" | awk -v n="$1" '{
+		    for (i = 1; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] }
+		    print n, "sk-predict", v["predict_s"], v["predict_cpu_s"]
+		    print n, "sk-cli", v["cli_s"], v["cli_cpu_s"] }'
+		r=$((r + 1))
+	done
+}
+
+echo
+echo "rf-predict, 100,000 rows, 1 thread ($CLI_REPS rounds side by side; medians):"
+[ $have_sk = 1 ] || echo "# scikit-learn is missing: its rows are skipped (see above)"
+if [ ! -x /usr/bin/time ]; then
+	echo "# skipped: no /usr/bin/time to measure CPU time"
+else
+	for s in $CLI_SETS; do
+		case $s in friedman) mtry=3 ;; *) mtry=1 ;; esac
+		cli_set $s $mtry || echo "# $s failed"
+	done >"$work/cli"
+	awk '
+	/^#/ { print; next }
+	{ k = $1 " " $2; n[k]++; w[k, n[k]] = $3; c[k, n[k]] = $4
+	  if (!($1 in seen)) { seen[$1] = 1; sets[++ns] = $1 } }
+	function med(a, k,   i, j, t, v, m) {
+		m = n[k]; for (i = 1; i <= m; i++) v[i] = a[k, i]
+		for (i = 2; i <= m; i++) for (j = i; j > 1 && v[j - 1] > v[j]; j--) {
+			t = v[j]; v[j] = v[j - 1]; v[j - 1] = t }
+		return v[int((m + 1) / 2)]
+	}
+	END {
+		printf "%-9s %-11s %8s %8s\n", "data", "tool", "wall_s", "cpu_s"
+		split("rf-predict no-compile sk-predict sk-cli", tools, " ")
+		for (i = 1; i <= ns; i++) for (j = 1; j <= 4; j++) {
+			k = sets[i] " " tools[j]; if (!(k in n)) continue
+			mw[k] = med(w, k); mc[k] = med(c, k)
+			printf "%-9s %-11s %8.3f %8.3f\n", sets[i], tools[j], mw[k], mc[k] }
+		print ""
+		print "ratios (wall, cpu): x faster than rf-predict; no-compile/rf-predict >= 1 means the default is no slower:"
+		for (i = 1; i <= ns; i++) { d = sets[i] " rf-predict"
+			printf "%-9s no-compile/rf-predict %.2f, %.2f", sets[i],
+			    mw[sets[i] " no-compile"] / mw[d], mc[sets[i] " no-compile"] / mc[d]
+			if ((sets[i] " sk-predict") in mw)
+				printf "  sk-predict/rf-predict %.2f, %.2f  sk-cli/rf-predict %.2f, %.2f",
+				    mw[sets[i] " sk-predict"] / mw[d], mc[sets[i] " sk-predict"] / mc[d],
+				    mw[sets[i] " sk-cli"] / mw[d], mc[sets[i] " sk-cli"] / mc[d]
+			printf "\n" }
+	}' "$work/cli"
+fi
