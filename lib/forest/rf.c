@@ -341,7 +341,8 @@ rf_free(struct rf_model *m)
 	for (i = 0; m->tree != NULL && i < m->ntrees; i++) {
 		free(m->tree[i].node);
 		free(m->tree[i].leaf);
-		free(m->tree[i].enc);
+		if (m->file == NULL)
+			free(m->tree[i].enc);
 	}
 	for (i = 0; m->vals != NULL && i < m->p; i++)
 		free(m->vals[i]);
@@ -356,6 +357,7 @@ rf_free(struct rf_model *m)
 	free(m->cut);
 	free(m->ncut);
 	free(m->zs);
+	free(m->file);
 	free(m);
 }
 

@@ -37,7 +37,8 @@ struct rf_tree {
 	struct rf_leafrow *leaf;
 	size_t nleaf;
 	size_t maxleaf;		/* rows in its largest leaf */
-	unsigned char *enc;	/* the tree as stored in the file */
+	unsigned char *enc;	/* the tree as stored in the file (owned,
+				   or in the model's file) */
 	size_t nenc;
 };
 
@@ -94,6 +95,8 @@ struct rf_model {
 	double **cut;		/* p sorted distinct split thresholds, or NULL
 				   before rf_build_cuts */
 	size_t *ncut;
+	unsigned char *file;	/* rf_load's file, which the trees' enc
+				   point into, or NULL: each owns its own */
 	double *zs;		/* smooth forests: nrows * p training inputs
 				   in Eq. 5's units, else NULL */
 };

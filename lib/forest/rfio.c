@@ -22,11 +22,13 @@ struct wout {
 	unsigned char buf[1 << 16];
 };
 
-/* A cursor over the file in memory. */
+/* A cursor over the file in memory; share: the trees keep pointers into
+ * it (rf_load, which keeps the file with the model) instead of copies. */
 struct rin {
 	unsigned char *b;
 	size_t pos, end;
 	const char *name;
+	int share;
 };
 
 static void w_bytes(struct wout *w, const void *p, size_t n);
@@ -66,6 +68,8 @@ static void r_leaves(struct rin *r, struct rf_model *m, size_t t,
 static void r_data(struct rin *r, struct rf_model *m);
 static uint32_t *order0(const struct rf_model *m);
 static void r_trees(struct rin *r, struct rf_model *m);
+static struct rf_model *parse(unsigned char *buf, size_t len,
+    const char *name, int share);
 static _Noreturn void too_large(const char *path);
 
 uint64_t
@@ -609,8 +613,12 @@ r_tree(struct rin *r, struct rf_model *m, struct rf_tree *t,
 		bad(r, "damaged model file (a tree is incomplete)");
 	if (e.pos != e.end)
 		bad(r, "damaged model file (bad tree data)");
-	t->enc = emalloc(t->nenc + 1);
-	memcpy(t->enc, r->b + start, t->nenc);
+	if (r->share)
+		t->enc = r->b + start;
+	else {
+		t->enc = emalloc(t->nenc + 1);
+		memcpy(t->enc, r->b + start, t->nenc);
+	}
 	r->pos = e.end;
 }
 
@@ -780,7 +788,13 @@ r_trees(struct rin *r, struct rf_model *m)
 struct rf_model *
 rf_parse(unsigned char *buf, size_t len, const char *name)
 {
-	struct rin r = { buf, 0, len, name };
+	return parse(buf, len, name, 0);
+}
+
+static struct rf_model *
+parse(unsigned char *buf, size_t len, const char *name, int share)
+{
+	struct rin r = { buf, 0, len, name, share };
 	struct rf_model *m;
 	size_t i, nodes, leaves, nbin, sn = 0, sl = 0;
 	unsigned long long sum;
@@ -862,8 +876,9 @@ rf_load(const char *path)
 		die("cannot read '%s':", path);
 	if (fp != stdin)
 		fclose(fp);
-	m = rf_parse(buf, len, err_name(path));
-	free(buf);
+	/* the model keeps the file: its trees' encodings point into it */
+	m = parse(buf, len, err_name(path), 1);
+	m->file = buf;
 	rf_compile_work(m, RF_COMPILE_BYTES, RF_COMPILE_WORK);
 	return m;
 }
