@@ -294,7 +294,8 @@ rf_compile_for(struct rf_model *m, size_t max_bytes, size_t rows)
 
 	if (m->table != NULL)
 		return 1;
-	if (m->walk_steps == 0)
+	/* a table known too large needs no estimate: the size refuses it */
+	if (m->walk_steps == 0 && m->table_bytes <= max_bytes)
 		m->walk_steps = rf_walk_steps(m);
 	walk = (double)rows * m->walk_steps * RF_STEP_CELLS;
 	if (rf_compile_work(m, max_bytes, walk < 0x1p63 ? (size_t)walk :
