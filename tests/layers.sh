@@ -28,20 +28,12 @@ set -u
 
 BELOW='base:;forest:base;engine:base forest;mvem:base forest engine;plot:base'
 
-# The allow-list: circles known and being removed in work on other
-# branches, one pair of modules that depend on each other a line.  The
-# check reports them and does not fail on a step between the two (either
-# way); take a pair's line out when its circle is gone (the check fails
-# until you do), and leave the list empty when all are.
-#
-#   forest/rf <-> forest/rfcomp: rf_predict calls rf_table_lookup and
-#     rf_table_free, and rfcomp.c's memo code calls rf_predict back
-#     (issue 14: the memo code moves, in the forest work).
-#   forest/rf <-> forest/rfsmooth: rf_predict calls rf_smooth_predict,
-#     which calls rf.c's rf_walk, rf_zorder and rf_parallel back (the
-#     smooth forest's work; rf_parallel goes to base in the forest work).
-ALLOW='forest/rf forest/rfcomp
-forest/rf forest/rfsmooth'
+# The allow-list: circles known and being removed, one pair of modules
+# that depend on each other a line.  The check reports them and does not
+# fail on a step between the two (either way); take a pair's line out
+# when its circle is gone (the check fails until you do).  Empty: the
+# library has no circle, and none may come back.
+ALLOW=''
 
 includes() {	# top
 	cd "$1" || return 1

@@ -5,8 +5,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "cpu.h"
 #include "rf.h"
 #include "rng.h"
+#include "thread.h"	/* thr_run: the rf*.c modules that run threads */
 
 /*
  * One node, 16 bytes.  Trees are stored depth-first in pre-order, so a
@@ -35,7 +37,8 @@ struct rf_tree {
 	struct rf_leafrow *leaf;
 	size_t nleaf;
 	size_t maxleaf;		/* rows in its largest leaf */
-	unsigned char *enc;	/* the tree as stored in the file */
+	unsigned char *enc;	/* the tree as stored in the file (owned,
+				   or in the model's file) */
 	size_t nenc;
 };
 
@@ -80,14 +83,20 @@ struct rf_model {
 	struct rf_hull *hull;
 	struct rf_table *table;
 	size_t table_bytes;	/* what the table of these trees needs
-				   (SIZE_MAX: more than any budget), 0
-				   before rf_compile first sized it */
-	size_t table_cells;
+				   (SIZE_MAX: more than any budget), or
+				   a lower bound that exceeded the
+				   budget; 0 before rf_compile first
+				   sized it */
+	size_t table_cells;	/* the same in cells */
 	size_t table_tries;	/* calls of rf_compile (tests count them) */
-	size_t table_sorts;	/* times it sorted the thresholds */
+	double walk_steps;	/* rf_walk_steps, 0 before rf_compile_for */
+	size_t table_sorts;	/* times it sorted the thresholds (all, or
+				   the largest tree's for a bound) */
 	double **cut;		/* p sorted distinct split thresholds, or NULL
 				   before rf_build_cuts */
 	size_t *ncut;
+	unsigned char *file;	/* rf_load's file, which the trees' enc
+				   point into, or NULL: each owns its own */
 	double *zs;		/* smooth forests: nrows * p training inputs
 				   in Eq. 5's units, else NULL */
 };
@@ -98,12 +107,8 @@ double rf_smooth_predict(const struct rf_model *m, const double *x);
 /* Fill m->zs from the training values and ranks. */
 void rf_smooth_prepare(struct rf_model *m);
 
-/* Most threads any rf function uses. */
-#define RF_MAXTHREADS 64
-
-/* Run fn on args[0..n) (each size bytes), args[0] on the calling thread
- * and the others on their own threads; return when all are done. */
-void rf_parallel(int (*fn)(void *), void *args, size_t size, size_t n);
+/* Most threads any rf function uses (thr_run's limit). */
+#define RF_MAXTHREADS CPU_MAX_THREADS
 
 /* Format identification (man/rf-model.5). */
 #define RF_MAGIC "mvem-rf-model"
@@ -116,7 +121,8 @@ void rf_parallel(int (*fn)(void *), void *args, size_t size, size_t n);
 
 /* The tree's sample as counts over the n rows: draws with replacement
  * from r, or without (perm: n scratch entries); shared by training and
- * loading, which regenerates each tree's sample from the seed. */
+ * loading, which regenerates each tree's sample from the seed
+ * (rfsample.c, as the next two). */
 void rf_bootstrap(uint32_t *cnt, uint32_t *perm, size_t n, size_t draws,
     int replace, struct rng *r);
 
@@ -131,7 +137,8 @@ double rf_midpoint(double a, double b);
  * when all are equal (so that pure leaves are exact). */
 double rf_leaf_value(const struct rf_leafrow *e, size_t k, const double *y);
 
-/* Walk one tree (its first node) to its leaf. */
+/* Walk one tree (its first node) to its leaf (rfwalk.c, as the next
+ * three). */
 const struct rf_node *rf_walk(const struct rf_node *tree, const double *x);
 
 /* The leaf values (v, unless NULL) and leaf node indices (leaf, unless
@@ -143,6 +150,21 @@ void rf_walk_block(const struct rf_node *tree, const double *x,
  * allocated). */
 uint32_t *rf_zorder(const struct rf_model *m, const double *x, size_t n);
 
+/* The nodes a row passes on its walk through every tree: the sum over
+ * the trees of the mean depth of their leaves. */
+double rf_walk_steps(const struct rf_model *m);
+
+/* A row and its Z-order key. */
+struct rf_rowkey {
+	uint64_t key;
+	size_t row;
+};
+
+/* The rows x[0..n) sorted by Z-order key, ties in row order (n + 1
+ * entries allocated). */
+struct rf_rowkey *rf_zorder_keys(const struct rf_model *m, const double *x,
+    size_t n);
+
 /* Allocate the model's derived arrays (inv) once trees are in place,
  * and sum the trees' maxleaf into maxleaf_sum. */
 void rf_finish(struct rf_model *m);
@@ -151,9 +173,17 @@ void rf_finish(struct rf_model *m);
  * m's ranges, values and ranks. */
 void rf_env_build(struct rf_model *m, const double *x, size_t n);
 
-/* Drop m's compiled table (rfcomp.c). */
+/* Drop m's compiled table (rfcomp.c, as the next three). */
 void rf_table_free(struct rf_table *t);
 double rf_table_lookup(const struct rf_table *t, const double *x);
+
+/* Each input's sorted distinct split thresholds into the p arrays t
+ * (sizes n), allocated here. */
+void rf_collect_cuts(const struct rf_model *m, double **t, size_t *n);
+
+/* The number of thresholds t[0..n) below x: x lies in the cell
+ * (t[k-1], t[k]], the side x <= t of every threshold from k on. */
+size_t rf_lower_bound(const double *t, size_t n, double x);
 
 /* Parameter names shared by writer and reader. */
 const char *rf_leafrule_name(int leaf_rows);

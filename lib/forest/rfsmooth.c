@@ -625,7 +625,7 @@ choice_pass(struct choice *c, const double *bw, size_t nt, struct best *b)
 	c->next = 0;
 	for (k = 0; k < nt; k++)
 		arg[k] = c;
-	rf_parallel(choice_run, arg, sizeof(*arg), nt);
+	thr_run(choice_run, arg, sizeof(*arg), nt);
 	for (k = 0; k < c->ncand; k++) {
 		double s = 0;
 		size_t cnt = 0;
