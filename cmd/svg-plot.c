@@ -151,7 +151,14 @@ option(struct svgp_opts *o, struct opt_common *com, int c,
 		o->style[o->nstyle++] = a;
 		break;
 	case 8: parse_vline(o, a); break;
-	case 9: o->levels = a; break;
+	case 9:
+		free(o->levels);
+		o->levels = opt_list_arg(st->name, a, -HUGE_VAL, HUGE_VAL,
+		    &o->nlevels_given);
+		opt_increasing(st->name, "levels", o->levels, o->nlevels_given);
+		if (o->nlevels_given > SVGP_MAXLEVEL)
+			opt_fail("--levels: at most %d levels", SVGP_MAXLEVEL);
+		break;
 	case 10: o->nlevels = (int)opt_long_arg(st->name, a, 2, 50); break;
 	case 12: o->label = a; break;
 	case 13: o->overlay_label = a; break;
@@ -235,6 +242,7 @@ main(int argc, char **argv)
 	if (overlay != NULL)
 		ov = csv_open(overlay, com.delim, com.header);
 	svgp_run(&o, r, ov, stdout);
+	free(o.levels);
 	csv_close(r);
 	csv_close(ov);
 	efclose(stdout, "<stdout>");

@@ -247,9 +247,13 @@ opt_num_arg(const char *name, const char *arg, double min, double max)
 	double v;
 	char lo[NUM_BUFSZ], hi[NUM_BUFSZ];
 
-	if (num_parse(arg, &v) != NUM_OK || v < min || v > max)
+	if (num_parse(arg, &v) != NUM_OK || v < min || v > max) {
+		if (isinf(min) && isinf(max))
+			opt_fail("option '%s': '%s' is not a finite number",
+			    name, arg);
 		opt_fail("option '%s': '%s' is not a number from %s to %s",
 		    name, arg, num_format(lo, min, 0), num_format(hi, max, 0));
+	}
 	return v;
 }
 

@@ -14,7 +14,7 @@
 #include "svgpage.h"
 #include "svgstyle.h"
 
-#define MAXLEVEL	100
+#define MAXLEVEL	SVGP_MAXLEVEL
 #define MAXLABEL	400
 #define LABEL_PX	10.0
 
@@ -72,20 +72,11 @@ static long legend_hits(const struct cont *c, double lx, double ly,
 static void
 parse_levels(struct cont *c)
 {
-	const char *p = c->o->levels, *q;
-	char buf[64];
 	double step = HUGE_VAL;
 	size_t i;
 
-	for (c->nlev = 0; c->nlev < MAXLEVEL; p = q + 1) {
-		q = strchr(p, ',');
-		if (q == NULL)
-			q = p + strlen(p);
-		snprintf(buf, sizeof buf, "%.*s", (int)(q - p), p);
-		num_parse(buf, &c->lev[c->nlev++]);	/* checked by svgp_check */
-		if (*q == '\0')
-			break;
-	}
+	c->nlev = c->o->nlevels_given;
+	memcpy(c->lev, c->o->levels, c->nlev * sizeof(c->lev[0]));
 	for (i = 1; i < c->nlev; i++)
 		step = fmin(step, c->lev[i] - c->lev[i - 1]);
 	c->az.step = c->nlev > 1 ? svg_nice(step, 1) : 1;

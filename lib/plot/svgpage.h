@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #define SVGP_MAXSTYLE	32
+#define SVGP_MAXLEVEL	100	/* --levels */
 #define SVGP_MAXVLINE	8
 #define SVGP_MAXY	8
 
@@ -35,7 +36,9 @@ struct svgp_opts {
 	const char *vline_label[SVGP_MAXVLINE];
 	size_t nvline;
 	double xlo, xhi, ylo, yhi, zlo, zhi;	/* fixed ranges */
-	const char *levels;		/* contour levels, a comma list */
+	double *levels;			/* contour levels, increasing (the
+					 * caller's), or NULL */
+	size_t nlevels_given;		/* how many, at most SVGP_MAXLEVEL */
 	int nlevels;			/* about this many round levels (0:
 					 * relative steps above the minimum) */
 	double levels_step;		/* levels at its multiples (0: none) */

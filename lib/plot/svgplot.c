@@ -10,7 +10,6 @@
 #include "svgstyle.h"
 #include "svgsurf.h"
 
-static const char *check_levels(const char *levels);
 
 void
 svgp_defaults(struct svgp_opts *o)
@@ -24,33 +23,6 @@ svgp_defaults(struct svgp_opts *o)
 	o->elevation_deg = 30;
 	o->inside = "inside";
 	o->legend = "auto";
-}
-
-/* A comma list of numbers, strictly increasing. */
-static const char *
-check_levels(const char *levels)
-{
-	char buf[64];
-	const char *p = levels, *q;
-	double v, prev = -HUGE_VAL;
-
-	for (;;) {
-		q = strchr(p, ',');
-		if (q == NULL)
-			q = p + strlen(p);
-		if ((size_t)(q - p) >= sizeof buf)
-			return "--levels: a level is too long";
-		memcpy(buf, p, (size_t)(q - p));
-		buf[q - p] = '\0';
-		if (num_parse(buf, &v) != NUM_OK)
-			return "--levels: not a comma list of numbers";
-		if (!(v > prev))
-			return "--levels: levels must increase";
-		prev = v;
-		if (*q == '\0')
-			return NULL;
-		p = q + 1;
-	}
 }
 
 const char *
@@ -75,8 +47,6 @@ svgp_check(const struct svgp_opts *o)
 		    "--facet or --ref";
 	if (o->stack && o->ycols != NULL && strchr(o->ycols, ',') == NULL)
 		return "--stack needs several -y columns";
-	if (o->levels != NULL && (msg = check_levels(o->levels)) != NULL)
-		return msg;
 	if ((o->levels != NULL) + (o->nlevels > 0) + (o->levels_step > 0) > 1)
 		return "--levels, --nlevels and --levels-step go alone";
 	if (o->kind != SVGP_CONTOUR && (o->envelope != NULL ||
