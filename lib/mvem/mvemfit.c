@@ -1327,7 +1327,7 @@ wastegate_start(struct gf_ctx *c, double *p, const double *lo,
     const double *hi, size_t nr)
 {
 	static const double frac[] = { 0.85, 0.75, 0.65, 0.55 };
-	double *r, best, bv, pmax;
+	double *r, best, bv, pmax, cost;
 	size_t j, m;
 
 	for (j = 0; j < c->nfree && c->idx[j] != FP_WGO; j++)
@@ -1340,8 +1340,10 @@ wastegate_start(struct gf_ctx *c, double *p, const double *lo,
 	best = gf_resid(c, p, r, 0) == 0 ? lsq_sumsq(r, nr) : HUGE_VAL;
 	for (m = 0; m < sizeof(frac) / sizeof(frac[0]); m++) {
 		p[j] = fmin(fmax(frac[m] * pmax, lo[j]), hi[j]);
-		if (gf_resid(c, p, r, 0) == 0 && lsq_sumsq(r, nr) < best) {
-			best = lsq_sumsq(r, nr);
+		if (gf_resid(c, p, r, 0) != 0)
+			continue;
+		if ((cost = lsq_sumsq(r, nr)) < best) {
+			best = cost;
 			bv = p[j];
 		}
 	}
