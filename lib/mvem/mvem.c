@@ -93,11 +93,14 @@ static struct table *load_comp_table(const struct eng *e, enum eng_key k,
     double zmax);
 static double zero_flow_pr(const struct mvem_par *p, double y);
 static void compressor_out(const struct mvem_par *p, struct mvem_out *o);
+static void ellipse_out(const struct mvem_par *p, struct mvem_out *o);
 static void tabulated_compressor(const struct mvem_par *p,
     double n_corr_rpm, struct mvem_out *o);
 static void load_comp_maps(struct mvem_par *p, const struct eng *e);
 static void compressor(const struct mvem_par *p, double p_im, double w_tc,
     struct mvem_out *o);
+static double compressor_state(const struct mvem_par *p, double p_im,
+    double w_tc, double w_cs, struct mvem_out *o);
 static void cylinder_air(const struct mvem_par *p, double p_im,
     double p_em, struct mvem_out *o);
 static double fuel(const struct mvem_par *p, const struct mvem_in *in,
@@ -183,6 +186,16 @@ mvem_par_init(struct mvem_par *p, const struct eng *e)
 	p->t_kexp = eng_get_or(e, ENG_K_turb_flow_exp, 2);
 	p->c_psi1 = eng_get_or(e, ENG_K_comp_psi_n1, 0);
 	p->c_psi2 = eng_get_or(e, ENG_K_comp_psi_n2, 0);
+	p->c_peak0 = eng_get_or(e, ENG_K_comp_peak_mu, 0);
+	p->c_peak1 = eng_get_or(e, ENG_K_comp_peak_mu_n1, 0);
+	p->c_left = eng_get_or(e, ENG_K_comp_left_c, 1);
+	p->c_tau_r = eng_get_or(e, ENG_K_comp_flow_tau_s, 0.02);
+	/* left of the peak the flow must be slower than the intake
+	 * manifold fills (rate 0.9 V_d n / (120 V_im) at idle), or the
+	 * rising branch and the manifold feed each other: half that rate */
+	p->c_tau_l = eng_get_or(e, ENG_K_comp_left_tau_s, 2 * p->v_im * 120 /
+	    (0.9 * p->vd_m3 * (e->set[ENG_K_idle_speed_rpm] ?
+	    v[ENG_K_idle_speed_rpm] : 0.5 * p->n_r_rpm)));
 	p->wg_area = eng_get_or(e, ENG_K_wg_area_m2, 0);
 	p->wg_p_open = eng_get_or(e, ENG_K_wg_p_open_kpa, 1000) * 1e3;
 	p->wg_p_full = eng_get_or(e, ENG_K_wg_p_full_kpa,
@@ -206,6 +219,12 @@ mvem_par_init(struct mvem_par *p, const struct eng *e)
 	p->gen_eff = v[ENG_K_gen_eff];
 	mvem_par_derive(p);
 	load_comp_maps(p, e);
+	if (p->c_flow != NULL && p->c_state)
+		die_at(e->path, e->line[e->set[ENG_K_comp_peak_mu] ?
+		    ENG_K_comp_peak_mu : ENG_K_comp_peak_mu_n1], "a left "
+		    "branch (comp_peak_mu) needs the ellipse speed lines: "
+		    "the supplier map comp_flow_map has one flow per "
+		    "pressure ratio");
 }
 
 void
@@ -221,6 +240,7 @@ mvem_par_derive(struct mvem_par *p)
 	 * W = m* (p_af / p_ref) sqrt(T_ref / T_af) (E2) */
 	p->k_wc = p->p_amb * (1 - p->eps_af) / p->c_pref * p->sqrt_tref_taf;
 	p->inv_wn = 1 / p->c_wn;
+	p->c_state = p->c_flow == NULL && (p->c_peak0 > 0 || p->c_peak1 > 0);
 	p->inv_nr = 1 / p->n_r_rpm;
 	p->inv_ga = 1 / p->g_a;
 	p->inv_rc1 = 1 / (p->rc - 1);
@@ -248,6 +268,10 @@ mvem_cold_state(const struct mvem_par *p, double n_rpm, double q0_pu,
 	x[MVEM_XI] = q0_pu;
 	x[MVEM_QACT] = q0_pu;
 	x[MVEM_TEMD] = p->t_amb;
+	/* the compressor flow: what the cylinders draw at the start (E4
+	 * without the residual gas) */
+	x[MVEM_WCS] = (p->ve0 + (p->ve1 + p->ve2 * n_rpm * p->inv_nr) * n_rpm *
+	    p->inv_nr) * x[MVEM_PIM] * p->k_we * n_rpm / p->t_amb;
 }
 
 /* y^(gamma/(gamma - 1)): y^3 sqrt(y) for air's 1.4, else pow. */
@@ -279,13 +303,80 @@ mvem_comp_mmax(const struct mvem_par *p, double n)
 	return maxd(p->c_a0 + n * (p->c_a1 + n * p->c_a2), 1e-6);
 }
 
+/* The end of the ellipse: straight on from here to keep the slope finite. */
+#define LINE_X_END 0.95
+
+double
+mvem_comp_pi_line(const struct mvem_par *p, double m, double wc,
+    double *slope)
+{
+	double n = wc * p->inv_wn, pimax = mvem_comp_pimax(p, wc);
+	double mmax = mvem_comp_mmax(p, n), mu_s, ms, x, r, d, pi, sl;
+
+	mu_s = clampd(p->c_peak0 + p->c_peak1 * (n - 1), 0, 0.9);
+	ms = mu_s * mmax;
+	if (m < ms) {	/* ms > 0 */
+		d = 1 - m / ms;
+		pi = 1 + (pimax - 1) * (1 - p->c_left * d * d);
+		sl = (pimax - 1) * 2 * p->c_left * d / ms;
+	} else {
+		x = (m - ms) / (mmax - ms);
+		if (x <= LINE_X_END) {
+			r = sqrt(1 - x * x);
+			pi = pimax * r;
+			sl = -pimax * x / (r * (mmax - ms));
+		} else {
+			r = sqrt(1 - LINE_X_END * LINE_X_END);
+			sl = -pimax * LINE_X_END / (r * (mmax - ms));
+			pi = pimax * r + sl * (m - ms - LINE_X_END *
+			    (mmax - ms));
+		}
+	}
+	if (slope != NULL)
+		*slope = sl;
+	return pi;
+}
+
+/*
+ * (E2) with a left branch: the flow W_c is a state that the speed line
+ * pulls towards Pi_line(m*) = p_c / p_af, at the rate of a Newton step
+ * over c_tau_r right of the peak and c_tau_l left of it (where a faster
+ * flow and the manifold would feed each other); returns dW_c/dt.
+ */
+static double
+compressor_state(const struct mvem_par *p, double p_im, double w_tc,
+    double w_cs, struct mvem_out *o)
+{
+	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf, m = w_cs / p->k_wc;
+	double mmax, slope, eps;
+
+	o->pi_c = maxd(p_im * p->k_pic, 1);
+	o->n_corr = wc * p->inv_wn;
+	mmax = mvem_comp_mmax(p, o->n_corr);
+	o->pi_gap = mvem_comp_pi_line(p, m, wc, &slope) - o->pi_c;
+	o->mu = clampd(m / mmax, 0, 1);
+	o->w_c = w_cs;
+	ellipse_out(p, o);
+	/* a Newton step over tau on either side, continuous at the peak,
+	 * where the slope is held above eps, 5 % of Pi_max over m_max:
+	 * flatter, the manifold's pressure would be pinned too stiffly for
+	 * the explicit integrator */
+	eps = 0.05 * mvem_comp_pimax(p, wc) / mmax;
+	if (slope <= 0)
+		return o->pi_gap * p->k_wc / (p->c_tau_r * (eps - slope));
+	/* no flow backwards: deep surge is not modelled */
+	if (w_cs <= 0 && o->pi_gap < 0)
+		return 0;
+	return o->pi_gap * p->k_wc / (p->c_tau_l * slope + p->c_tau_r * eps);
+}
+
 /* (E1)-(E3): filter, compressor (ellipse speed lines), cooler. */
 static void
 compressor(const struct mvem_par *p, double p_im, double w_tc,
     struct mvem_out *o)
 {
 	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf;
-	double pimax, mmax, ms, r, dev;
+	double pimax, mmax, ms, r;
 
 	o->pi_c = maxd(p_im * p->k_pic, 1);
 	o->n_corr = wc * p->inv_wn;
@@ -299,7 +390,15 @@ compressor(const struct mvem_par *p, double p_im, double w_tc,
 	ms = r < 1 ? mmax * sqrt(1 - r * r) : 0;
 	o->mu = ms / mmax;
 	o->w_c = ms * p->k_wc;
-	dev = o->n_corr - p->c_nopt;
+	ellipse_out(p, o);
+}
+
+/* The efficiency island (E2) at mu and N, then compressor_out. */
+static void
+ellipse_out(const struct mvem_par *p, struct mvem_out *o)
+{
+	double dev = o->n_corr - p->c_nopt;
+
 	o->eta_c = clampd(p->c_etamax - p->c_qmu * (o->mu - p->c_muopt) *
 	    (o->mu - p->c_muopt) - p->c_qn * dev * dev, 0.40, 0.90);
 	compressor_out(p, o);
@@ -525,13 +624,18 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 	struct mvem_out tmp;
 	double w, p_im = maxd(x[MVEM_PIM], P_GUARD);
 	double p_em = maxd(x[MVEM_PEM], P_GUARD), q, dxi, dqact, pref;
+	double dwcs = 0;
 
 	if (o == NULL)
 		o = &tmp;
 	w = in->mode == MVEM_FREE ? maxd(x[MVEM_WE], 0) :
 	    in->n_set_rpm * NUM_PI / 30;
 	o->n_rpm = RPM(w);
-	compressor(p, p_im, x[MVEM_WTC], o);
+	o->pi_gap = 0;
+	if (p->c_state)
+		dwcs = compressor_state(p, p_im, x[MVEM_WTC], x[MVEM_WCS], o);
+	else
+		compressor(p, p_im, x[MVEM_WTC], o);
 	cylinder_air(p, p_im, p_em, o);
 	q = fuel(p, in, x, o, &dxi);
 	set_fuel(p, in, q, o);
@@ -567,6 +671,7 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 	dx[MVEM_QACT] = dqact;
 	dx[MVEM_TEMD] = p->tem_tau_s > 0 ? (o->t_em - x[MVEM_TEMD]) /
 	    p->tem_tau_s : 0;
+	dx[MVEM_WCS] = dwcs;
 }
 
 const char *

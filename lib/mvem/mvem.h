@@ -8,9 +8,10 @@ struct mvem_src;
 struct table;
 
 /*
- * The states (mvem-spec 3.3), SI units: five core states and two
- * optional lags, which stay constant (derivative 0, value unused) when
- * their time constant is 0.
+ * The states (mvem-spec 3.3), SI units: five core states, two optional
+ * lags, which stay constant (derivative 0, value unused) when their time
+ * constant is 0, and the compressor flow, a state only where the speed
+ * lines have a left branch (comp_peak_mu), else unused in the same way.
  */
 enum {
 	MVEM_WE,	/* crank speed omega_e [rad/s] */
@@ -20,6 +21,8 @@ enum {
 	MVEM_XI,	/* governor or fuel-controller integrator [p.u. fuel] */
 	MVEM_QACT,	/* optional: fuel actuator output [p.u.] */
 	MVEM_TEMD,	/* optional: exhaust gas at the turbine [K] */
+	MVEM_WCS,	/* optional: compressor mass flow [kg/s], a state
+			   where the speed lines have a left branch */
 	MVEM_NX
 };
 
@@ -102,6 +105,15 @@ struct mvem_par {
 	double c_a0, c_a1, c_a2;	/* [kg/s] corrected flow at zero
 					   pressure rise over the speed line,
 					   m_max = a0 + a1 N + a2 N^2 */
+	double c_peak0, c_peak1;	/* [-] the speed line's peak flow over
+					   m_max, mu_s = c_peak0 + c_peak1
+					   (N - 1), comp_peak_mu, .._n1 */
+	double c_left;		/* [-] the left branch's fall to zero flow
+				   c_l, comp_left_c */
+	double c_tau_r, c_tau_l;	/* [s] time constants of the flow
+					   state right and left of the peak,
+					   comp_flow_tau_s, comp_left_tau_s */
+	int c_state;		/* 1: a left branch, the flow a state (E2) */
 	double c_wn;		/* [rad/s] corrected speed of N = 1, w_N */
 	double c_tref;		/* [K] reference temperature T_ref */
 	double c_pref;		/* [Pa] reference pressure p_ref */
@@ -212,6 +224,18 @@ double mvem_comp_pimax(const struct mvem_par *p, double wc);
  */
 double mvem_comp_mmax(const struct mvem_par *p, double n);
 
+/*
+ * (E2) The speed line's pressure ratio at corrected flow m [kg/s] and
+ * corrected rotor speed wc [rad/s], and its slope dPi/dm into *slope
+ * when slope is not NULL: the ellipse Pi_max sqrt(1 - x^2), x = (m -
+ * m_s) / (m_max - m_s), right of the peak m_s = mu_s m_max (straight on
+ * from x = 0.95), and 1 + (Pi_max - 1) (1 - c_l (1 - m / m_s)^2) left
+ * of it.  Without a left branch (mu_s 0) it is the inverse of the
+ * ellipse law that gives the flow.
+ */
+double mvem_comp_pi_line(const struct mvem_par *p, double m, double wc,
+    double *slope);
+
 void mvem_par_free(struct mvem_par *p);
 
 /* Recompute the derived constants of p (ka .. hu_cpe) after a change of
@@ -238,6 +262,9 @@ struct mvem_out {
 	double q_cmd_pu;	/* fuel command (q_pu without actuator lag) */
 	double eta_v, w_e, t_em, pi_t, eta_t, bsr, w_t, w_wg, p_t_w;
 	double t_t;		/* turbine inlet: t_em, or the lagged T_emd */
+	double pi_gap;		/* with a left branch: the speed line's Pi at
+				   the flow state minus p_c / p_af, 0 in
+				   steady state; else 0 */
 	double t_i_nm, t_f_nm, t_e_nm, t_load_nm, pe_w, bsfc_g_kwh;
 	int limiter;
 };

@@ -390,6 +390,12 @@ rules(struct fit *f)
 	    "coefficient that does not change with speed");
 	set_default(f, ENG_K_comp_psi_n2, 0, HOW_DEFAULT, "default: a head "
 	    "coefficient that does not change with speed");
+	set_default(f, ENG_K_comp_peak_mu, 0, HOW_DEFAULT, "default: no "
+	    "left branch");
+	set_default(f, ENG_K_comp_peak_mu_n1, 0, HOW_DEFAULT, "default");
+	set_default(f, ENG_K_comp_left_c, 1, HOW_DEFAULT, "default");
+	set_default(f, ENG_K_comp_flow_tau_s, 0.02, HOW_DEFAULT, "default "
+	    "(dynamics only)");
 	set_default(f, ENG_K_comp_a0_kg_s, 0.17 * pow(cr / 0.072, 2),
 	    HOW_SCALED, "start");
 	set_default(f, ENG_K_comp_a1_kg_s, 1.65 * pow(cr / 0.072, 2),
@@ -721,26 +727,28 @@ struct cp_point {
 	double ms, pic, wc;
 };
 
-/* Linear least squares of m_max(N) for a given Psi_max; the cost, or
- * HUGE_VAL when a point lies above the zero-flow pressure ratio. */
+/*
+ * Linear least squares of m_max(N) = a0 + a1 N + a2 N^2 (coef) for the
+ * head of p (E1) and a peak at mu_s m_max, every point taken on the right
+ * branch: m = m_max (mu_s + (1 - mu_s) sqrt(1 - (Pi / Pi_max)^2)).
+ * Returns the cost, or HUGE_VAL when a point lies above the peak's
+ * pressure ratio.
+ */
 static double
-comp_cost(const struct mvem_par *p, const struct cp_point *c, size_t m,
-    double psi, double *coef)
+comp_axes(const struct mvem_par *p, const struct cp_point *c, size_t m,
+    double mu_s, double *coef)
 {
 	double *a = emalloc(4 * m * sizeof(double)), *b = a + 3 * m;
-	double u, pimax, r, mmax, n, cost = 0, fit;
-	double kc = psi / (2 * p->cp_a * p->c_tref);
+	double r, mmax, n, cost = 0, fit;
 	size_t i;
 
 	for (i = 0; i < m; i++) {
-		u = p->c_r * c[i].wc;
-		pimax = pow(1 + kc * u * u, 1 / p->ka);
-		r = c[i].pic / pimax;
+		r = c[i].pic / mvem_comp_pimax(p, c[i].wc);
 		if (!(r < 0.995)) {
 			free(a);
 			return HUGE_VAL;
 		}
-		mmax = c[i].ms / sqrt(1 - r * r);
+		mmax = c[i].ms / (mu_s + (1 - mu_s) * sqrt(1 - r * r));
 		n = c[i].wc * p->inv_wn;
 		a[3 * i] = 1 / mmax;
 		a[3 * i + 1] = n / mmax;
@@ -758,6 +766,19 @@ comp_cost(const struct mvem_par *p, const struct cp_point *c, size_t m,
 	return cost;
 }
 
+/* Stage 4a's cost: the speed lines of a constant head Psi_max = psi
+ * peaking at zero flow (comp_axes). */
+static double
+comp_cost(const struct mvem_par *p, const struct cp_point *c, size_t m,
+    double psi, double *coef)
+{
+	struct mvem_par q = *p;
+
+	q.c_psi = psi;
+	q.c_psi1 = q.c_psi2 = 0;
+	return comp_axes(&q, c, m, 0, coef);
+}
+
 /* The points of the compressor refinement, and the model. */
 struct cp_fit {
 	const struct mvem_par *p;
@@ -765,15 +786,22 @@ struct cp_fit {
 	size_t m;
 };
 
+/* Stage 4b's parameters: the head, the flow semi-axes, the left branch. */
+static const enum fit_par cp_key[] = { FP_PSI, FP_PSI1, FP_PSI2, FP_A0,
+    FP_A1, FP_A2, FP_MUS0, FP_MUS1, FP_CL };
+#define CP_NP (sizeof(cp_key) / sizeof(cp_key[0]))
+#define CP_NRIGHT 6		/* the first six: the right branch alone */
+#define LEFT_F 10		/* F statistic a left branch must beat */
+#define NPEAK 4			/* the peaks its fit starts from */
+
 /* The refinement's residuals: the relative error of the speed line's
- * pressure ratio at each point's corrected flow and speed (E1, E2), at
- * v = Psi_max, its slope and curvature over N, and m_max's a0, a1, a2. */
+ * pressure ratio at each point's corrected flow and speed (E1, E2) at
+ * the parameters v (cp_key's order). */
 static int
 comp_resid(void *ctx, const double *v, double *r, size_t slot)
 {
 	const struct cp_fit *cf = ctx;
 	struct mvem_par q = *cf->p;
-	double n, mmax, mu, pic;
 	size_t i;
 
 	(void)slot;
@@ -783,15 +811,79 @@ comp_resid(void *ctx, const double *v, double *r, size_t slot)
 	q.c_a0 = v[3];
 	q.c_a1 = v[4];
 	q.c_a2 = v[5];
-	for (i = 0; i < cf->m; i++) {
-		n = cf->c[i].wc * q.inv_wn;
-		mmax = mvem_comp_mmax(&q, n);
-		mu = cf->c[i].ms / mmax;
-		pic = mu < 1 ? mvem_comp_pimax(&q, cf->c[i].wc) *
-		    sqrt(1 - mu * mu) : 0;
-		r[i] = pic / cf->c[i].pic - 1;
-	}
+	q.c_peak0 = v[6];
+	q.c_peak1 = v[7];
+	q.c_left = v[8];
+	for (i = 0; i < cf->m; i++)
+		r[i] = mvem_comp_pi_line(&q, cf->c[i].ms, cf->c[i].wc, NULL) /
+		    cf->c[i].pic - 1;
 	return 0;
+}
+
+/*
+ * Levenberg-Marquardt on comp_resid from w (updated): the right branch
+ * alone (left 0: the peak at zero flow) or with the left branch; keys
+ * --fix holds stay at w.  Returns the sum of squares, HUGE_VAL when the
+ * fit fails.
+ */
+static double
+comp_lm(struct fit *f, struct cp_fit *cf, double *w, int left)
+{
+	struct lsq_problem pr;
+	struct lsq_result res;
+	double lo[CP_NP], hi[CP_NP], typ[CP_NP];
+	size_t j;
+
+	for (j = 0; j < CP_NP; j++) {
+		lo[j] = fit_par_info[cp_key[j]].lo;
+		hi[j] = fit_par_info[cp_key[j]].hi;
+		typ[j] = j < 3 || j >= CP_NRIGHT ? 0.1 : fmax(fabs(f->v[FP_A0]),
+		    fabs(f->v[FP_A1]));
+		if ((f->o->fixed != NULL && f->o->fixed[cp_key[j]]) ||
+		    (!left && j >= CP_NRIGHT))
+			lo[j] = hi[j] = w[j];
+	}
+	pr = (struct lsq_problem){ .np = CP_NP, .nr = cf->m,
+	    .resid = comp_resid, .ctx = cf, .lo = lo, .hi = hi, .typ = typ,
+	    .threads = 1 };
+	if (lsq_fit(&pr, w, &res) != 0)
+		return HUGE_VAL;
+	return 2 * res.cost;
+}
+
+/*
+ * A start of the left branch's fit at the peak w[6]: the head of w, or
+ * (constant 1) the constant head whose speed lines fit best, a scan as
+ * in stage 4a; then the flow semi-axes by comp_axes.  Keys --fix holds
+ * keep their values.
+ */
+static void
+left_start(struct fit *f, const struct cp_point *c, size_t m, double *w,
+    int constant)
+{
+	struct mvem_par q = f->par;
+	double ax[3], psi, cost, best = HUGE_VAL;
+	const unsigned char *fx = f->o->fixed;
+
+	q.c_psi = w[0];
+	q.c_psi1 = w[1];
+	q.c_psi2 = w[2];
+	if (constant && !(fx != NULL && (fx[FP_PSI] || fx[FP_PSI1] ||
+	    fx[FP_PSI2]))) {
+		q.c_psi1 = q.c_psi2 = 0;
+		for (psi = 0.3; psi <= 3.0001; psi *= 1.03) {
+			q.c_psi = psi;
+			if ((cost = comp_axes(&q, c, m, w[6], ax)) < best) {
+				best = cost;
+				w[0] = psi;
+			}
+		}
+		w[1] = w[2] = 0;
+		q.c_psi = w[0];
+	}
+	if (!(fx != NULL && (fx[FP_A0] || fx[FP_A1] || fx[FP_A2])) &&
+	    comp_axes(&q, c, m, w[6], ax) < HUGE_VAL)
+		memcpy(w + 3, ax, sizeof(ax));
 }
 
 /*
@@ -799,50 +891,71 @@ comp_resid(void *ctx, const double *v, double *r, size_t slot)
  * speed, Psi_max(N) (E1), by nonlinear least squares on the pressure
  * ratio, from stage 4a's constant Psi_max.  A real compressor's head
  * rises or falls with the tip Mach number; a constant one leaves a
- * speed-dependent error of several per cent in boost.
+ * speed-dependent error of several per cent in boost.  Then the same
+ * with a left branch (the peak at mu_s m_max, E2): kept where it lowers
+ * the squares by more than chance would (F above LEFT_F for its three
+ * parameters), as on an engine run left of the peak at low speed.
  */
 static void
 refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 {
-	static const int key[6] = { FP_PSI, FP_PSI1, FP_PSI2, FP_A0, FP_A1,
-	    FP_A2 };
+	static const double peak[NPEAK] = { 0.2, 0.35, 0.5, 0.65 };
 	struct cp_fit cf = { &f->par, c, m };
-	struct lsq_problem pr;
-	struct lsq_result res;
-	double v[6], lo[6], hi[6], typ[6], w[6], best = HUGE_VAL;
-	int j, start;
+	double v[CP_NP], w[CP_NP], vl[CP_NP], best = HUGE_VAL, bl = HUGE_VAL;
+	double cost, fstat = 0;
+	size_t j, start;
+	int left = 0;
 
-	for (j = 0; j < 6; j++) {
-		lo[j] = fit_par_info[key[j]].lo;
-		hi[j] = fit_par_info[key[j]].hi;
-		typ[j] = j < 3 ? 0.1 : fmax(fabs(f->v[FP_A0]),
-		    fabs(f->v[FP_A1]));
-	}
-	pr = (struct lsq_problem){ .np = 6, .nr = m, .resid = comp_resid,
-	    .ctx = &cf, .lo = lo, .hi = hi, .typ = typ, .threads = 1 };
 	/* two starts: stage 4a's speed lines, and a choke flow that does
 	 * not change with speed (its value at N = 1); the better wins */
 	for (start = 0; start < 2; start++) {
-		for (j = 0; j < 6; j++)
-			w[j] = f->v[key[j]];
+		for (j = 0; j < CP_NP; j++)
+			w[j] = f->v[cp_key[j]];
 		if (start == 1 && !(f->o->fixed != NULL && (f->o->fixed[FP_A0] ||
 		    f->o->fixed[FP_A1] || f->o->fixed[FP_A2]))) {
 			w[3] = mvem_comp_mmax(&f->par, 1);
 			w[4] = w[5] = 0;
 		}
-		for (j = 0; j < 6; j++)
-			if (f->o->fixed != NULL && f->o->fixed[key[j]])
-				lo[j] = hi[j] = w[j];
-		if (lsq_fit(&pr, w, &res) == 0 && res.cost < best) {
-			best = res.cost;
+		if ((cost = comp_lm(f, &cf, w, 0)) < best) {
+			best = cost;
 			memcpy(v, w, sizeof(v));
 		}
 	}
 	if (best == HUGE_VAL)
 		return;
-	for (j = 0; j < 6; j++)
-		stage_set(f, key[j], v[j]);
+	/* the left branch from a few peaks, each from the right branch's
+	 * head and from the best constant head, the flow semi-axes for
+	 * each by comp_axes */
+	for (start = 0; m > 2 * CP_NP && start < 2 * NPEAK; start++) {
+		memcpy(w, v, sizeof(w));
+		if (!(f->o->fixed != NULL && f->o->fixed[FP_MUS0]))
+			w[6] = peak[start / 2];
+		left_start(f, c, m, w, start % 2);
+		if ((cost = comp_lm(f, &cf, w, 1)) < bl) {
+			bl = cost;
+			memcpy(vl, w, sizeof(vl));
+		}
+	}
+	if (bl < best && bl > 0)
+		fstat = (best - bl) / (CP_NP - CP_NRIGHT) / (bl / (double)(m -
+		    CP_NP));
+	if (fstat > LEFT_F && (vl[6] > 0 || vl[7] > 0)) {
+		memcpy(v, vl, sizeof(v));
+		left = 1;
+	}
+	for (j = 0; j < (left ? CP_NP : CP_NRIGHT); j++)
+		stage_set(f, cp_key[j], v[j]);
 	fit_set_par(&f->par, f->v);
+	if (left) {
+		f->how[ENG_K_comp_left_tau_s] = HOW_SCALED;
+		free(f->note[ENG_K_comp_left_tau_s]);
+		f->note[ENG_K_comp_left_tau_s] = estrdup("twice the intake "
+		    "manifold's filling time at idle, 2 V_im / (0.9 V_d n_idle "
+		    "/ 120) (dynamics only)");
+	}
+	PROGRESS(f, "stage 4b: %s (F %g; rms %g without it, %g with it)",
+	    left ? "a left branch" : "no left branch", fstat,
+	    sqrt(best / (double)m), bl < HUGE_VAL ? sqrt(bl / (double)m) : 0);
 }
 
 /*
@@ -1147,6 +1260,8 @@ size_compressor(struct fit *f)
 static void
 choose_free(struct fit *f)
 {
+	static const enum fit_par stage4[] = { FP_PSI1, FP_PSI2, FP_MUS0,
+	    FP_MUS1, FP_CL };
 	int k, air = f->have[FO_AIR] || f->have[FO_LAMBDA];
 
 	for (k = 0; k < FP_N; k++)
@@ -1163,9 +1278,11 @@ choose_free(struct fit *f)
 	 * measurements (stage 4b); moved by the whole-model fit as well,
 	 * it trades compressor against turbine error and the fit loses
 	 * its way on some subsets of the points */
-	f->free_[FP_PSI1] = f->free_[FP_PSI2] = 0;
-	f->why_fixed[FP_PSI1] = f->why_fixed[FP_PSI2] = "from stage 4 "
-	    "alone (in the whole-model fit it trades against the turbine)";
+	for (k = 0; k < (int)(sizeof(stage4) / sizeof(stage4[0])); k++) {
+		f->free_[stage4[k]] = 0;
+		f->why_fixed[stage4[k]] = "from stage 4 alone (in the "
+		    "whole-model fit it trades against the turbine)";
+	}
 	if (f->regime == 2) {
 		for (k = 0; k < FP_N; k++)
 			f->free_[k] = k == FP_AT || k == FP_WGA ||

@@ -30,6 +30,7 @@ enum fit_par {
 	FP_XIW, FP_XIQ,			/* wall-loss fraction */
 	FP_PSI, FP_PSI1, FP_PSI2,	/* compressor head over speed */
 	FP_A0, FP_A1, FP_A2,		/* compressor speed lines' flow */
+	FP_MUS0, FP_MUS1, FP_CL,	/* the speed lines' left branch */
 	FP_MUOPT, FP_NOPT, FP_QMU, FP_QN,	/* compressor efficiency */
 	FP_AT, FP_TK, FP_ETAT, FP_BSR, FP_CM,	/* turbine */
 	FP_WGA, FP_WGO, FP_WGF,		/* wastegate */

@@ -26,6 +26,9 @@ static const char *const fp_data[FP_N] = {
 	[FP_A0] = "stage 4 (air flow, boost, n_tc)",
 	[FP_A1] = "stage 4 (air flow, boost, n_tc)",
 	[FP_A2] = "stage 4 (air flow, boost, n_tc)",
+	[FP_MUS0] = "stage 4 (air flow, boost, n_tc)",
+	[FP_MUS1] = "stage 4 (air flow, boost, n_tc)",
+	[FP_CL] = "stage 4 (air flow, boost, n_tc)",
 	[FP_MUOPT] = "turbocharger power balance",
 	[FP_NOPT] = "turbocharger power balance",
 	[FP_QMU] = "turbocharger power balance",
@@ -40,7 +43,7 @@ static const char *const fp_data[FP_N] = {
 	[FP_WGF] = "stage 5 (the boost plateau)",
 };
 
-static int written(enum eng_key k);
+static int written(const struct fit *f, enum eng_key k);
 static int par_of(enum eng_key k);
 static double key_value(const struct fit *f, enum eng_key k);
 static void put_curve(FILE *out, const struct eng_curve *c);
@@ -48,10 +51,15 @@ static void put_comment(const struct fit *f, FILE *out, enum eng_key k);
 static void put_residuals(const struct fit *f, FILE *out);
 static void copy_base(const struct fit *f, FILE *out);
 
-/* The keys mvem-fit writes: the MVEM group and the wastegate. */
+/* The keys mvem-fit writes: the MVEM group, the wastegate, and the left
+ * branch of the speed lines where the fit found one. */
 static int
-written(enum eng_key k)
+written(const struct fit *f, enum eng_key k)
 {
+	if (k == ENG_K_comp_peak_mu || k == ENG_K_comp_peak_mu_n1 ||
+	    k == ENG_K_comp_left_c || k == ENG_K_comp_flow_tau_s ||
+	    k == ENG_K_comp_left_tau_s)
+		return f->par.c_state;
 	return eng_keys[k].group == ENG_MVEM || k == ENG_K_wg_area_m2 ||
 	    k == ENG_K_wg_p_open_kpa || k == ENG_K_wg_p_full_kpa ||
 	    k == ENG_K_wall_loss_load || k == ENG_K_turb_flow_exp ||
@@ -79,6 +87,10 @@ key_value(const struct fit *f, enum eng_key k)
 		return f->v[j];
 	if (k == ENG_K_lambda_min)
 		return f->par.lambda_min;
+	if (k == ENG_K_comp_flow_tau_s)
+		return f->par.c_tau_r;
+	if (k == ENG_K_comp_left_tau_s)
+		return f->par.c_tau_l;
 	return f->e->num[k];
 }
 
@@ -104,7 +116,9 @@ put_comment(const struct fit *f, FILE *out, enum eng_key k)
 		fputs("  # from the base file", out);
 		break;
 	case HOW_STAGE:
-		fprintf(out, "  # fitted: %s, then the whole model", fp_data[j]);
+		/* the keys of HOW_STAGE are fit parameters (j >= 0) */
+		fprintf(out, "  # fitted: %s%s", j >= 0 ? fp_data[j] : "",
+		    j >= 0 && f->free_[j] ? ", then the whole model" : "");
 		break;
 	case HOW_FITTED:
 		fprintf(out, "  # fitted: the whole model to all measurements"
@@ -168,7 +182,7 @@ copy_base(const struct fit *f, FILE *out)
 			for (k = 0; k < ENG_NKEYS; k++)
 				if (strcmp(eng_keys[k].key, key) == 0)
 					break;
-			if (k < ENG_NKEYS && written((enum eng_key)k))
+			if (k < ENG_NKEYS && written(f, (enum eng_key)k))
 				continue;
 		}
 		fputs(line, out);
@@ -203,7 +217,7 @@ fit_write_engine(const struct fit *f, FILE *out)
 	    "(mvem-fit(1) says how each value is obtained)\n", f->regime == 1 ?
 	    "calibrated" : "scaled, not validated,");
 	for (k = 0; k < ENG_NKEYS; k++) {
-		if (!written((enum eng_key)k))
+		if (!written(f, (enum eng_key)k))
 			continue;
 		fprintf(out, "%s = ", eng_keys[k].key);
 		if (eng_keys[k].type == ENG_CURVE)

@@ -9,7 +9,7 @@
 #include "num.h"
 
 /* Normalising scales of the states (mvem-spec 3.10). */
-static const double scale[MVEM_NX] = { 157, 3e5, 3e5, 6500, 1, 1, 1000 };
+static const double scale[MVEM_NX] = { 157, 3e5, 3e5, 6500, 1, 1, 1000, 1 };
 
 static int is_steady(const struct mvem_sim *s, const double *x_old,
     const struct mvem_steady *c);
@@ -210,7 +210,8 @@ void
 mvem_warm_start(double a, const double *xa, double b, const double *xb,
     double c, double *x)
 {
-	static const double lo[MVEM_NX] = { 0, 0.5e5, 0.5e5, 100, 0, 0, 200 };
+	static const double lo[MVEM_NX] = { 0, 0.5e5, 0.5e5, 100, 0, 0, 200,
+	    0 };
 	double f;
 	int k;
 

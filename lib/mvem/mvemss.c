@@ -9,7 +9,7 @@
 #include "num.h"
 #include "stats.h"
 
-#define SS_MAXU 4		/* unknowns: p_im, p_em, omega_tc, q */
+#define SS_MAXU 5		/* unknowns: p_im, p_em, omega_tc, W_c, q */
 #define SS_TOL 1e-10		/* largest scaled residual accepted */
 #define SS_ITER 40		/* Newton iterations before the march */
 #define SS_MARCH_S 300.0	/* longest march [s] */
@@ -22,12 +22,12 @@ struct ss_ctx {
 	int limited;		/* SPEED: the fuel sits on its limit */
 	double n_rpm, p_dem_w;
 	double w_ref, p_ref;	/* residual scales */
-	size_t nu;		/* unknowns: 3 (FUEL) or 4 (SPEED) */
+	size_t nu;		/* unknowns: 3 to 5 */
+	size_t iw, iq;		/* the places of W_c (a flow state) and of
+				   q (SPEED), or 0 where it is no unknown */
+	double typ[SS_MAXU], min[SS_MAXU];	/* unknowns' scales, floors */
 	double x[MVEM_NX];	/* the state of the last evaluation */
 };
-
-static const double z_typ[SS_MAXU] = { 1e5, 1e5, 1e3, 0.1 };
-static const double z_min[SS_MAXU] = { 0.25e5, 0.25e5, 50, 0 };
 
 static double fuel_limit(const struct mvem_par *p, const struct mvem_out *o,
     int *which);
@@ -37,6 +37,7 @@ static int newton(struct ss_ctx *c, double *z, struct mvem_out *o);
 static int march(const struct mvem_par *p, const struct mvem_in *in,
     double *x, int *limiter);
 static void to_z(const struct ss_ctx *c, const double *x, double *z);
+static void unknowns(struct ss_ctx *c, const struct mvem_par *p);
 static void finish(const struct ss_ctx *c, const double *z, double *x,
     struct mvem_out *o);
 
@@ -63,16 +64,20 @@ eval(struct ss_ctx *c, const double *z, double *r, struct mvem_out *o)
 	c->x[MVEM_PIM] = z[0];
 	c->x[MVEM_PEM] = z[1];
 	c->x[MVEM_WTC] = z[2];
-	if (c->nu == 4)
-		c->in.q_fix_pu = z[3];
+	if (c->iq)
+		c->in.q_fix_pu = z[c->iq];
+	if (c->iw)
+		c->x[MVEM_WCS] = z[c->iw];
 	c->x[MVEM_XI] = c->x[MVEM_QACT] = c->in.q_fix_pu;
 	mvem_deriv(&c->par, &c->in, c->x, dx, o);
 	r[0] = (o->w_c - o->w_e) / c->w_ref;
 	r[1] = (o->w_e + o->mf_kg_s - o->w_t - o->w_wg) / c->w_ref;
 	r[2] = (o->p_t_w - o->p_c_w) / c->p_ref;
-	if (c->nu == 4)
-		r[3] = c->limited ? z[3] - fuel_limit(&c->par, o, &which) :
-		    (o->pe_w - c->p_dem_w) / c->par.p_r_w;
+	if (c->iw)
+		r[c->iw] = o->pi_gap;
+	if (c->iq)
+		r[c->iq] = c->limited ? z[c->iq] - fuel_limit(&c->par, o,
+		    &which) : (o->pe_w - c->p_dem_w) / c->par.p_r_w;
 }
 
 /*
@@ -98,8 +103,8 @@ newton(struct ss_ctx *c, double *z, struct mvem_out *o)
 			return it;
 		for (j = 0; j < n; j++) {
 			memcpy(zt, z, n * sizeof(double));
-			h = 1e-7 * (fabs(z[j]) > z_typ[j] ? fabs(z[j]) :
-			    z_typ[j]);
+			h = 1e-7 * (fabs(z[j]) > c->typ[j] ? fabs(z[j]) :
+			    c->typ[j]);
 			zt[j] += h;
 			eval(c, zt, rt, &ot);
 			for (i = 0; i < n; i++)
@@ -112,8 +117,8 @@ newton(struct ss_ctx *c, double *z, struct mvem_out *o)
 		for (lam = 1, k = 0; k < 30; k++, lam /= 2) {
 			for (i = 0; i < n; i++) {
 				zt[i] = z[i] + lam * d[i];
-				if (zt[i] < z_min[i])
-					zt[i] = z_min[i];
+				if (zt[i] < c->min[i])
+					zt[i] = c->min[i];
 			}
 			eval(c, zt, rt, &ot);
 			ft = lsq_sumsq(rt, n);
@@ -177,7 +182,10 @@ to_z(const struct ss_ctx *c, const double *x, double *z)
 	z[0] = x[MVEM_PIM];
 	z[1] = x[MVEM_PEM];
 	z[2] = x[MVEM_WTC];
-	z[3] = c->nu == 4 ? x[MVEM_XI] : c->in.q_fix_pu;
+	if (c->iw)
+		z[c->iw] = x[MVEM_WCS];
+	if (c->iq)
+		z[c->iq] = x[MVEM_XI];
 }
 
 /* The solution into the caller's state, lags at their steady values. */
@@ -191,7 +199,9 @@ finish(const struct ss_ctx *c, const double *z, double *x,
 	x[MVEM_PIM] = z[0];
 	x[MVEM_PEM] = z[1];
 	x[MVEM_WTC] = z[2];
-	x[MVEM_XI] = x[MVEM_QACT] = c->nu == 4 ? z[3] : c->in.q_fix_pu;
+	x[MVEM_XI] = x[MVEM_QACT] = c->iq ? z[c->iq] : c->in.q_fix_pu;
+	if (c->iw)
+		x[MVEM_WCS] = z[c->iw];
 	x[MVEM_TEMD] = o->t_em;
 	o->q_cmd_pu = o->q_pu;
 	if (c->mode == MVEM_SPEED) {
@@ -217,7 +227,32 @@ mvem_steady_residual(const struct mvem_out *o)
 	r = fabs(o->w_e + o->mf_kg_s - o->w_t - o->w_wg) / w;
 	m = r > m ? r : m;
 	r = fabs(o->p_t_w - o->p_c_w) / pc;
+	m = r > m ? r : m;
+	r = fabs(o->pi_gap);	/* the flow state on its speed line */
 	return r > m ? r : m;
+}
+
+/* The unknowns of a solve: the flow state's and the fuel's places. */
+static void
+unknowns(struct ss_ctx *c, const struct mvem_par *p)
+{
+	static const double typ[3] = { 1e5, 1e5, 1e3 };
+	static const double min[3] = { 0.25e5, 0.25e5, 50 };
+
+	memcpy(c->typ, typ, sizeof(typ));
+	memcpy(c->min, min, sizeof(min));
+	c->nu = 3;
+	c->iw = c->iq = 0;
+	if (p->c_state) {
+		c->iw = c->nu++;
+		c->typ[c->iw] = 0.1;
+		c->min[c->iw] = 0;
+	}
+	if (c->mode == MVEM_SPEED) {
+		c->iq = c->nu++;
+		c->typ[c->iq] = 0.1;
+		c->min[c->iq] = 0;
+	}
 }
 
 int
@@ -238,16 +273,16 @@ mvem_steady_solve(const struct mvem_par *p, const struct mvem_in *in,
 	c.in.fuel_cut = 0;
 	c.n_rpm = in->n_set_rpm;
 	c.p_dem_w = in->p_dem_kw * 1e3;
-	c.nu = in->mode == MVEM_SPEED ? 4 : 3;
+	unknowns(&c, p);
 	if (in->mode == MVEM_SPEED && mvem_src_uses_power(in->src))
 		c.in.eta_hold = mvem_src_eta(in->src, NUM_NAN, c.n_rpm,
 		    in->p_dem_kw);
-	if (c.nu == 3)
+	if (!c.iq)
 		c.in.q_fix_pu = in->q_fix_pu;
 	memcpy(c.x, x, sizeof(c.x));
 	to_z(&c, x, z);
-	if (c.nu == 4 && !(z[3] > 0))
-		z[3] = 0.1;
+	if (c.iq && !(z[c.iq] > 0))
+		z[c.iq] = 0.1;
 	memcpy(z0, z, sizeof(z));
 	/* scales from the start: flows over the exhaust flow, power over
 	 * the compressor's (at least 1 % of rated brake power) */
@@ -256,11 +291,11 @@ mvem_steady_solve(const struct mvem_par *p, const struct mvem_in *in,
 	c.w_ref = o0.w_e + o0.mf_kg_s > 1e-4 ? o0.w_e + o0.mf_kg_s : 1e-4;
 	c.p_ref = o0.p_c_w > 0.01 * p->p_r_w ? o0.p_c_w : 0.01 * p->p_r_w;
 	it = newton(&c, z, o);
-	if (c.nu == 4 && it >= 0 && z[3] > fuel_limit(&c.par, o, &which)) {
+	if (c.iq && it >= 0 && z[c.iq] > fuel_limit(&c.par, o, &which)) {
 		/* the demanded power is out of reach: the fuel at its
 		 * limit, as the model's limiters would hold it */
 		c.limited = 1;
-		z[3] = fuel_limit(&c.par, o, &which);
+		z[c.iq] = fuel_limit(&c.par, o, &which);
 		it = newton(&c, z, o);
 	}
 	if (it < 0) {
@@ -268,21 +303,21 @@ mvem_steady_solve(const struct mvem_par *p, const struct mvem_in *in,
 		 * the fuel limit where the march ended on it */
 		memcpy(xm, x, sizeof(xm));
 		xm[MVEM_WE] = c.n_rpm * NUM_PI / 30;
-		if (c.nu == 4)
-			xm[MVEM_XI] = xm[MVEM_QACT] = z0[3];
+		if (c.iq)
+			xm[MVEM_XI] = xm[MVEM_QACT] = z0[c.iq];
 		if (!march(p, in, xm, &lim))
 			return -1;
 		to_z(&c, xm, z);
-		c.limited = c.nu == 4 && (lim & (MVEM_LIM_QMAX |
+		c.limited = c.iq && (lim & (MVEM_LIM_QMAX |
 		    MVEM_LIM_SMOKE));
 		if (c.limited)
-			z[3] = xm[MVEM_XI];
+			z[c.iq] = xm[MVEM_XI];
 		it = newton(&c, z, o);
 		if (it < 0)
 			return -1;
 		it += SS_ITER;
 	}
-	if (c.nu == 4 && z[3] < 0)
+	if (c.iq && z[c.iq] < 0)
 		return -1;
 	finish(&c, z, x, o);
 	return it;

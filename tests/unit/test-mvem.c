@@ -253,6 +253,68 @@ test_tem_limiter(void)
 	CHECK(o.limiter & MVEM_LIM_TEM, "tem limiter: flagged");
 }
 
+/* (E2) The speed line: continuous with its slope at the peak and where
+ * the ellipse turns straight; without a left branch the inverse of the
+ * ellipse law the algebraic model takes the flow from. */
+static void
+test_speed_line(void)
+{
+	struct mvem_par q = par;
+	double wc = 0.8 * par.c_wn, n = 0.8, mmax = mvem_comp_mmax(&par, n);
+	double mu_s = par.c_peak0 + par.c_peak1 * (n - 1), ms = mu_s * mmax;
+	double h = 1e-7 * mmax, sa, sb, a, b, xe, r, worst = 0;
+	int i;
+
+	CHECK(par.c_state && mu_s > 0.1, "speed line: the paper engine's "
+	    "lines have a left branch");
+	CHECK_NEAR(mvem_comp_pi_line(&par, ms, wc, NULL),
+	    mvem_comp_pimax(&par, wc), 1e-12, "speed line: Pi_max at the peak");
+	a = mvem_comp_pi_line(&par, ms - h, wc, &sa);
+	b = mvem_comp_pi_line(&par, ms + h, wc, &sb);
+	CHECK(fabs(a - b) < 1e-9 && sa > 0 && sb < 0 && fabs(sa) < 1e-4 &&
+	    fabs(sb) < 1e-4, "speed line: smooth peak, rising left of it");
+	xe = ms + 0.95 * (mmax - ms);
+	a = mvem_comp_pi_line(&par, xe - h, wc, &sa);
+	b = mvem_comp_pi_line(&par, xe + h, wc, &sb);
+	CHECK(fabs(a - b) < 4 * h * fabs(sa) && fabs(sa - sb) < 1e-3 * fabs(sa),
+	    "speed line: the ellipse turns straight at x = 0.95, C1");
+	q.c_peak0 = q.c_peak1 = 0;
+	mvem_par_derive(&q);
+	CHECK(!q.c_state, "speed line: mu_s 0, no flow state");
+	for (i = 32; i < 100; i++) {	/* x = sqrt(1 - r^2) <= 0.95 */
+		r = i / 100.0;
+		a = mvem_comp_pi_line(&q, mmax * sqrt(1 - r * r), wc, NULL);
+		worst = fmax(worst, fabs(a / (r * mvem_comp_pimax(&q, wc)) - 1));
+	}
+	CHECK(worst < 1e-12, "speed line: mu_s 0 inverts the ellipse law");
+}
+
+/* The flow state at the 800 r/min full-load corner: steady on the left
+ * branch, on its speed line, and back there after a push. */
+static void
+test_left_branch(void)
+{
+	struct mvem_sim s;
+	double x[MVEM_NX], n, mu_s;
+	int i;
+
+	CHECK(steady_point(800, 259, MVEM_H_STEADY, &s), "left branch: "
+	    "800 r/min full load steady");
+	n = s.out.n_corr;
+	mu_s = par.c_peak0 + par.c_peak1 * (n - 1);
+	CHECK(s.out.mu < mu_s, "left branch: 800 r/min full load is left of "
+	    "the peak");
+	CHECK(fabs(s.out.pi_gap) < 1e-6, "left branch: on its speed line");
+	memcpy(x, s.x, sizeof(x));
+	s.x[MVEM_WCS] *= 1.05;
+	for (i = 0; i < 4000; i++)	/* 40 s: the turbocharger settles */
+		if (mvem_step(&s) != NULL)
+			break;
+	CHECK(i == 4000 && fabs(s.x[MVEM_WCS] / x[MVEM_WCS] - 1) < 1e-5 &&
+	    fabs(s.x[MVEM_PIM] / x[MVEM_PIM] - 1) < 1e-5, "left branch: "
+	    "a 5 % push on the flow dies out");
+}
+
 int
 main(void)
 {
@@ -265,6 +327,8 @@ main(void)
 	test_transient_step();
 	test_domain();
 	test_tem_limiter();
+	test_speed_line();
+	test_left_branch();
 	mvem_par_free(&par);
 	eng_free(eng);
 	return unit_done();
