@@ -334,13 +334,34 @@ $(OUT)/tno-loadchar.csv: $(OUT)/tno.rf $(OUT)/tno-split.csv $(TNO)/engine.conf $
 	$(MVEMSIM) --load-char $(TNOLINES) -e $(TNO)/engine.conf --eta rf:$(OUT)/tno.rf \
 	    $(OUT)/tno-split.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
-$(OUT)/tno-fig10.svg: $(OUT)/tno-loadchar.csv $(SVGPLOT)
-	$(SVGPLOT) line -x pe_kw -y bsfc_meas_g_kwh,bsfc_sim_g_kwh --facet n_line_rpm --free-x \
+# and beside it with the smooth forest (rf-train --smooth, the same split)
+$(OUT)/tno-smooth.rf: $(OUT)/tno-eta.csv $(RFTRAIN)
+	$(RFTRAIN) $(RFOPT) --smooth -o $@ $(OUT)/tno-eta.csv > /dev/null
+
+$(OUT)/tno-loadchar-smooth.csv: $(OUT)/tno-smooth.rf $(OUT)/tno-split.csv $(TNO)/engine.conf $(MVEMSIM)
+	$(MVEMSIM) --load-char $(TNOLINES) -e $(TNO)/engine.conf --eta rf:$(OUT)/tno-smooth.rf \
+	    $(OUT)/tno-split.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+# One row per point: Method 2 with the paper's forest (rf) and the smooth
+# forest (rfs).
+$(OUT)/tno-fig10.csv: $(OUT)/tno-loadchar.csv $(OUT)/tno-loadchar-smooth.csv
+	awk -F, -v b=$(OUT)/tno-loadchar-smooth.csv \
+	    'FNR == 1 { for (i = 1; i <= NF; i++) c[$$i] = i; next } \
+	    FILENAME == b { rfs[FNR] = $$c["bsfc_sim_g_kwh"]; rfse[FNR] = $$c["err_pct"]; next } \
+	    FNR == 2 { print "n_line_rpm,pe_kw,bsfc_meas_g_kwh,bsfc_rf_g_kwh,bsfc_rfs_g_kwh,err_rf_pct,err_rfs_pct,set" } \
+	    { print $$c["n_line_rpm"] "," $$c["pe_kw"] "," $$c["bsfc_meas_g_kwh"] "," $$c["bsfc_sim_g_kwh"] "," \
+	      rfs[FNR] "," $$c["err_pct"] "," rfse[FNR] "," $$c["set"] }' \
+	    $(OUT)/tno-loadchar-smooth.csv $(OUT)/tno-loadchar.csv > $@.tmp && \
+	    mv $@.tmp $@ || { rm -f $@.tmp; false; }
+
+$(OUT)/tno-fig10.svg: $(OUT)/tno-fig10.csv $(SVGPLOT)
+	$(SVGPLOT) line -x pe_kw -y bsfc_meas_g_kwh,bsfc_rf_g_kwh,bsfc_rfs_g_kwh --facet n_line_rpm --free-x \
 	    --band-pct 5 --style bsfc_meas_g_kwh=markers,band,label='measured (5 % band)' \
-	    --style bsfc_sim_g_kwh=line,markers,label='Method 2 (forest)' --width 1000 --height 420 \
+	    --style bsfc_rf_g_kwh=line,markers,label='Method 2 (forest)' \
+	    --style bsfc_rfs_g_kwh=dotted,label='Method 2 (smooth forest)' --width 1000 --height 420 \
 	    --title 'Fig. 10 on a measured map: simulated against measured BSFC, TNO engine' \
-	    --caption '$(TNOCAP). Speed imposed; forest on an 8:2 split; air path scaled by mvem-fit.' \
-	    $(OUT)/tno-loadchar.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
+	    --caption '$(TNOCAP). Speed imposed; forests on an 8:2 split; air path scaled by mvem-fit.' \
+	    $(OUT)/tno-fig10.csv > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 # Transients with the forest in the loop: a torque step sequence on the dyno
 # and a propeller-law acceleration from idle; one figure of stacked panels
@@ -371,7 +392,7 @@ $(OUT)/transient.svg: $(OUT)/transient.csv $(SVGPLOT)
 # The numbers: the paper's beside ours, for the paper engine and the TNO map.
 $(OUT)/report.md: data/report.sh $(OUT)/paper-train.csv $(OUT)/paper-train-smooth.csv \
     $(OUT)/tno-train.csv $(OUT)/fig3.csv \
-    $(OUT)/fig4.csv $(OUT)/fig10-summary.md $(OUT)/fit-reports.csv $(OUT)/tno-loadchar.csv
+    $(OUT)/fig4.csv $(OUT)/fig10-summary.md $(OUT)/fit-reports.csv $(OUT)/tno-fig10.csv
 	sh data/report.sh $(OUT) > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; false; }
 
 bench: $(BIN)

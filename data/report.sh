@@ -4,7 +4,7 @@
 # Reads OUTDIR/paper-train.csv, tno-train.csv (rf-train key,value reports),
 # paper-train-smooth.csv (rf-train --smooth's, when present),
 # fig3.csv (trees,oob_mse), fig4.csv (minleaf,oob_mse) and, when present,
-# OUTDIR/fig10-summary.csv (the engine model's errors), tno-loadchar.csv
+# OUTDIR/fig10-summary.csv (the engine model's errors), tno-fig10.csv
 # (Fig. 10 on the TNO map) and fit-reports.csv (mvem-fit per engine).
 #        sh data/report.sh -s MVEMSIM OUTDIR > fig10-summary.md
 # The second form makes the Fig. 10 error table from OUTDIR/loadchar-map.csv,
@@ -203,26 +203,28 @@ if [ -f "$out/fig10-summary.md" ]; then
 fi
 
 # Fig. 10 on the measured TNO map (Method 2), when made
-if [ -f "$out/tno-loadchar.csv" ]; then
+if [ -f "$out/tno-fig10.csv" ]; then
 	cat <<TNOLC
 
 ## Engine model on the measured TNO map (Fig. 10, Method 2)
 
 The TNO engine's air path is mvem-fit's scaled one (the map has no
-air-path data); the forest is the one above.  BSFC error of the engine
-model with the forest in the loop, speed imposed, on the speed lines with
-most points (relative error in %):
+air-path data); the forest is the one above, the smooth forest
+\`rf-train --smooth\` on the same split.  BSFC error of the engine model
+with the forest in the loop, speed imposed, on the speed lines with most
+points (relative error in %):
 
 TNOLC
 	awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-	{ s = $c["set"]; e = $c["err_pct"]; a = e < 0 ? -e : e
-	  n[s]++; sum[s] += a; if (a > mx[s]) mx[s] = a }
-	END { print "| set | points | mean abs error % | max abs error % |"
-	      print "| --- | ---: | ---: | ---: |"
+	{ s = $c["set"]; n[s]++
+	  e = $c["err_rf_pct"]; a = e < 0 ? -e : e; sum[s] += a; if (a > mx[s]) mx[s] = a
+	  e = $c["err_rfs_pct"]; a = e < 0 ? -e : e; sums[s] += a; if (a > mxs[s]) mxs[s] = a }
+	END { print "| set | points | forest: mean abs error % | forest: max abs error % | smooth forest: mean abs error % | smooth forest: max abs error % |"
+	      print "| --- | ---: | ---: | ---: | ---: | ---: |"
 	      split("train test", o, " ")
 	      for (k = 1; k <= 2; k++) if ((s = o[k]) in n)
-		printf "| %s | %d | %.2f | %.2f |\n", s == "test" ? "held out" : "trained on", n[s], sum[s] / n[s], mx[s] }' \
-	    "$out/tno-loadchar.csv"
+		printf "| %s | %d | %.2f | %.2f | %.2f | %.2f |\n", s == "test" ? "held out" : "trained on", n[s], sum[s] / n[s], mx[s], sums[s] / n[s], mxs[s] }' \
+	    "$out/tno-fig10.csv"
 fi
 
 # The air path mvem-fit calibrated, per shipped engine, when made
