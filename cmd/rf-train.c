@@ -179,7 +179,8 @@ main(int argc, char **argv)
 	while ((c = opt_next(&st, argc, argv, "Htd:p:x:y:n:l:s:j:o:",
 	    longopts)) != -1) {
 		switch (c) {
-		case 'x': o.xcols = st.arg; break;
+		case 'x': opt_names_arg(st.name, st.arg); o.xcols = st.arg;
+			break;
 		case 'y': o.ycol = st.arg; break;
 		case 'n': o.prm.ntrees = (size_t)opt_long_arg(st.name, st.arg,
 			    1, 1000000); break;

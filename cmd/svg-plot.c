@@ -132,7 +132,11 @@ option(struct svgp_opts *o, struct opt_common *com, int c,
 
 	switch (c) {
 	case 'x': o->xcol = a; break;
-	case 'y': o->ycols = a; break;
+	case 'y':
+		if (opt_names_arg(st->name, a) > SVGP_MAXY)
+			opt_fail("-y: at most %d columns", SVGP_MAXY);
+		o->ycols = a;
+		break;
 	case 'z': o->zcol = a; break;
 	case 'g': o->gcol = a; break;
 	case 1: o->gstep = opt_num_arg(st->name, a, 1e-300, 1e300); break;

@@ -359,6 +359,22 @@ opt_list_arg(const char *name, const char *arg, double min, double max,
 	return v;
 }
 
+size_t
+opt_names_arg(const char *name, const char *arg)
+{
+	const char *p = arg, *c;
+	size_t n;
+
+	for (n = 1; ; n++, p = c + 1) {
+		c = strchr(p, ',');
+		if ((c != NULL ? c : p + strlen(p)) == p)
+			opt_fail("option '%s': '%s' is not a comma list of names",
+			    name, arg);
+		if (c == NULL)
+			return n;
+	}
+}
+
 void
 opt_increasing(const char *name, const char *what, const double *v,
     size_t n)

@@ -150,6 +150,13 @@ int opt_range_parse(const char *s, unsigned flags, double min, double max,
 double *opt_list_arg(const char *name, const char *arg, double min,
     double max, size_t *n);
 
+/*
+ * Check the argument of option `name`, a comma list of names (columns,
+ * keys): one name or more, none of them empty ("a,,b", ",a", "a," and ""
+ * are not lists), else opt_fail.  Return the number of names.
+ */
+size_t opt_names_arg(const char *name, const char *arg);
+
 /* opt_fail "NAME: WHAT must increase" unless v[0] < v[1] < ... v[n-1]. */
 void opt_increasing(const char *name, const char *what, const double *v,
     size_t n);

@@ -91,6 +91,8 @@ test_list_common(void)
 	q = opt_list_arg("--q", "1", 0, 1, &n);
 	CHECK(n == 1 && q[0] == 1, "a list of one");
 	free(q);
+	CHECK(opt_names_arg("-x", "n_rpm,pe_kw,3") == 3, "a list of names");
+	CHECK(opt_names_arg("-x", "a") == 1, "a list of one name");
 	opt_start(&st, &com, "test-opt", "[options]", "");
 	CHECK(com.delim == ',' && com.header == 1 && com.threads == 1 &&
 	    com.digits == 0 && com.engine == NULL, "the common defaults");
