@@ -142,7 +142,11 @@ option(struct svgp_opts *o, struct opt_common *com, int c,
 	case 1: o->gstep = opt_num_arg(st->name, a, 1e-300, 1e300); break;
 	case 2: o->fcol = a; break;
 	case 3: o->fstep = opt_num_arg(st->name, a, 1e-300, 1e300); break;
-	case 4: o->band = a; break;
+	case 4:
+		if (opt_names_arg(st->name, a) != 2)
+			opt_fail("--band: expected LO,HI column names");
+		o->band = a;
+		break;
 	case 5: o->band_pct = opt_num_arg(st->name, a, 0.001, 100); break;
 	case 6:
 		if (strcmp(a, "y=x") != 0)
