@@ -66,7 +66,8 @@ main(int argc, char **argv)
 		case 'I': o.inverse = 1; break;
 		case 'D': o.drop_invalid = 1; break;
 		case 'M': o.skip_missing = 1; break;
-		case 'N': o.normalize = st.arg; break;
+		case 'N': opt_names_arg(st.name, st.arg); o.normalize = st.arg;
+			break;
 		case 'O': o.norm_out = st.arg; break;
 		case 1: o.speed_col = st.arg; break;
 		case 2: o.power_col = st.arg; break;
