@@ -54,7 +54,8 @@ main(int argc, char **argv)
 		case 'H': opt_fail("-H: mvem-fit finds its columns by name");
 		case 1: o.holdout = opt_num_arg(st.name, st.arg, 0, 0.9); break;
 		case 2: o.report = st.arg; break;
-		case 3: mvem_fit_parse_fix(st.arg, fixed); break;
+		case 3: opt_names_arg(st.name, st.arg);
+			mvem_fit_parse_fix(st.arg, fixed); break;
 		case 5: o.points = st.arg; break;
 		default: opt_common(&com, c, &st); break;
 		}
