@@ -129,6 +129,9 @@ main(int argc, char **argv)
 		    "--mark");
 	if (no_envelope && (o.speed.step == 0 || o.power.step == 0))
 		opt_fail("--no-envelope needs --speed and --power");
+	opt_die_is_usage(1);
+	bsfc_check_ranges(&o);
+	opt_die_is_usage(0);
 	o.delim = com.delim;
 	o.digits = com.digits;
 	e = eng_load(com.engine);

@@ -304,6 +304,13 @@ bsfc_defaults(struct bsfc_opts *o)
 		    pow(eng_get(o->eng, ENG_K_rated_speed_rpm), 3);
 }
 
+/* The points of a range, with a tolerance of 1e-9 steps at its end. */
+static double
+range_points(const struct bsfc_range *r)
+{
+	return floor((r->to - r->from) / r->step + 1e-9) + 1;
+}
+
 size_t
 bsfc_range_count(const struct bsfc_range *r, size_t max_points)
 {
@@ -311,11 +318,42 @@ bsfc_range_count(const struct bsfc_range *r, size_t max_points)
 
 	if (!(r->step > 0) || !(r->to >= r->from))
 		die("empty range %g:%g:%g", r->from, r->to, r->step);
-	k = floor((r->to - r->from) / r->step + 1e-9) + 1;
+	k = range_points(r);
 	if (k > (double)max_points)
 		die("range %g:%g:%g has more than %zu points", r->from, r->to,
 		    r->step, max_points);
 	return (size_t)k;
+}
+
+/* The most points a range may have in o->mode: a million; a matrix's
+ * rows or columns 100000. */
+static size_t
+mode_max(const struct bsfc_opts *o)
+{
+	return o->mode == BSFC_MATRIX ? 100000 : 1000000;
+}
+
+/* The points of range r of o (bsfc_range_count in o->mode's limit). */
+static size_t
+mode_count(const struct bsfc_opts *o, const struct bsfc_range *r)
+{
+	return bsfc_range_count(r, mode_max(o));
+}
+
+void
+bsfc_check_ranges(const struct bsfc_opts *o)
+{
+	const struct bsfc_range *r[2] = { &o->speed, &o->power };
+	static const char *const name[2] = { "--speed", "--power" };
+	char a[NUM_BUFSZ], b[NUM_BUFSZ], c[NUM_BUFSZ];
+	int k, walked = o->mode == BSFC_PROPELLER ? 1 : 2;
+
+	for (k = 0; k < walked; k++)
+		if (r[k]->step > 0 && range_points(r[k]) > (double)mode_max(o))
+			die("option '%s': %s:%s:%s has more than %zu points",
+			    name[k], num_format(a, r[k]->from, 0),
+			    num_format(b, r[k]->to, 0),
+			    num_format(c, r[k]->step, 0), mode_max(o));
 }
 
 static double
@@ -384,8 +422,8 @@ put_point_header(const struct bsfc_opts *o, struct csv_writer *w,
 static long
 run_long(const struct bsfc_opts *o, struct csv_writer *w)
 {
-	size_t ns = bsfc_range_count(&o->speed, 1000000);
-	size_t np = bsfc_range_count(&o->power, 1000000), i, j;
+	size_t ns = mode_count(o, &o->speed);
+	size_t np = mode_count(o, &o->power), i, j;
 	long outside = 0;
 
 	put_point_header(o, w, 0);
@@ -399,8 +437,8 @@ run_long(const struct bsfc_opts *o, struct csv_writer *w)
 static long
 run_matrix(const struct bsfc_opts *o, struct csv_writer *w)
 {
-	size_t ns = bsfc_range_count(&o->speed, 100000);
-	size_t np = bsfc_range_count(&o->power, 100000), i, j;
+	size_t ns = mode_count(o, &o->speed);
+	size_t np = mode_count(o, &o->power), i, j;
 	double n, p, eta;
 	char buf[NUM_BUFSZ];
 	long outside = 0;
@@ -429,8 +467,8 @@ run_matrix(const struct bsfc_opts *o, struct csv_writer *w)
 static long
 run_optimum(const struct bsfc_opts *o, struct csv_writer *w)
 {
-	size_t ns = bsfc_range_count(&o->speed, 1000000);
-	size_t np = bsfc_range_count(&o->power, 1000000), i, j;
+	size_t ns = mode_count(o, &o->speed);
+	size_t np = mode_count(o, &o->power), i, j;
 	double n, p, eta, bsfc, best, best_n, best_eta;
 	long outside = 0;
 
@@ -463,7 +501,7 @@ run_optimum(const struct bsfc_opts *o, struct csv_writer *w)
 static long
 run_propeller(const struct bsfc_opts *o, struct csv_writer *w)
 {
-	size_t ns = bsfc_range_count(&o->speed, 1000000), i;
+	size_t ns = mode_count(o, &o->speed), i;
 	double n;
 	long outside = 0;
 

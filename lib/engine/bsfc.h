@@ -114,6 +114,14 @@ void bsfc_defaults(struct bsfc_opts *o);
 size_t bsfc_range_count(const struct bsfc_range *r, size_t max_points);
 
 /*
+ * Check the ranges given (step > 0) before anything is read: die, naming
+ * the option (--speed, --power), when one that o->mode walks has more
+ * points than bsfc_run takes (a million; a matrix's rows or columns
+ * 100000; the propeller line walks the speeds only).
+ */
+void bsfc_check_ranges(const struct bsfc_opts *o);
+
+/*
  * Write the table that o->mode asks for to out: long format
  * n_rpm,pe_kw,eta_i,bsfc_g_kwh[,inside]; a matrix with one row per speed
  * and one column per power; the optimum line (minimum BSFC over speed at
