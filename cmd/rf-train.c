@@ -18,6 +18,7 @@ static const char synopsis[] =
     "                [--max-depth n] [--mse-stop x] [--sample-fraction f]\n"
     "                [--no-replace] [--leaf-rule draws|rows] [--no-normalize]\n"
     "                [--no-importance] [--skip-missing]\n"
+    "                [--split best|random] [--honest]\n"
     "                [--progress | --no-progress] [--smooth]\n"
     "                [--local linear|quadratic]"
     " [--leaf constant|linear]\n"
@@ -133,6 +134,10 @@ static const char help[] =
 "      --no-normalize      --mse-stop in target units, not Eq. 5's\n"
 "      --no-importance     skip the OOB permutation importance\n"
 "      --skip-missing      drop rows with a missing value\n"
+"      --split R           cut at the 'best' point (default) or at one\n"
+"                          uniform 'random' point per input tried\n"
+"      --honest            splits from half of each tree's rows, leaves\n"
+"                          from the other half\n"
 "      --progress          show progress on stderr (default: when it is\n"
 "                          a terminal); --no-progress never\n"
 "      --smooth            smooth forest: local linear or quadratic, on OOB\n"
@@ -163,6 +168,7 @@ main(int argc, char **argv)
 		{ "no-progress", OPT_NOARG, OPT_NO_PROGRESS },
 		{ "smooth", OPT_NOARG, 16 }, { "local", OPT_ARG, 17 },
 		{ "leaf", OPT_ARG, 18 }, { "penalty", OPT_ARG, 19 },
+		{ "split", OPT_ARG, 20 }, { "honest", OPT_NOARG, 21 },
 		{ NULL, 0, 0 }
 	};
 	struct opt_state st;
@@ -215,6 +221,9 @@ main(int argc, char **argv)
 			    "linear", 1) ? 1u << RF_SMOOTH_LEAF : 0; break;
 		case 19: penalties(st.name, st.arg, &o.penalty, &o.penalty2);
 			break;
+		case 20: o.prm.split_random = choose(st.name, st.arg, "best",
+			    0, "random", 1); break;
+		case 21: o.prm.honest = 1; break;
 		default: opt_common(&com, c, &st); break;
 		}
 	}

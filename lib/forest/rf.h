@@ -186,6 +186,12 @@ struct rf_params {
 	size_t mtry;		/* features tried per split; 0: max(1, p/3) */
 	size_t minleaf;		/* minimum leaf size, >= 1 (1) */
 	int leaf_rows;		/* minleaf counts: 0 bootstrap draws, 1 rows */
+	int split_random;	/* 1: one uniform random cut per input tried
+				   (extremely randomised trees), 0: the
+				   best cut (0) */
+	int honest;		/* 1: each tree's splits from one half of
+				   its distinct drawn rows, its leaves from
+				   the other (0) */
 	size_t max_depth;	/* 0: unlimited; else the root has depth 0 */
 	double mse_stop;	/* a node whose MSE < mse_stop is a leaf (0) */
 	double sample_fraction;	/* draws per tree / rows, in (0, 1] (1) */

@@ -113,10 +113,15 @@ void rf_smooth_prepare(struct rf_model *m);
 /* Format identification (man/rf-model.5). */
 #define RF_MAGIC "mvem-rf-model"
 /* 3: a smooth forest (smooth, penalty); plain forests are written as 2,
- * kernel-smoothed ones (bandwidth) as 4 */
+ * kernel-smoothed ones (bandwidth) as 4, forests of random or honest
+ * trees (split_rule, honest, random thresholds as doubles) as 5 */
 #define RF_VERSION 3
 #define RF_VERSION_PLAIN 2
 #define RF_VERSION_KERNEL 4
+#define RF_VERSION_SPLIT 5
+
+/* The version m is written in: the oldest that holds it. */
+int rf_version(const struct rf_params *p, size_t np);
 
 
 /* The tree's sample as counts over the n rows: draws with replacement
@@ -125,6 +130,23 @@ void rf_smooth_prepare(struct rf_model *m);
  * (rfsample.c, as the next two). */
 void rf_bootstrap(uint32_t *cnt, uint32_t *perm, size_t n, size_t draws,
     int replace, struct rng *r);
+
+/*
+ * Honest trees (Wager and Athey 2018): the tree's distinct drawn rows
+ * (cnt > 0, perm: n scratch entries) in two halves drawn from r; the
+ * estimation half's floor(k / 2) of the k rows get their counts moved
+ * from cnt to est (n entries, the others 0), the structure half keeps
+ * them in cnt.  With fewer than 2 rows both halves are the same: est is
+ * a copy of cnt.
+ */
+void rf_honest_split(uint32_t *cnt, uint32_t *est, uint32_t *perm, size_t n,
+    struct rng *r);
+
+/* A tree's draws from its stream r, as training makes them: the sample
+ * (rf_bootstrap), and with prm's honest its halves (rf_honest_split;
+ * est untouched otherwise); perm: n scratch entries. */
+void rf_tree_draw(const struct rf_params *prm, size_t n, uint32_t *cnt,
+    uint32_t *est, uint32_t *perm, struct rng *r);
 
 /* The number of draws per tree for n rows. */
 size_t rf_draws(const struct rf_params *prm, size_t n);

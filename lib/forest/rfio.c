@@ -57,7 +57,8 @@ static uint64_t r_varint(struct rin *r, uint64_t max, const char *what);
 static double r_double(struct rin *r);
 static void r_header(struct rin *r, struct rf_model *m, long ver, size_t *nodes,
     size_t *leaves, size_t *nbin);
-static void r_smooth(struct rin *r, struct rf_params *p);
+static void r_smooth(struct rin *r, struct rf_params *p, long ver);
+static void r_splits(struct rin *r, struct rf_params *p);
 static void r_bandwidth(struct rin *r, struct rf_params *p, size_t np);
 static void r_params(struct rin *r, struct rf_model *m, long ver);
 static void r_hulls(struct rin *r, struct rf_model *m);
@@ -193,6 +194,17 @@ w_name(struct wout *w, const char *key, double min, double max,
 	w_text(w, "\n");
 }
 
+/* A plain forest keeps version 2, which older tools read, and so on. */
+int
+rf_version(const struct rf_params *p, size_t np)
+{
+	if (p->split_random || p->honest)
+		return RF_VERSION_SPLIT;
+	if (p->smooth == RF_SMOOTH_NONE)
+		return RF_VERSION_PLAIN;
+	return rf_kernel(p, np) ? RF_VERSION_KERNEL : RF_VERSION;
+}
+
 static void
 w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 {
@@ -200,10 +212,9 @@ w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 	char buf[64];
 	size_t i, k, leaves = 0;
 
-	/* a plain forest keeps version 2, which older tools read */
-	snprintf(buf, sizeof(buf), "%s %d\n", RF_MAGIC, p->smooth ==
-	    RF_SMOOTH_NONE ? RF_VERSION_PLAIN : rf_kernel(p, m->p) ?
-	    RF_VERSION_KERNEL : RF_VERSION);
+	int ver = rf_version(p, m->p);
+
+	snprintf(buf, sizeof(buf), "%s %d\n", RF_MAGIC, ver);
 	w_text(w, buf);
 	w_key(w, "inputs", (double)m->p);
 	for (i = 0; i < m->p; i++)
@@ -220,13 +231,18 @@ w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 	w_key(w, "normalize", p->normalize);
 	snprintf(buf, sizeof(buf), "seed %llu\n", (unsigned long long)p->seed);
 	w_text(w, buf);
-	if (p->smooth != RF_SMOOTH_NONE) {
+	if (ver >= RF_VERSION_SPLIT) {
+		w_text(w, p->split_random ? "split_rule random\n" :
+		    "split_rule best\n");
+		w_key(w, "honest", p->honest);
+	}
+	if (p->smooth != RF_SMOOTH_NONE || ver >= RF_VERSION_SPLIT) {
 		w_text(w, "smooth ");
 		w_text(w, rf_smooth_name(p->smooth));
 		w_text(w, "\n");
 		w_penalty(w, "penalty", p->penalty);
 		w_penalty(w, "penalty2", p->penalty2);
-		if (rf_kernel(p, m->p)) {
+		if (ver >= RF_VERSION_KERNEL) {
 			w_text(w, "bandwidth");
 			for (i = 0; i < m->p; i++) {
 				char num[NUM_BUFSZ];
@@ -417,14 +433,16 @@ r_name_line(struct rin *r, const char *key, double *min, double *max)
 	return estrdup(s);
 }
 
-/* Version 3: the smoothing and its penalty. */
+/* Version 3: the smoothing and its penalty (from version 5 also for
+ * the paper's forest, "none"). */
 static void
-r_smooth(struct rin *r, struct rf_params *p)
+r_smooth(struct rin *r, struct rf_params *p, long ver)
 {
 	char *s = r_line(r);
 
 	if (strncmp(s, "smooth ", 7) != 0 ||
-	    (p->smooth = rf_smooth_kind(s + 7)) <= RF_SMOOTH_NONE)
+	    (p->smooth = rf_smooth_kind(s + 7)) < (ver >= RF_VERSION_SPLIT ?
+	    RF_SMOOTH_NONE : RF_SMOOTH_LINEAR))
 		bad(r, "damaged model file (expected 'smooth')");
 	p->penalty = r_penalty(r, "penalty");
 	p->penalty2 = r_penalty(r, "penalty2");
@@ -448,6 +466,20 @@ r_bandwidth(struct rin *r, struct rf_params *p, size_t np)
 	}
 	if (s != NULL)
 		bad(r, "damaged model file (trailing text in the header)");
+}
+
+/* Version 5: the split rule and honesty. */
+static void
+r_splits(struct rin *r, struct rf_params *p)
+{
+	char *s = r_line(r);
+
+	if (strcmp(s, "split_rule best") == 0 || strcmp(s, "split_rule "
+	    "random") == 0)
+		p->split_random = s[11] == 'r';
+	else
+		bad(r, "damaged model file (expected 'split_rule')");
+	p->honest = (int)r_key_count(r, "honest", 1);
 }
 
 static double
@@ -495,8 +527,10 @@ r_params(struct rin *r, struct rf_model *m, long ver)
 	    0x7fffffffffffffffL, &seed) != 0)
 		bad(r, "damaged model file (expected 'seed')");
 	p->seed = (uint64_t)seed;
+	if (ver >= RF_VERSION_SPLIT)
+		r_splits(r, p);
 	if (ver >= 3)
-		r_smooth(r, p);
+		r_smooth(r, p, ver);
 	if (ver >= RF_VERSION_KERNEL)
 		r_bandwidth(r, p, m->p);
 	if (m->ntrees < 1 || p->mtry < 1 || p->minleaf < 1 ||
@@ -621,7 +655,13 @@ r_tree(struct rin *r, struct rf_model *m, struct rf_tree *t,
 		uint64_t tag = r_varint(&e, m->p, "split feature out of range");
 		size_t f, ra, d;
 
-		if (tag > 0) {
+		if (tag > 0 && m->prm.split_random) {
+			f = (size_t)tag - 1;
+			nd->v = r_double(&e);
+			if (!(nd->v >= m->xmin[f] && nd->v < m->xmax[f]))
+				bad(r, "damaged model file (threshold out of "
+				    "range)");
+		} else if (tag > 0) {
 			f = (size_t)tag - 1;
 			ra = (size_t)r_varint(&e, m->nvals[f] - 1,
 			    "threshold out of range");
@@ -630,8 +670,10 @@ r_tree(struct rin *r, struct rf_model *m, struct rf_tree *t,
 			if (d == 0)
 				bad(r, "damaged model file (threshold out of "
 				    "range)");
-			nd->feat = (int32_t)f;
 			nd->v = rf_midpoint(m->vals[f][ra], m->vals[f][ra + d]);
+		}
+		if (tag > 0) {
+			nd->feat = (int32_t)(tag - 1);
 			nd->right = -1;
 			pending[sp++] = (int32_t)i;
 			continue;
@@ -661,15 +703,15 @@ struct regrow {
 	double *x;		/* nrows * p training inputs */
 	uint32_t *order;	/* rows by (input 0, row) */
 	uint32_t *zorder;	/* rows in Z-order */
-	uint32_t *cnt, *perm, *leafof, *k;
+	uint32_t *cnt, *est, *perm, *leafof, *k;
 	double *xb;
 	uint32_t *rows;
 };
 
 /*
  * The leaves' rows are not stored: tree t's sample is drawn again from
- * the seed (rf_bootstrap, as in training), each in-bag row is dropped
- * down the tree, and the rows are listed in each leaf in the order of
+ * the seed (rf_tree_draw, as in training), each in-bag row (of an honest
+ * tree: of its estimation half) is dropped down the tree, and the rows are listed in each leaf in the order of
  * input 0, as training lists them, so that the leaf values come out
  * bit-identical.
  */
@@ -678,15 +720,15 @@ r_leaves(struct rin *r, struct rf_model *m, size_t t, struct regrow *g)
 {
 	struct rf_tree *tr = m->tree + t;
 	size_t i, j, n = m->nrows, nb = 0, np = 0, p = m->p;
+	const uint32_t *cnt = m->prm.honest ? g->est : g->cnt;
 	struct rng rg;
 
 	rng_seed(&rg, m->prm.seed, t);
-	rf_bootstrap(g->cnt, g->perm, n, rf_draws(&m->prm, n), m->prm.replace,
-	    &rg);
+	rf_tree_draw(&m->prm, n, g->cnt, g->est, g->perm, &rg);
 	for (i = 0; i < n; i++) {
 		uint32_t row = g->zorder[i];
 
-		if (g->cnt[row] == 0)
+		if (cnt[row] == 0)
 			continue;
 		for (j = 0; j < p; j++)
 			g->xb[nb * p + j] = g->x[row * p + j];
@@ -722,7 +764,7 @@ r_leaves(struct rin *r, struct rf_model *m, size_t t, struct regrow *g)
 			continue;
 		lr = tr->leaf + tr->node[l].right + g->k[l]++;
 		lr->row = row;
-		lr->count = g->cnt[row];
+		lr->count = cnt[row];
 	}
 	for (i = 0; i < tr->nnodes; i++)
 		if (tr->node[i].feat < 0)
@@ -801,6 +843,7 @@ r_trees(struct rin *r, struct rf_model *m)
 	g.order = order0(m);
 	g.zorder = rf_zorder(m, g.x, n);
 	g.cnt = ereallocarray(NULL, n, sizeof(*g.cnt));
+	g.est = ereallocarray(NULL, n, sizeof(*g.est));
 	g.perm = ereallocarray(NULL, n, sizeof(*g.perm));
 	g.leafof = ereallocarray(NULL, n, sizeof(*g.leafof));
 	g.rows = ereallocarray(NULL, n, sizeof(*g.rows));
@@ -812,6 +855,7 @@ r_trees(struct rin *r, struct rf_model *m)
 	free(g.order);
 	free(g.zorder);
 	free(g.cnt);
+	free(g.est);
 	free(g.perm);
 	free(g.leafof);
 	free(g.rows);
@@ -850,7 +894,8 @@ parse(unsigned char *buf, size_t len, const char *name, int share)
 	r.end = len - ENDLEN;
 	s = r_line(&r) + strlen(magic);
 	if (num_parse_long(s, 0, 1000000, &ver) != 0 || (ver != RF_VERSION && ver !=
-	    RF_VERSION_PLAIN && ver != RF_VERSION_KERNEL))
+	    RF_VERSION_PLAIN && ver != RF_VERSION_KERNEL &&
+	    ver != RF_VERSION_SPLIT))
 		die_at(name, 0, "unsupported model version '%s'", s);
 	m = ecalloc(1, sizeof(*m));
 	r_header(&r, m, ver, &nodes, &leaves, &nbin);

@@ -212,6 +212,10 @@ put_params(struct csv_writer *w, const struct tab *t,
 	rf_put_kv(w, "replace", NULL, prm->replace);
 	rf_put_kv(w, "normalize", NULL, prm->normalize);
 	rf_put_kv(w, "seed", buf, 0);
+	if (prm->split_random)
+		rf_put_kv(w, "split_rule", "random", 0);
+	if (prm->honest)
+		rf_put_kv(w, "honest", NULL, 1);
 	if (!smooth)
 		return;
 	rf_put_kv(w, "smooth", rf_smooth_name(prm->smooth), 0);

@@ -36,6 +36,41 @@ rf_bootstrap(uint32_t *cnt, uint32_t *perm, size_t n, size_t draws,
 	}
 }
 
+void
+rf_honest_split(uint32_t *cnt, uint32_t *est, uint32_t *perm, size_t n,
+    struct rng *r)
+{
+	size_t i, k = 0, h;
+
+	memset(est, 0, n * sizeof(*est));
+	for (i = 0; i < n; i++)
+		if (cnt[i] > 0)
+			perm[k++] = (uint32_t)i;
+	if (k < 2) {
+		memcpy(est, cnt, n * sizeof(*est));
+		return;
+	}
+	/* the first h of a partial Fisher-Yates shuffle estimate */
+	for (i = 0, h = k / 2; i < h; i++) {
+		size_t j = i + (size_t)rng_below(r, k - i);
+		uint32_t tmp = perm[i];
+
+		perm[i] = perm[j];
+		perm[j] = tmp;
+		est[perm[i]] = cnt[perm[i]];
+		cnt[perm[i]] = 0;
+	}
+}
+
+void
+rf_tree_draw(const struct rf_params *prm, size_t n, uint32_t *cnt,
+    uint32_t *est, uint32_t *perm, struct rng *r)
+{
+	rf_bootstrap(cnt, perm, n, rf_draws(prm, n), prm->replace, r);
+	if (prm->honest)
+		rf_honest_split(cnt, est, perm, n, r);
+}
+
 size_t
 rf_draws(const struct rf_params *prm, size_t n)
 {

@@ -535,16 +535,35 @@ train_zorder(const struct rf_model *m)
 	return o;
 }
 
-/* Which rows each tree drew: those in its leaves. */
+/* Which rows each tree drew: those in its leaves, and an honest tree's
+ * structure half, drawn again from the seed (as training drew it). */
 static unsigned char *
 inbag_of(const struct rf_model *m)
 {
 	size_t t, i, n = m->nrows;
 	unsigned char *b = ecalloc(m->ntrees * n + 1, 1);
+	uint32_t *cnt = NULL, *est = NULL, *perm = NULL;
 
-	for (t = 0; t < m->ntrees; t++)
+	if (m->prm.honest) {
+		cnt = ereallocarray(NULL, n, sizeof(*cnt));
+		est = ereallocarray(NULL, n, sizeof(*est));
+		perm = ereallocarray(NULL, n, sizeof(*perm));
+	}
+	for (t = 0; t < m->ntrees; t++) {
+		struct rng r;
+
 		for (i = 0; i < m->tree[t].nleaf; i++)
 			b[t * n + m->tree[t].leaf[i].row] = 1;
+		if (!m->prm.honest)
+			continue;
+		rng_seed(&r, m->prm.seed, t);
+		rf_tree_draw(&m->prm, n, cnt, est, perm, &r);
+		for (i = 0; i < n; i++)
+			b[t * n + i] |= cnt[i] > 0;
+	}
+	free(cnt);
+	free(est);
+	free(perm);
 	return b;
 }
 

@@ -65,7 +65,9 @@ struct ctx {
 struct tout {
 	int ready;
 	struct rf_tree tree;
-	size_t noob;
+	size_t noob;		/* OOB rows, then (honest trees) nextra
+				   structure rows, in oob_row and oob_pred */
+	size_t nextra;
 	uint32_t *oob_row;
 	double *oob_pred;
 	double *imp;		/* p, or NULL */
@@ -75,8 +77,10 @@ struct tout {
 /* Per-thread scratch, sized once for n rows. */
 struct work {
 	struct ctx *c;
-	uint32_t *cnt;
+	uint32_t *cnt;		/* the rows the tree grows on */
+	uint32_t *est;		/* honest trees: the rows of its leaves */
 	uint32_t *perm;		/* n, sampling without replacement */
+	uint32_t *sub;		/* honest trees: est rows per node */
 	struct ent **e[2];	/* p lists, twice: a split copies across */
 	unsigned char *left;
 	struct rf_node *node;
@@ -105,13 +109,22 @@ static void work_init(struct work *w, struct ctx *c);
 static void work_free(struct work *w);
 static size_t fill(struct work *w, double *W, double *S);
 static void grow(struct work *w, struct rf_tree *tree);
+static size_t honest(struct work *w, size_t nn, size_t *np);
+static size_t prune(struct work *w, size_t nn);
 static size_t encode(const struct work *w, const struct rf_node *node,
     size_t nn, unsigned char *out);
 static unsigned char *put_varint(unsigned char *b, uint32_t v);
+static unsigned char *put_double(unsigned char *b, double x);
 static int grow_node(struct work *w, const struct item *it,
     struct split *best);
 static void scan(const struct ent *e, size_t f, size_t lo, size_t hi,
     double W, double ybar, const struct rf_params *prm, struct split *best);
+static void scan_random(const struct ent *e, size_t f, size_t lo,
+    size_t hi, double W, double ybar, const struct rf_params *prm,
+    double u, struct split *best);
+static double random_cut(struct rng *r, double a, double b);
+static int consider(struct split *best, size_t f, size_t nl, double W,
+    double wl, double sl);
 static struct ent *list(const struct work *w, uint64_t mask, size_t f);
 static uint64_t child_mask(const struct work *w, uint64_t mask, size_t bf);
 static void partition(struct work *w, const struct split *s, uint64_t mask,
@@ -120,6 +133,7 @@ static void split_list(const struct ent *restrict src, size_t n,
     const unsigned char *restrict left, struct ent *restrict dst, size_t nl);
 static double make_leaf(struct work *w, uint64_t mask, size_t lo, size_t hi,
     size_t npool);
+static int part(const struct work *w, uint32_t r);
 static void tree_oob(struct work *w, const struct rf_tree *tree,
     struct tout *o);
 static void tree_importance(struct work *w, const struct rf_tree *tree,
@@ -189,8 +203,12 @@ work_init(struct work *w, struct ctx *c)
 	memset(w, 0, sizeof(*w));
 	w->c = c;
 	w->cnt = ereallocarray(NULL, n, sizeof(*w->cnt));
-	w->perm = c->prm->replace ? NULL :
+	w->perm = c->prm->replace && !c->prm->honest ? NULL :
 	    ereallocarray(NULL, n, sizeof(*w->perm));
+	w->est = c->prm->honest ? ereallocarray(NULL, n, sizeof(*w->est)) :
+	    NULL;
+	w->sub = c->prm->honest ? ereallocarray(NULL, 2 * n + 1,
+	    sizeof(*w->sub)) : NULL;
 	for (b = 0; b < 2; b++) {
 		w->e[b] = ereallocarray(NULL, c->p, sizeof(*w->e[b]));
 		for (f = 0; f < c->p; f++)
@@ -217,6 +235,8 @@ work_free(struct work *w)
 		free(w->e[b]);
 	}
 	free(w->cnt);
+	free(w->est);
+	free(w->sub);
 	free(w->perm);
 	free(w->left);
 	free(w->stack);
@@ -285,33 +305,80 @@ scan(const struct ent *e, size_t f, size_t lo, size_t hi, double W,
 		minleaf = 0;
 	}
 	for (i = first; i < last; i++) {
-		double num, den;
-
 		wl += e[i].w;
 		sl += e[i].w * (e[i].y - ybar);
 		if (e[i].x == e[i + 1].x || wl < minleaf)
 			continue;
 		if (W - wl < minleaf)
 			break;
-		num = sl * sl;
-		den = wl * (W - wl);
-		if (num * best->den > best->num * den) {
-			best->num = num;
-			best->den = den;
-			best->wl = wl;
-			best->sl = sl;
-			best->feat = (long)f;
-			best->nl = i + 1 - lo;
-		}
+		consider(best, f, i + 1 - lo, W, wl, sl);
 	}
+}
+
+/* Make the split of feature f with nl entries left (their sums of w
+ * and of w (y - ybar) wl and sl, of W in the node) the best when its
+ * gain is larger (scan()'s fraction); return 1 when it did. */
+static int
+consider(struct split *best, size_t f, size_t nl, double W, double wl,
+    double sl)
+{
+	double num = sl * sl, den = wl * (W - wl);
+
+	if (num * best->den > best->num * den) {
+		best->num = num;
+		best->den = den;
+		best->wl = wl;
+		best->sl = sl;
+		best->feat = (long)f;
+		best->nl = nl;
+		return 1;
+	}
+	return 0;
+}
+
+/*
+ * The extremely randomised trees' cut (Geurts, Ernst and Wehenkel 2006):
+ * uniform between the node's smallest and largest value a < b of the
+ * input, from the tree's stream; a cut that rounds to b becomes a, so
+ * that both sides hold a value (a <= u < b).
+ */
+static double
+random_cut(struct rng *r, double a, double b)
+{
+	double u = a + rng_uniform(r) * (b - a);
+
+	return u < b ? u : a;
+}
+
+/*
+ * scan() for one cut u of feature f: the rows with x <= u go left; a
+ * candidate only when both sides satisfy the minimum leaf size.
+ */
+static void
+scan_random(const struct ent *e, size_t f, size_t lo, size_t hi, double W,
+    double ybar, const struct rf_params *prm, double u, struct split *best)
+{
+	double wl = 0, sl = 0;
+	size_t i;
+
+	for (i = lo; i < hi && e[i].x <= u; i++) {
+		wl += e[i].w;
+		sl += e[i].w * (e[i].y - ybar);
+	}
+	if (prm->leaf_rows ? i - lo < prm->minleaf || hi - i < prm->minleaf :
+	    wl < (double)prm->minleaf || W - wl < (double)prm->minleaf)
+		return;
+	if (consider(best, f, i - lo, W, wl, sl))
+		best->thr = u;
 }
 
 /*
  * Decide node it: 1 with *best filled when it splits, 0 for a leaf.
  * Features are drawn at random without replacement until mtry features
  * that are not constant in the node have been scanned (a constant one
- * does not count), or none is left.  A node that is not pure always
- * splits when some candidate is valid, as in scikit-learn.
+ * does not count), or none is left; with random splits each is scanned
+ * at one random cut only.  A node that is not pure always splits when
+ * some candidate is valid, as in scikit-learn.
  */
 static int
 grow_node(struct work *w, const struct item *it, struct split *best)
@@ -354,12 +421,17 @@ grow_node(struct work *w, const struct item *it, struct split *best)
 		if (e[lo].x == e[hi - 1].x)
 			continue;
 		tried++;
-		scan(e, f, lo, hi, W, ybar, prm, best);
+		if (prm->split_random)
+			scan_random(e, f, lo, hi, W, ybar, prm,
+			    random_cut(&w->r, e[lo].x, e[hi - 1].x), best);
+		else
+			scan(e, f, lo, hi, W, ybar, prm, best);
 	}
 	if (best->feat < 0)
 		return 0;
 	e = list(w, it->mask, (size_t)best->feat) + lo + best->nl;
-	best->thr = rf_midpoint(e[-1].x, e[0].x);
+	if (!prm->split_random)
+		best->thr = rf_midpoint(e[-1].x, e[0].x);
 	best->row_a = e[-1].row;
 	best->row_b = e[0].row;
 	return 1;
@@ -457,7 +529,7 @@ make_leaf(struct work *w, uint64_t mask, size_t lo, size_t hi, size_t npool)
 /*
  * The tree as the model file stores it, in node order: per split its
  * input + 1 and the ranks of the values on either side of the
- * threshold, per leaf 0.  Done after growing, in one pass, so that the
+ * threshold (random splits: the threshold as 8 bytes), per leaf 0.  Done after growing, in one pass, so that the
  * rank lookups (misses in a large table) overlap instead of stalling
  * every split.
  */
@@ -477,9 +549,13 @@ encode(const struct work *w, const struct rf_node *node, size_t nn,
 			continue;
 		}
 		f = (uint32_t)node[i].feat;
+		b = put_varint(b, f + 1);
+		if (w->c->prm->split_random) {
+			b = put_double(b, node[i].v);
+			continue;
+		}
 		ra = rank[w->srow[2 * i] * p + f];
 		rb = rank[w->srow[2 * i + 1] * p + f];
-		b = put_varint(b, f + 1);
 		b = put_varint(b, ra);
 		b = put_varint(b, rb - ra);
 	}
@@ -499,13 +575,121 @@ put_varint(unsigned char *b, uint32_t v)
 	return b;
 }
 
+/* Write x as 8 bytes, least significant first; return the byte after. */
+static unsigned char *
+put_double(unsigned char *b, double x)
+{
+	uint64_t u;
+	int i;
+
+	memcpy(&u, &x, sizeof(u));
+	for (i = 0; i < 8; i++)
+		*b++ = (unsigned char)(u >> (8 * i));
+	return b;
+}
+
+/*
+ * Honest leaves: the structure grown on cnt's rows gets est's rows in
+ * its leaves instead (listed in input 0's order, as the loader lists
+ * them, and valued by rf_leaf_value as the loader values them), after
+ * every split with a side that no est row reaches is replaced by its
+ * other side (prune).  Return the new node count; *np the leaf rows.
+ */
+static size_t
+honest(struct work *w, size_t nn, size_t *np)
+{
+	const struct ctx *c = w->c;
+	const struct xsort *s = c->sorted[0];
+	uint32_t *sub = w->sub;
+	size_t i, k, p = c->p, off = 0;
+
+	memset(sub, 0, nn * sizeof(*sub));
+	for (i = 0; i < c->n; i++)
+		if (w->est[s[i].row] > 0)
+			sub[rf_walk(w->node, c->d->x + s[i].row * p) -
+			    w->node]++;
+	nn = prune(w, nn);
+	for (i = 0; i < nn; i++)
+		if (w->node[i].feat < 0) {
+			w->node[i].right = (int32_t)off;
+			w->node[i].feat = -(int32_t)sub[i];
+			off += sub[i];
+			sub[i] = 0;
+		}
+	w->leaf = ereallocarray(w->leaf, off + 1, sizeof(*w->leaf));
+	for (i = 0; i < c->n; i++) {
+		uint32_t r = s[i].row;
+		size_t l;
+
+		if (w->est[r] == 0)
+			continue;
+		l = (size_t)(rf_walk(w->node, c->d->x + r * p) - w->node);
+		k = (size_t)w->node[l].right + sub[l]++;
+		w->leaf[k].row = r;
+		w->leaf[k].count = w->est[r];
+	}
+	for (i = 0; i < nn; i++)
+		if (w->node[i].feat < 0)
+			w->node[i].v = rf_leaf_value(w->leaf +
+			    w->node[i].right, sub[i], c->d->y);
+	*np = off;
+	return nn;
+}
+
+/*
+ * Prune the nn nodes of w->node whose leaves hold sub[leaf] est rows:
+ * sub becomes the rows under each node, a split with an empty side
+ * gives way to its other side, and the kept nodes are renumbered in
+ * pre-order (with their srow and sub); return their number.
+ */
+static size_t
+prune(struct work *w, size_t nn)
+{
+	struct rf_node *nd = w->node;
+	struct item *st = w->stack;
+	uint32_t *sub = w->sub, *srow = w->srow;
+	size_t i, j = 0, sp = 0;
+
+	for (i = nn; i-- > 0;)
+		if (nd[i].feat >= 0)
+			sub[i] = sub[i + 1] + sub[nd[i].right];
+	/* lo: the old index; parent: the new split waiting for it as its
+	 * right child (a new index never passes an old one: in place) */
+	st[sp++] = (struct item){ 0, 0, 0, -1, 0, 0, 0 };
+	while (sp > 0) {
+		struct item it = st[--sp];
+		size_t o = it.lo, l = o + 1, r;
+
+		while (nd[o].feat >= 0 && (sub[l] == 0 ||
+		    sub[nd[o].right] == 0)) {
+			o = sub[l] == 0 ? (size_t)nd[o].right : l;
+			l = o + 1;
+		}
+		r = nd[o].feat >= 0 ? (size_t)nd[o].right : 0;
+		if (it.parent >= 0)
+			nd[it.parent].right = (int32_t)j;
+		nd[j] = nd[o];
+		sub[j] = sub[o];
+		srow[2 * j] = srow[2 * o];
+		srow[2 * j + 1] = srow[2 * o + 1];
+		if (nd[j].feat >= 0) {
+			st[sp++] = (struct item){ (uint32_t)r, 0, 0,
+			    (int32_t)j, 0, 0, 0 };
+			st[sp++] = (struct item){ (uint32_t)(o + 1), 0, 0,
+			    -1, 0, 0, 0 };
+		}
+		j++;
+	}
+	return j;
+}
+
 /* Grow one tree depth-first (pre-order, so a left child follows its
  * parent) into w's buffers, then copy it out trimmed. */
 static void
 grow(struct work *w, struct rf_tree *tree)
 {
 	double W, S;
-	size_t m = fill(w, &W, &S), nn = 0, np = 0, sp = 0;
+	size_t m = fill(w, &W, &S), nn = 0, np = 0, sp = 0, i;
 
 	/* The tree is grown in its own arrays, which the model keeps. */
 	w->node = ereallocarray(NULL, 2 * m + 1, sizeof(*w->node));
@@ -542,16 +726,21 @@ grow(struct work *w, struct rf_tree *tree)
 			nd->feat = -(int32_t)(it.hi - it.lo);
 			nd->v = make_leaf(w, it.mask, it.lo, it.hi, np);
 			np += it.hi - it.lo;
-			if (it.hi - it.lo > tree->maxleaf)
-				tree->maxleaf = it.hi - it.lo;
 		}
 	}
-	/* a split takes at most 3 varints of 5 bytes, a leaf 1 byte */
+	if (w->c->prm->honest)
+		nn = honest(w, nn, &np);
+	/* a split takes at most 3 varints of 5 bytes (a random one a varint
+	 * and 8 bytes), a leaf 1 byte */
 	tree->enc = ereallocarray(NULL, nn, 3 * ENC_MAX);
 	tree->nenc = encode(w, w->node, nn, tree->enc);
 	/* Shrinking gives the unused tail back without a copy. */
 	tree->nnodes = nn;
 	tree->nleaf = np;
+	for (i = 0; i < nn; i++)
+		if (w->node[i].feat < 0 && (size_t)-w->node[i].feat >
+		    tree->maxleaf)
+			tree->maxleaf = (size_t)-w->node[i].feat;
 	tree->node = ereallocarray(w->node, nn, sizeof(*tree->node));
 	tree->leaf = ereallocarray(w->leaf, np, sizeof(*tree->leaf));
 	w->node = NULL;
@@ -559,29 +748,44 @@ grow(struct work *w, struct rf_tree *tree)
 	tree->enc = erealloc(tree->enc, tree->nenc);
 }
 
-/* The tree's predictions for its out-of-bag rows, whose inputs are
- * gathered in Z-order into w->xo for the interleaved walk. */
+/* Row r's part in tree t: 0 out of bag, 1 in its leaves, 2 (honest
+ * trees) in its structure half only. */
+static int
+part(const struct work *w, uint32_t r)
+{
+	if (w->est == NULL)
+		return w->cnt[r] > 0;
+	return w->est[r] > 0 ? 1 : w->cnt[r] > 0 ? 2 : 0;
+}
+
+/* The tree's predictions for its out-of-bag rows, then for the rows of
+ * an honest tree's structure half (which its leaves do not list), their
+ * inputs gathered in Z-order into w->xo for the interleaved walk. */
 static void
 tree_oob(struct work *w, const struct rf_tree *tree, struct tout *o)
 {
 	const struct ctx *c = w->c;
-	size_t i, j, k = 0, p = c->p;
+	size_t i, j, k = 0, p = c->p, np[3] = { 0, 0, 0 };
+	int want;
 
 	for (i = 0; i < c->n; i++)
-		k += w->cnt[i] == 0;
-	o->noob = k;
+		np[part(w, (uint32_t)i)]++;
+	o->noob = np[0];
+	o->nextra = np[2];
+	k = np[0] + np[2];
 	o->oob_row = ereallocarray(NULL, k + 1, sizeof(*o->oob_row));
 	o->oob_pred = ereallocarray(NULL, k + 1, sizeof(*o->oob_pred));
-	for (i = 0, k = 0; i < c->n; i++) {
-		uint32_t r = c->zorder[i];
+	for (want = 0, k = 0; want <= 2; want += 2)
+		for (i = 0; i < c->n; i++) {
+			uint32_t r = c->zorder[i];
 
-		if (w->cnt[r] == 0) {
+			if (part(w, r) != want)
+				continue;
 			o->oob_row[k] = r;
 			for (j = 0; j < p; j++)
 				w->xo[k * p + j] = c->d->x[r * p + j];
 			k++;
 		}
-	}
 	rf_walk_block(tree->node, w->xo, p, k, o->oob_pred, NULL);
 }
 
@@ -633,11 +837,15 @@ one_tree(struct work *w, size_t t)
 
 	memset(&o, 0, sizeof(o));
 	rng_seed(&w->r, c->prm->seed, t);
-	rf_bootstrap(w->cnt, w->perm, c->n, c->draws, c->prm->replace, &w->r);
+	rf_tree_draw(c->prm, c->n, w->cnt, w->est, w->perm, &w->r);
 	grow(w, &o.tree);
 	if (c->fit != NULL && c->prm->keep_inbag) {
+		size_t i;
+
 		o.inbag = ereallocarray(NULL, c->n, sizeof(*o.inbag));
-		memcpy(o.inbag, w->cnt, c->n * sizeof(*o.inbag));
+		for (i = 0; i < c->n; i++)
+			o.inbag[i] = w->cnt[i] + (w->est != NULL ? w->est[i] :
+			    0);
 	}
 	tree_oob(w, &o.tree, &o);
 	/* After the OOB pass: the importance reuses cnt as scratch. */
@@ -679,8 +887,8 @@ oob_mse_now(const struct ctx *c)
 }
 
 /* The forest's predictions for its own training rows, for free: an
- * in-bag row's leaf is the one that lists it, an OOB row's value was
- * just computed.  Same arithmetic and order as rf_predict. */
+ * in-bag row's leaf is the one that lists it, an OOB row's value (and
+ * an honest tree's structure row's) was just computed.  Same arithmetic and order as rf_predict. */
 static void
 train_fold(struct ctx *c, size_t t, const struct tout *o)
 {
@@ -699,7 +907,7 @@ train_fold(struct ctx *c, size_t t, const struct tout *o)
 			s[r] += (nd->v - s[r]) * inv;
 		}
 	}
-	for (i = 0; i < o->noob; i++) {
+	for (i = 0; i < o->noob + o->nextra; i++) {
 		uint32_t r = o->oob_row[i];
 
 		s[r] += (o->oob_pred[i] - s[r]) * inv;

@@ -6,7 +6,9 @@
  * spec: plain | smooth (as rf-train --smooth) | local-linear |
  * local-quadratic | leaf-linear,
  * then optional ":l=N" (min leaf), ":f=F" (sample fraction without
- * replacement), ":L" (min leaf chosen on OOB from 1, 3, 5, 10). */
+ * replacement), ":n=N" (trees), ":m=N" (mtry), ":L" (min leaf chosen on
+ * OOB from 1, 3, 5, 10), ":r" (random split points), ":h" (honest
+ * trees). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -57,6 +59,10 @@ parse_spec(const char *s, struct spec *sp)
 			sp->prm.mtry = (size_t)atol(tok + 2);
 		else if (strcmp(tok, "L") == 0)
 			sp->autoleaf = 1;
+		else if (strcmp(tok, "r") == 0)
+			sp->prm.split_random = 1;
+		else if (strcmp(tok, "h") == 0)
+			sp->prm.honest = 1;
 		else
 			die("bad spec %s", s);
 	}
