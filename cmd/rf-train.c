@@ -18,7 +18,7 @@ static const char synopsis[] =
     "                [--max-depth n] [--mse-stop x] [--sample-fraction f]\n"
     "                [--no-replace] [--leaf-rule draws|rows] [--no-normalize]\n"
     "                [--no-importance] [--skip-missing]\n"
-    "                [--split best|random] [--honest]\n"
+    "                [--split best|random|mixed] [--honest]\n"
     "                [--progress | --no-progress] [--smooth]\n"
     "                [--local linear|quadratic]"
     " [--leaf constant|linear]\n"
@@ -134,13 +134,15 @@ static const char help[] =
 "      --no-normalize      --mse-stop in target units, not Eq. 5's\n"
 "      --no-importance     skip the OOB permutation importance\n"
 "      --skip-missing      drop rows with a missing value\n"
-"      --split R           cut at the 'best' point (default) or at one\n"
-"                          uniform 'random' point per input tried\n"
+"      --split R           cut at the 'best' point (default), at one\n"
+"                          uniform 'random' point per input tried, or\n"
+"                          'mixed': random in every other tree\n"
 "      --honest            splits from half of each tree's rows, leaves\n"
 "                          from the other half\n"
 "      --progress          show progress on stderr (default: when it is\n"
 "                          a terminal); --no-progress never\n"
-"      --smooth            smooth forest: local linear or quadratic, on OOB\n"
+"      --smooth            smooth forest: local linear or quadratic, on OOB,\n"
+"                          of --split mixed trees unless --split is given\n"
 "      --local K           local regression on the forest weights: linear,\n"
 "                          quadratic (the penalty chosen on OOB)\n"
 "      --leaf K            leaf model: constant (default) or linear\n"
@@ -176,7 +178,7 @@ main(int argc, char **argv)
 	struct rf_train_opts o;
 	const char *sweep = NULL;
 	unsigned local = 0, leaf = 0;
-	int c, smooth = 0;
+	int c, smooth = 0, split = 0;
 
 	opt_start(&st, &com, "rf-train", synopsis, help);
 	memset(&o, 0, sizeof(o));
@@ -221,8 +223,11 @@ main(int argc, char **argv)
 			    "linear", 1) ? 1u << RF_SMOOTH_LEAF : 0; break;
 		case 19: penalties(st.name, st.arg, &o.penalty, &o.penalty2);
 			break;
-		case 20: o.prm.split_random = choose(st.name, st.arg, "best",
-			    0, "random", 1); break;
+		case 20: split = 1;
+			if ((o.prm.split_rule = rf_split_rule(st.arg)) < 0)
+				opt_fail("%s: expected 'best', 'random' or "
+				    "'mixed', not '%s'", st.name, st.arg);
+			break;
 		case 21: o.prm.honest = 1; break;
 		default: opt_common(&com, c, &st); break;
 		}
@@ -239,8 +244,11 @@ main(int argc, char **argv)
 	if (local != 0 && leaf != 0)
 		opt_fail("--local and --leaf linear do not go together");
 	o.smooth = local | leaf;
-	if (o.smooth == 0 && smooth)
+	if (o.smooth == 0 && smooth) {
 		o.smooth = 1u << RF_SMOOTH_LINEAR | 1u << RF_SMOOTH_QUADRATIC;
+		if (!split)
+			o.prm.split_rule = RF_SPLIT_MIXED;
+	}
 	if (o.smooth == 0 && !isnan(o.penalty))
 		opt_fail("--penalty needs a smooth forest (--smooth, --local, "
 		    "--leaf linear)");

@@ -54,6 +54,25 @@ rf_mtry(const struct rf_params *prm, size_t p)
 }
 
 const char *
+rf_split_name(int rule)
+{
+	static const char *const name[] = { "best", "random", "mixed" };
+
+	return rule >= 0 && rule <= RF_SPLIT_MIXED ? name[rule] : "?";
+}
+
+int
+rf_split_rule(const char *s)
+{
+	int k;
+
+	for (k = 0; k <= RF_SPLIT_MIXED; k++)
+		if (strcmp(s, rf_split_name(k)) == 0)
+			return k;
+	return -1;
+}
+
+const char *
 rf_leafrule_name(int leaf_rows)
 {
 	return leaf_rows ? "rows" : "draws";

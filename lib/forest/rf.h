@@ -180,15 +180,26 @@ size_t rf_compiled_bytes(const struct rf_model *m);
 /* Most inputs of a smooth forest (rf_smooth_choose). */
 #define RF_SMOOTH_MAXP 8
 
+/*
+ * Where a split cuts each input it tries: BEST, at the point of least
+ * squared error (Eq. 2); RANDOM, at one point drawn uniformly between the
+ * node's extremes (extremely randomised trees, Geurts et al. 2006);
+ * MIXED, BEST in the even-numbered trees and RANDOM in the odd ones.
+ */
+enum { RF_SPLIT_BEST, RF_SPLIT_RANDOM, RF_SPLIT_MIXED };
+
+/* The name of a split rule ("best", "random", "mixed"), and the rule of a
+ * name (-1: none such). */
+const char *rf_split_name(int rule);
+int rf_split_rule(const char *s);
+
 /* Training parameters (see rf_params_default for the defaults). */
 struct rf_params {
 	size_t ntrees;		/* number of trees, >= 1 (100) */
 	size_t mtry;		/* features tried per split; 0: max(1, p/3) */
 	size_t minleaf;		/* minimum leaf size, >= 1 (1) */
 	int leaf_rows;		/* minleaf counts: 0 bootstrap draws, 1 rows */
-	int split_random;	/* 1: one uniform random cut per input tried
-				   (extremely randomised trees), 0: the
-				   best cut (0) */
+	int split_rule;		/* RF_SPLIT_BEST (the default) .. */
 	int honest;		/* 1: each tree's splits from one half of
 				   its distinct drawn rows, its leaves from
 				   the other (0) */

@@ -198,7 +198,7 @@ w_name(struct wout *w, const char *key, double min, double max,
 int
 rf_version(const struct rf_params *p, size_t np)
 {
-	if (p->split_random || p->honest)
+	if (p->split_rule != RF_SPLIT_BEST || p->honest)
 		return RF_VERSION_SPLIT;
 	if (p->smooth == RF_SMOOTH_NONE)
 		return RF_VERSION_PLAIN;
@@ -232,8 +232,9 @@ w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 	snprintf(buf, sizeof(buf), "seed %llu\n", (unsigned long long)p->seed);
 	w_text(w, buf);
 	if (ver >= RF_VERSION_SPLIT) {
-		w_text(w, p->split_random ? "split_rule random\n" :
-		    "split_rule best\n");
+		w_text(w, "split_rule ");
+		w_text(w, rf_split_name(p->split_rule));
+		w_text(w, "\n");
 		w_key(w, "honest", p->honest);
 	}
 	if (p->smooth != RF_SMOOTH_NONE || ver >= RF_VERSION_SPLIT) {
@@ -474,10 +475,8 @@ r_splits(struct rin *r, struct rf_params *p)
 {
 	char *s = r_line(r);
 
-	if (strcmp(s, "split_rule best") == 0 || strcmp(s, "split_rule "
-	    "random") == 0)
-		p->split_random = s[11] == 'r';
-	else
+	if (strncmp(s, "split_rule ", 11) != 0 ||
+	    (p->split_rule = rf_split_rule(s + 11)) < 0)
 		bad(r, "damaged model file (expected 'split_rule')");
 	p->honest = (int)r_key_count(r, "honest", 1);
 }
@@ -655,7 +654,7 @@ r_tree(struct rin *r, struct rf_model *m, struct rf_tree *t,
 		uint64_t tag = r_varint(&e, m->p, "split feature out of range");
 		size_t f, ra, d;
 
-		if (tag > 0 && m->prm.split_random) {
+		if (tag > 0 && m->prm.split_rule != RF_SPLIT_BEST) {
 			f = (size_t)tag - 1;
 			nd->v = r_double(&e);
 			if (!(nd->v >= m->xmin[f] && nd->v < m->xmax[f]))

@@ -212,8 +212,8 @@ put_params(struct csv_writer *w, const struct tab *t,
 	rf_put_kv(w, "replace", NULL, prm->replace);
 	rf_put_kv(w, "normalize", NULL, prm->normalize);
 	rf_put_kv(w, "seed", buf, 0);
-	if (prm->split_random)
-		rf_put_kv(w, "split_rule", "random", 0);
+	if (prm->split_rule != RF_SPLIT_BEST)
+		rf_put_kv(w, "split_rule", rf_split_name(prm->split_rule), 0);
 	if (prm->honest)
 		rf_put_kv(w, "honest", NULL, 1);
 	if (!smooth)

@@ -91,6 +91,7 @@ struct work {
 	double *xo;		/* n * p: the OOB rows' inputs */
 	double *col, *vo;	/* n: a saved column, permuted predictions */
 	struct rng r;
+	int rnd;		/* this tree cuts at random points */
 };
 
 /* The best split found in a node. */
@@ -421,7 +422,7 @@ grow_node(struct work *w, const struct item *it, struct split *best)
 		if (e[lo].x == e[hi - 1].x)
 			continue;
 		tried++;
-		if (prm->split_random)
+		if (w->rnd)
 			scan_random(e, f, lo, hi, W, ybar, prm,
 			    random_cut(&w->r, e[lo].x, e[hi - 1].x), best);
 		else
@@ -430,7 +431,7 @@ grow_node(struct work *w, const struct item *it, struct split *best)
 	if (best->feat < 0)
 		return 0;
 	e = list(w, it->mask, (size_t)best->feat) + lo + best->nl;
-	if (!prm->split_random)
+	if (!w->rnd)
 		best->thr = rf_midpoint(e[-1].x, e[0].x);
 	best->row_a = e[-1].row;
 	best->row_b = e[0].row;
@@ -550,7 +551,7 @@ encode(const struct work *w, const struct rf_node *node, size_t nn,
 		}
 		f = (uint32_t)node[i].feat;
 		b = put_varint(b, f + 1);
-		if (w->c->prm->split_random) {
+		if (w->c->prm->split_rule != RF_SPLIT_BEST) {
 			b = put_double(b, node[i].v);
 			continue;
 		}
@@ -837,6 +838,8 @@ one_tree(struct work *w, size_t t)
 
 	memset(&o, 0, sizeof(o));
 	rng_seed(&w->r, c->prm->seed, t);
+	w->rnd = c->prm->split_rule == RF_SPLIT_RANDOM ||
+	    (c->prm->split_rule == RF_SPLIT_MIXED && t % 2 == 1);
 	rf_tree_draw(c->prm, c->n, w->cnt, w->est, w->perm, &w->r);
 	grow(w, &o.tree);
 	if (c->fit != NULL && c->prm->keep_inbag) {

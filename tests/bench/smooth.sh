@@ -8,7 +8,10 @@
 # 0 skip the paper-engine truth and the large surface.  Installs nothing:
 # see the message printed when a reference is missing.
 # Methods: the paper's forest (plain), rf-train --smooth (the library
-# calls rf-train makes: rf_train then rf_smooth_choose), its single
+# calls rf-train makes: rf_train of the mixed forest, then
+# rf_smooth_choose), smooth:b the same on the best-split forest (what
+# --smooth was before the mixed forest, and --smooth --split best is),
+# smooth:r and smooth:h on random-split and on honest trees, the single
 # variants, scikit-learn's GaussianProcessRegressor (constant x
 # anisotropic Matern 5/2 + white noise, 5 restarts) and R mgcv's
 # gam(y ~ s(n, p), method = "REML").  Errors are |pred - y| / y of each
@@ -52,7 +55,7 @@ files() {
 	esac
 }
 
-METHODS="plain smooth local-linear local-quadratic leaf-linear:l=5"
+METHODS="plain smooth:b smooth smooth:r smooth:h local-linear local-quadratic leaf-linear:l=5"
 printf '%-30s %6s %-22s %8s %7s %7s\n' map points method mean_pct p95_pct max_pct
 for map in $MAPS; do
 	files "$map"
@@ -67,7 +70,7 @@ for map in $MAPS; do
 	awk -f "$D/agg.awk" "$work/$map.txt" "$work/$map.pred" > "$work/$map.agg"
 	awk -v map="$map" -v n="$npts" '{ printf "%-30s %6s %-22s %8s %7s %7s\n", map, n, $1, $2, $3, $4 }' "$work/$map.agg"
 	# where the errors sit: by load and speed, held-out mean in %
-	awk -v methods=plain,smooth,gp,gam -f "$D/where.awk" "$work/$map.txt" "$work/$map.pred"
+	awk -v methods=plain,smooth:b,smooth,gp,gam -f "$D/where.awk" "$work/$map.txt" "$work/$map.pred"
 	# the target: rf-train --smooth no worse than the better smoother
 	awk -v map="$map" '
 	    { mean[$1] = $2; p95[$1] = $3 }
@@ -92,10 +95,10 @@ done
 # SMOOTH_BENCH_TRUTH=0 skips it.
 if [ "${SMOOTH_BENCH_TRUTH:-1}" = 1 ]; then
 	E=$TOP/data/paper-engine/base.conf
-	printf '%-22s %-10s %9s %8s %9s %8s\n' set method mean_pct max_pct \
+	printf '%-22s %-24s %9s %8s %9s %8s\n' set method mean_pct max_pct \
 	    mean_all max_all
-	for opt in plain --smooth; do
-		o=; [ "$opt" = plain ] || o=$opt
+	for opt in plain --smooth+--split+best --smooth; do
+		o=; [ "$opt" = plain ] || o=$(echo "$opt" | tr + ' ')
 		for seed in 1 2 3 4 5; do
 			awk -v mode=points -v seed=$seed -f "$D/paper-truth.awk" |
 			    eta-calc -e "$E" --inverse | awk -F, -f "$D/scatter.awk" |
@@ -115,7 +118,7 @@ if [ "${SMOOTH_BENCH_TRUTH:-1}" = 1 ]; then
 			done
 		done | awk -v m="$opt" '
 		    { s[$1] += $2; if ($3 > x[$1]) x[$1] = $3; n[$1]++ }
-		    END { printf "%-22s %-10s %9.3f %8.2f %9.3f %8.2f\n",
+		    END { printf "%-22s %-24s %9.3f %8.2f %9.3f %8.2f\n",
 			"paper-truth (5 seeds)", m, 100 * s[0.1] / n[0.1],
 			100 * x[0.1], 100 * s[0] / n[0], 100 * x[0] }'
 	done
@@ -133,15 +136,15 @@ awk -v n=100000 'BEGIN { srand(42); print "x1,x2,y"
 	printf "%.6f,%.6f,%.8f\n", 600 + 900 * a, 20 + 780 * b, y } }' > "$work/surf.csv"
 head -n 80001 "$work/surf.csv" > "$work/surf.train.csv"
 { head -n 1 "$work/surf.csv"; tail -n +80002 "$work/surf.csv"; } > "$work/surf.test.csv"
-printf '%-10s %-10s %14s %8s %9s\n' set method test_mse train_s predict_s
-for opt in plain --smooth; do
-	o=; [ "$opt" = plain ] || o=$opt
+printf '%-10s %-24s %14s %8s %9s\n' set method test_mse train_s predict_s
+for opt in plain --smooth+--split+best --smooth; do
+	o=; [ "$opt" = plain ] || o=$(echo "$opt" | tr + ' ')
 	t0=$(date +%s.%N)
 	rf-train -x x1,x2 -y y --no-importance -o "$work/surf.rf" $o "$work/surf.train.csv" > "$work/surf.rep" || exit 1
 	t1=$(date +%s.%N)
 	rf-predict -m "$work/surf.rf" --eval "$work/surf.test.csv" > "$work/surf.eval" 2>/dev/null || exit 1
 	t2=$(date +%s.%N)
 	awk -F, -v m="$opt" -v a="$t0" -v b="$t1" -v c="$t2" '$1 == "mse" { mse = $2 }
-	    END { printf "%-10s %-10s %14.6g %8.2f %9.2f\n", "surf-80k", m, mse, b - a, c - b }' "$work/surf.eval"
+	    END { printf "%-10s %-24s %14.6g %8.2f %9.2f\n", "surf-80k", m, mse, b - a, c - b }' "$work/surf.eval"
 	grep -E '^smooth,' "$work/surf.rep" | sed 's/^/# chosen: /'
 done

@@ -25,9 +25,11 @@ static unsigned char *slurp(const char *path, size_t *len);
 static int same_file(const struct rf_model *a, const struct rf_model *b);
 static size_t mismatches(const struct rf_model *a, const struct rf_model *b,
     const struct ds *s);
+static int midpoint(const struct rf_model *m, size_t f, double v);
 static void test_random_reproduce(void);
 static void test_random_cuts(void);
 static void test_threads(void);
+static void test_mixed(void);
 static void test_roundtrip(void);
 static void test_honest_halves(void);
 static void test_honest_oob(void);
@@ -110,6 +112,20 @@ mismatches(const struct rf_model *a, const struct rf_model *b,
 	return bad;
 }
 
+/* Whether v is the threshold of the best rule between two training
+ * values of input f (rf_midpoint of any pair). */
+static int
+midpoint(const struct rf_model *m, size_t f, double v)
+{
+	size_t a, b;
+
+	for (a = 0; a < m->nvals[f]; a++)
+		for (b = a + 1; b < m->nvals[f]; b++)
+			if (v == rf_midpoint(m->vals[f][a], m->vals[f][b]))
+				return 1;
+	return 0;
+}
+
 /* One tree of random cuts, every row once, minleaf 1: the training
  * targets come back exactly, and the tree is full. */
 static void
@@ -124,7 +140,7 @@ test_random_reproduce(void)
 	rf_params_default(&prm);
 	prm.ntrees = 1;
 	prm.replace = 0;
-	prm.split_random = 1;
+	prm.split_rule = RF_SPLIT_RANDOM;
 	m = rf_train(&s.d, &prm, NULL);
 	for (i = 0; i < s.n; i++)
 		bad += rf_predict(m, s.x + 2 * i) != s.y[i];
@@ -134,9 +150,9 @@ test_random_reproduce(void)
 	free_ds(&s);
 }
 
-/* Random cuts lie strictly between the node's values, so not on the
- * midpoints of the best rule: no threshold is a midpoint of two training
- * values (almost surely), every one inside the input's range. */
+/* Random cuts fall anywhere between the node's values, so not where the
+ * best rule cuts: no threshold is the midpoint of two training values
+ * (almost surely), every one inside the input's range. */
 static void
 test_random_cuts(void)
 {
@@ -148,26 +164,46 @@ test_random_cuts(void)
 	make_ds(&s, 120, 3);
 	rf_params_default(&prm);
 	prm.ntrees = 10;
-	prm.split_random = 1;
+	prm.split_rule = RF_SPLIT_RANDOM;
 	m = rf_train(&s.d, &prm, NULL);
 	for (t = 0; t < rf_ntrees(m); t++)
 		for (i = 0; i < m->tree[t].nnodes; i++) {
 			const struct rf_node *nd = m->tree[t].node + i;
-			size_t f, k;
+			size_t f;
 
 			if (nd->feat < 0)
 				continue;
 			f = (size_t)nd->feat;
 			splits++;
 			out += !(nd->v >= m->xmin[f] && nd->v < m->xmax[f]);
-			for (k = 0; k + 1 < m->nvals[f]; k++)
-				mid += nd->v == rf_midpoint(m->vals[f][k],
-				    m->vals[f][k + 1]);
+			mid += midpoint(m, f, nd->v);
 		}
 	CHECK(splits > 0 && out == 0 && mid == 0,
 	    "random cuts lie inside the range, not on midpoints");
 	rf_free(m);
 	free_ds(&s);
+}
+
+/* The forests of the new rules: split rule, honesty, name. */
+static const struct rule {
+	int split, honest;
+	const char *name;
+} rules[] = {
+	{ RF_SPLIT_RANDOM, 0, "random cuts" },
+	{ RF_SPLIT_MIXED, 0, "mixed cuts" },
+	{ RF_SPLIT_BEST, 1, "honest trees" },
+	{ RF_SPLIT_RANDOM, 1, "honest random trees" },
+};
+#define NRULES (sizeof(rules) / sizeof(rules[0]))
+
+/* CHECK with the rule's name before the message. */
+static void
+check_rule(int cond, const struct rule *r, const char *what)
+{
+	char name[128];
+
+	snprintf(name, sizeof(name), "%s: %s", r->name, what);
+	CHECK(cond, name);
 }
 
 /* The same model file with 1 and 2 threads, for each new rule. */
@@ -177,24 +213,54 @@ test_threads(void)
 	struct ds s;
 	struct rf_params prm;
 	struct rf_model *a, *b;
-	int rule;
+	size_t k;
 
 	make_ds(&s, 200, 9);
-	for (rule = 1; rule <= 3; rule++) {
+	for (k = 0; k < NRULES; k++) {
 		rf_params_default(&prm);
 		prm.ntrees = 12;
-		prm.split_random = rule & 1;
-		prm.honest = (rule & 2) != 0;
+		prm.split_rule = rules[k].split;
+		prm.honest = rules[k].honest;
 		a = rf_train(&s.d, &prm, NULL);
 		prm.nthreads = 2;
 		b = rf_train(&s.d, &prm, NULL);
-		CHECK(same_file(a, b), rule == 1 ? "random cuts: the same model "
-		    "with 1 and 2 threads" : rule == 2 ? "honest trees: the same"
-		    " model with 1 and 2 threads" : "honest random trees: the "
-		    "same model with 1 and 2 threads");
+		check_rule(same_file(a, b), rules + k, "the same model with 1 "
+		    "and 2 threads");
 		rf_free(a);
 		rf_free(b);
 	}
+	free_ds(&s);
+}
+
+/* A mixed forest: the even trees cut at midpoints (as the best rule
+ * does), the odd ones never. */
+static void
+test_mixed(void)
+{
+	struct ds s;
+	struct rf_params prm;
+	struct rf_model *m;
+	size_t t, i, bad = 0;
+
+	make_ds(&s, 100, 4);
+	rf_params_default(&prm);
+	prm.ntrees = 6;
+	prm.split_rule = RF_SPLIT_MIXED;
+	m = rf_train(&s.d, &prm, NULL);
+	for (t = 0; t < rf_ntrees(m); t++)
+		for (i = 0; i < m->tree[t].nnodes; i++) {
+			const struct rf_node *nd = m->tree[t].node + i;
+			size_t f;
+			int mid = 0;
+
+			if (nd->feat < 0)
+				continue;
+			f = (size_t)nd->feat;
+			mid = midpoint(m, f, nd->v);
+			bad += mid != (t % 2 == 0);
+		}
+	CHECK(bad == 0, "mixed cuts: midpoints in even trees only");
+	rf_free(m);
 	free_ds(&s);
 }
 
@@ -208,15 +274,15 @@ test_roundtrip(void)
 	struct rf_params prm;
 	struct rf_model *m, *l;
 	FILE *fp;
-	int rule;
+	size_t k;
 
 	make_ds(&s, 150, 13);
-	for (rule = 1; rule <= 3; rule++) {
+	for (k = 0; k < NRULES; k++) {
 		rf_params_default(&prm);
 		prm.ntrees = 15;
 		prm.minleaf = 2;
-		prm.split_random = rule & 1;
-		prm.honest = (rule & 2) != 0;
+		prm.split_rule = rules[k].split;
+		prm.honest = rules[k].honest;
 		m = rf_train(&s.d, &prm, NULL);
 		rf_save(m, path);
 		l = rf_load(path);
@@ -225,22 +291,16 @@ test_roundtrip(void)
 			line[0] = '\0';
 		if (fp != NULL)
 			fclose(fp);
-		CHECK(strcmp(line, "mvem-rf-model 5\n") == 0 &&
-		    rf_model_params(l)->split_random == prm.split_random &&
+		check_rule(strcmp(line, "mvem-rf-model 5\n") == 0 &&
+		    rf_model_params(l)->split_rule == prm.split_rule &&
 		    rf_model_params(l)->honest == prm.honest &&
-		    rf_nnodes(l) == rf_nnodes(m), rule == 1 ? "random cuts: "
-		    "version 5, the rule survives the file" : rule == 2 ?
-		    "honest trees: version 5, the rule survives the file" :
-		    "honest random trees: the rules survive the file");
-		CHECK(mismatches(m, l, &s) == 0, rule == 1 ? "random cuts: "
-		    "load, predict = predict in memory" : rule == 2 ? "honest "
-		    "trees: load, predict = predict in memory" : "honest random "
-		    "trees: load, predict = predict in memory");
+		    rf_nnodes(l) == rf_nnodes(m), rules + k, "version 5, the "
+		    "rule survives the file");
+		check_rule(mismatches(m, l, &s) == 0, rules + k, "load, predict "
+		    "= predict in memory");
 		rf_compile(l, RF_COMPILE_BYTES);
-		CHECK(rf_compiled_bytes(l) > 0 && mismatches(m, l, &s) == 0,
-		    rule == 1 ? "random cuts: the compiled table = the walk" :
-		    rule == 2 ? "honest trees: the compiled table = the walk" :
-		    "honest random trees: the compiled table = the walk");
+		check_rule(rf_compiled_bytes(l) > 0 && mismatches(m, l, &s) ==
+		    0, rules + k, "the compiled table = the walk");
 		rf_free(m);
 		rf_free(l);
 		remove(path);
@@ -350,6 +410,7 @@ main(void)
 	test_random_reproduce();
 	test_random_cuts();
 	test_threads();
+	test_mixed();
 	test_roundtrip();
 	test_honest_halves();
 	test_honest_oob();

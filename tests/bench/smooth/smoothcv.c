@@ -3,12 +3,14 @@
  * usage: smoothcv data folds-out spec...
  * data: lines "x1 x2 y"; folds-out: gets "row rep fold" lines, the folds
  * every method shares; writes "spec,rep,row,pred" lines to stdout.
- * spec: plain | smooth (as rf-train --smooth) | local-linear |
- * local-quadratic | leaf-linear,
+ * spec: plain | smooth (as rf-train --smooth, on the mixed forest) |
+ * local-linear | local-quadratic | leaf-linear,
  * then optional ":l=N" (min leaf), ":f=F" (sample fraction without
  * replacement), ":n=N" (trees), ":m=N" (mtry), ":L" (min leaf chosen on
- * OOB from 1, 3, 5, 10), ":r" (random split points), ":h" (honest
- * trees). */
+ * OOB from 1, 3, 5, 10), ":b", ":r", ":x" (best, random or mixed split
+ * points: rf-train --split), ":h" (honest trees), ":R=K" (the best and
+ * the random forest, the random one kept when its OOB MSE is lower by K
+ * standard errors).  SMOOTHCV_SEED (1000) is the first forest's seed. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,6 +26,9 @@
 struct spec {
 	unsigned kinds;
 	int autoleaf;
+	double rule_se;		/* ":R=K": random cuts too, kept when their
+				   OOB MSE is lower by K standard errors;
+				   NaN: not tried */
 	struct rf_params prm;
 };
 
@@ -31,17 +36,19 @@ static void
 parse_spec(const char *s, struct spec *sp)
 {
 	char buf[256], *tok, *save = buf;
-	int k;
+	int k, split = -1, smooth;
 
 	rf_params_default(&sp->prm);
 	sp->prm.importance = 0;
 	sp->kinds = 0;
 	sp->autoleaf = 0;
+	sp->rule_se = NAN;
 	snprintf(buf, sizeof(buf), "%s", s);
 	tok = strtok(save, ":");
+	smooth = strcmp(tok, "smooth") == 0;
 	if (strcmp(tok, "plain") == 0)
 		sp->kinds = 0;
-	else if (strcmp(tok, "smooth") == 0)
+	else if (smooth)
 		sp->kinds = 1u << RF_SMOOTH_LINEAR | 1u << RF_SMOOTH_QUADRATIC;
 	else if ((k = rf_smooth_kind(tok)) > 0)
 		sp->kinds = 1u << k;
@@ -59,13 +66,47 @@ parse_spec(const char *s, struct spec *sp)
 			sp->prm.mtry = (size_t)atol(tok + 2);
 		else if (strcmp(tok, "L") == 0)
 			sp->autoleaf = 1;
+		else if (strncmp(tok, "R=", 2) == 0)
+			sp->rule_se = atof(tok + 2);
+		else if (strcmp(tok, "x") == 0)
+			split = RF_SPLIT_MIXED;
 		else if (strcmp(tok, "r") == 0)
-			sp->prm.split_random = 1;
+			split = RF_SPLIT_RANDOM;
+		else if (strcmp(tok, "b") == 0)
+			split = RF_SPLIT_BEST;
 		else if (strcmp(tok, "h") == 0)
 			sp->prm.honest = 1;
 		else
 			die("bad spec %s", s);
 	}
+	/* rf-train --smooth grows the mixed forest unless told otherwise */
+	sp->prm.split_rule = split >= 0 ? split : smooth ? RF_SPLIT_MIXED :
+	    RF_SPLIT_BEST;
+}
+
+/* Whether OOB predictions b beat a by k standard errors of the paired
+ * differences of squared errors (k = 0: a lower mean). */
+static int
+beats(const double *b, const double *a, const double *y, size_t n, double k)
+{
+	double s = 0, s2 = 0;
+	size_t i, c = 0;
+
+	for (i = 0; i < n; i++) {
+		double d = (b[i] - y[i]) * (b[i] - y[i]) - (a[i] - y[i]) *
+		    (a[i] - y[i]);
+
+		if (!isnan(d)) {
+			s += d;
+			s2 += d * d;
+			c++;
+		}
+	}
+	if (c < 2)
+		return 0;
+	s /= (double)c;
+	s2 = (s2 / (double)c - s * s) / (double)(c - 1);
+	return s < 0 && s * s >= k * k * s2;
 }
 
 static struct rf_model *
@@ -73,23 +114,35 @@ fit(const struct rf_data *d, const struct spec *sp)
 {
 	static const size_t leaves[] = { 1, 3, 5, 10 };
 	struct rf_model *best = NULL;
-	size_t i, nl = sp->autoleaf ? 4 : 1;
+	size_t i, nl = sp->autoleaf ? 4 : 1, nr = isnan(sp->rule_se) ? 1 : 2;
+	double *oob = malloc(d->n * sizeof(double));
+	double *boob = malloc(d->n * sizeof(double));
 
-	for (i = 0; i < nl; i++) {
+	for (i = 0; i < nl * nr; i++) {
 		struct rf_params prm = sp->prm;
 		struct rf_model *m;
+		struct rf_fit ft;
 
 		if (sp->autoleaf)
-			prm.minleaf = leaves[i];
-		m = rf_train(d, &prm, NULL);
+			prm.minleaf = leaves[i % nl];
+		if (i >= nl)
+			prm.split_rule = RF_SPLIT_RANDOM;
+		m = rf_train(d, &prm, &ft);
+		memcpy(oob, ft.oob_pred, d->n * sizeof(double));
+		rf_fit_free(&ft);
 		if (sp->kinds != 0)
-			rf_smooth_choose(m, sp->kinds, NAN, NAN, 1, NULL);
-		if (best == NULL || rf_oob_mse(m) < rf_oob_mse(best)) {
+			rf_smooth_choose(m, sp->kinds, NAN, NAN, 1, oob);
+		if (best == NULL || (i >= nl && rf_model_params(best)->split_rule
+		    == RF_SPLIT_BEST ? beats(oob, boob, d->y, d->n, sp->rule_se) :
+		    rf_oob_mse(m) < rf_oob_mse(best))) {
 			rf_free(best);
 			best = m;
+			memcpy(boob, oob, d->n * sizeof(double));
 		} else
 			rf_free(m);
 	}
+	free(oob);
+	free(boob);
 	if (getenv("SMOOTHCV_VERBOSE") != NULL)
 		fprintf(stderr, "%s l=%zu pen=%g bw=%g,%g oob=%g\n",
 		    rf_smooth_name(rf_model_params(best)->smooth),
@@ -108,8 +161,11 @@ main(int argc, char **argv)
 	double *x = NULL, *y = NULL, a, b, c, *tx, *ty;
 	size_t n = 0, i, r, f, s, *perm, *fold;
 	FILE *fp, *fo;
+	uint64_t seed0 = 1000;
 
 	err_init("smoothcv");
+	if (getenv("SMOOTHCV_SEED") != NULL)
+		seed0 = strtoull(getenv("SMOOTHCV_SEED"), NULL, 10);
 	if (argc < 4)
 		die("usage: smoothcv data folds-out spec...");
 	if ((fp = fopen(argv[1], "r")) == NULL)
@@ -168,7 +224,7 @@ main(int argc, char **argv)
 				d.y = ty;
 				d.names = names;
 				d.target = "eta_i";
-				sp.prm.seed = 1000 + r * FOLDS + f;
+				sp.prm.seed = seed0 + r * FOLDS + f;
 				m = fit(&d, &sp);
 				for (i = 0; i < n; i++)
 					if (fold[r * n + i] == f)
