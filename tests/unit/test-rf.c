@@ -702,8 +702,10 @@ skip_varint(const unsigned char *b, size_t pos, unsigned long *v)
  * ending early, or a right child past the tree's end), feature (the root
  * splits on an input that does not exist), threshold (the root's
  * threshold names a value past the end), empty-leaf (the root's
- * threshold moves to the top, leaving leaves without rows), resum (no
- * damage, checksum recomputed).  Node counts and ranks are assumed below
+ * threshold moves to the top, leaving leaves without rows),
+ * random-threshold (a random split's threshold, version 5, becomes
+ * 1e300: outside its input's range), resum (no damage, checksum
+ * recomputed).  Node counts and ranks are assumed below
  * 128 (one-byte varints).
  */
 static int
@@ -746,6 +748,13 @@ damage(int argc, char **argv)
 		b[pos + 2] = 1;	/* root on input 0, at its top value */
 		b[pos + 3] = (unsigned char)(nv - 2);
 		b[pos + 4] = 1;
+	} else if (strcmp(argv[2], "random-threshold") == 0) {
+		double far = 1e300;
+		uint64_t u;
+
+		memcpy(&u, &far, sizeof(u));
+		for (i = 0; i < 8; i++)
+			b[pos + 3 + i] = (unsigned char)(u >> (8 * i));
 	} else if (strcmp(argv[2], "resum") != 0)
 		return 2;
 	snprintf(end, sizeof(end), "end %016llx\n", (unsigned long long)
