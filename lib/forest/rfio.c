@@ -710,9 +710,9 @@ struct regrow {
 /*
  * The leaves' rows are not stored: tree t's sample is drawn again from
  * the seed (rf_tree_draw, as in training), each in-bag row (of an honest
- * tree: of its estimation half) is dropped down the tree, and the rows are listed in each leaf in the order of
- * input 0, as training lists them, so that the leaf values come out
- * bit-identical.
+ * tree: of its estimation half) is dropped down the tree, and the rows
+ * are listed in each leaf in the order of input 0, as training lists
+ * them, so that the leaf values come out bit-identical.
  */
 static void
 r_leaves(struct rin *r, struct rf_model *m, size_t t, struct regrow *g)

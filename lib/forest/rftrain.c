@@ -530,9 +530,9 @@ make_leaf(struct work *w, uint64_t mask, size_t lo, size_t hi, size_t npool)
 /*
  * The tree as the model file stores it, in node order: per split its
  * input + 1 and the ranks of the values on either side of the
- * threshold (random splits: the threshold as 8 bytes), per leaf 0.  Done after growing, in one pass, so that the
- * rank lookups (misses in a large table) overlap instead of stalling
- * every split.
+ * threshold (random and mixed rules: the threshold as 8 bytes), per leaf
+ * 0.  Done after growing, in one pass, so that the rank lookups (misses
+ * in a large table) overlap instead of stalling every split.
  */
 static size_t
 encode(const struct work *w, const struct rf_node *node, size_t nn,
@@ -749,8 +749,8 @@ grow(struct work *w, struct rf_tree *tree)
 	tree->enc = erealloc(tree->enc, tree->nenc);
 }
 
-/* Row r's part in tree t: 0 out of bag, 1 in its leaves, 2 (honest
- * trees) in its structure half only. */
+/* Row r's part in the worker's tree: 0 out of bag, 1 in its leaves, 2
+ * (honest trees) in its structure half only. */
 static int
 part(const struct work *w, uint32_t r)
 {
@@ -891,7 +891,8 @@ oob_mse_now(const struct ctx *c)
 
 /* The forest's predictions for its own training rows, for free: an
  * in-bag row's leaf is the one that lists it, an OOB row's value (and
- * an honest tree's structure row's) was just computed.  Same arithmetic and order as rf_predict. */
+ * an honest tree's structure row's) was just computed.  Same arithmetic
+ * and order as rf_predict. */
 static void
 train_fold(struct ctx *c, size_t t, const struct tout *o)
 {

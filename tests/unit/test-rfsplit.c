@@ -106,7 +106,8 @@ mismatches(const struct rf_model *a, const struct rf_model *b,
 	for (i = 0; i < s->n; i++) {
 		double x[2] = { s->x[2 * i] + 0.013, s->x[2 * i + 1] - 0.021 };
 
-		bad += rf_predict(a, s->x + 2 * i) != rf_predict(b, s->x + 2 * i);
+		bad += rf_predict(a, s->x + 2 * i) != rf_predict(b,
+		    s->x + 2 * i);
 		bad += rf_predict(a, x) != rf_predict(b, x);
 	}
 	return bad;
@@ -296,8 +297,8 @@ test_roundtrip(void)
 		    rf_model_params(l)->honest == prm.honest &&
 		    rf_nnodes(l) == rf_nnodes(m), rules + k, "version 5, the "
 		    "rule survives the file");
-		check_rule(mismatches(m, l, &s) == 0, rules + k, "load, predict "
-		    "= predict in memory");
+		check_rule(mismatches(m, l, &s) == 0, rules + k, "load, "
+		    "predict = predict in memory");
 		rf_compile(l, RF_COMPILE_BYTES);
 		check_rule(rf_compiled_bytes(l) > 0 && mismatches(m, l, &s) ==
 		    0, rules + k, "the compiled table = the walk");

@@ -26,9 +26,9 @@
 struct spec {
 	unsigned kinds;
 	int autoleaf;
-	double rule_se;		/* ":R=K": random cuts too, kept when their
-				   OOB MSE is lower by K standard errors;
-				   NaN: not tried */
+	double rule_se;		/* ":R=K": random cuts too, kept when
+				   their OOB MSE is lower by K standard
+				   errors; NaN: not tried */
 	struct rf_params prm;
 };
 
@@ -122,6 +122,7 @@ fit(const struct rf_data *d, const struct spec *sp)
 		struct rf_params prm = sp->prm;
 		struct rf_model *m;
 		struct rf_fit ft;
+		int vs;
 
 		if (sp->autoleaf)
 			prm.minleaf = leaves[i % nl];
@@ -132,9 +133,11 @@ fit(const struct rf_data *d, const struct spec *sp)
 		rf_fit_free(&ft);
 		if (sp->kinds != 0)
 			rf_smooth_choose(m, sp->kinds, NAN, NAN, 1, oob);
-		if (best == NULL || (i >= nl && rf_model_params(best)->split_rule
-		    == RF_SPLIT_BEST ? beats(oob, boob, d->y, d->n, sp->rule_se) :
-		    rf_oob_mse(m) < rf_oob_mse(best))) {
+		/* a random forest against a best-split one: by rule_se */
+		vs = i >= nl && rf_model_params(best)->split_rule ==
+		    RF_SPLIT_BEST;
+		if (best == NULL || (vs ? beats(oob, boob, d->y, d->n,
+		    sp->rule_se) : rf_oob_mse(m) < rf_oob_mse(best))) {
 			rf_free(best);
 			best = m;
 			memcpy(boob, oob, d->n * sizeof(double));
