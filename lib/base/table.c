@@ -120,7 +120,7 @@ uniform_step(const double *a, size_t n)
 }
 
 /* The cell i of a clamped v: a[i] <= v <= a[i + 1]; index arithmetic on a
- * uniform axis (mvem-spec 3.7), else binary search. */
+ * uniform axis, else binary search. */
 static size_t
 cell(const double *a, size_t n, double step, double v)
 {
@@ -167,7 +167,7 @@ table_lookup(const struct table *t, double x, double y)
 	ty = (y - t->y[j]) / (t->y[j + 1] - t->y[j]);
 	z0 = t->z + i * t->ny + j;
 	z1 = z0 + t->ny;
-	/* mvem-spec 3.7 */
+	/* bilinear */
 	return (1 - tx) * (1 - ty) * z0[0] + tx * (1 - ty) * z1[0] +
 	    (1 - tx) * ty * z0[1] + tx * ty * z1[1];
 }

@@ -40,8 +40,8 @@ struct table *table_new(const char *xname, size_t nx, size_t ny);
 void table_free(struct table *t);
 
 /*
- * Bilinear interpolation at (x, y), both clamped to the axes' range
- * (mvem-spec 3.7); continuous everywhere.  Allocates nothing.
+ * Bilinear interpolation at (x, y), both clamped to the axes' range;
+ * continuous everywhere.  Allocates nothing.
  */
 double table_lookup(const struct table *t, double x, double y);
 

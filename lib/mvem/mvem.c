@@ -145,7 +145,7 @@ load_comp_table(const struct eng *e, enum eng_key k, double zmax)
 	return t;
 }
 
-/* The tabulated compressor (mvem-spec 3.4 E2, alternative), if given. */
+/* The tabulated compressor (mvem(7), E2, the alternative), if given. */
 static void
 load_comp_maps(struct mvem_par *p, const struct eng *e)
 {
@@ -486,7 +486,7 @@ fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
 	return q;
 }
 
-/* (E7), (E8): fuel flow, excess-air ratio and indicated efficiency. */
+/* Fuel flow (E6), excess-air ratio (E7) and indicated efficiency (E8). */
 static void
 set_fuel(const struct mvem_par *p, const struct mvem_in *in, double q,
     struct mvem_out *o)
@@ -543,7 +543,7 @@ exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
 }
 
 /*
- * The optional fuel actuator lag (mvem-spec 3.3): the governor and its
+ * The optional fuel actuator lag (mvem(7), E6): the governor and its
  * limiters set the command, the cylinders burn the actuator's output.
  * Returns the actuator's derivative (0 without the lag).
  */

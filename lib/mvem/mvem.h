@@ -8,7 +8,7 @@ struct mvem_src;
 struct table;
 
 /*
- * The states (mvem-spec 3.3), SI units: five core states, two optional
+ * The states (mvem(7), States), SI units: five core states, two optional
  * lags, which stay constant (derivative 0, value unused) when their time
  * constant is 0, and the compressor flow, a state only where the speed
  * lines have a left branch (comp_peak_mu), else unused in the same way.
@@ -270,7 +270,7 @@ struct mvem_out {
 };
 
 /*
- * The right-hand side f(x, u) of mvem-spec 3.4 (E1-E14): write the state
+ * The right-hand side f(x, u) of mvem(7), E1-E14: write the state
  * derivatives into dx and, when o is not NULL, the algebraic variables
  * into o.  Every division, root and power is guarded, so any finite x
  * gives finite results; the caller checks the domain.

@@ -8,7 +8,7 @@
 #include "mvemsrc.h"
 #include "num.h"
 
-/* Normalising scales of the states (mvem-spec 3.10). */
+/* Normalising scales of the states (mvem(7), Steady states). */
 static const double scale[MVEM_NX] = { 157, 3e5, 3e5, 6500, 1, 1, 1000, 1 };
 
 static int is_steady(const struct mvem_sim *s, const double *x_old,
@@ -18,7 +18,7 @@ static const char *domain(const struct mvem_sim *s);
 static int same_in(const struct mvem_in *a, const struct mvem_in *b);
 static int run_steady(struct mvem_sim *s, const struct mvem_steady *c);
 
-/* Evaluate the forest once for the coming step (mvem-spec 3.8). */
+/* Evaluate the forest once for the coming step (mvem(7), E8). */
 static void
 hold_eta(struct mvem_sim *s)
 {

@@ -39,9 +39,8 @@ void mvem_sim_init(struct mvem_sim *s, const struct mvem_par *p,
 /*
  * One classical RK4 step.  A power-based source (the forest) is
  * evaluated once at the start of the step, with the speed and the brake
- * power of the previous step, and held for all four stages (mvem-spec
- * 3.8, option 1); in MVEM_SPEED mode it reads the demanded power
- * instead (option 2).  After the step, omega_e is clamped at 0 and out
+ * power of the previous step, and held for all four stages (mvem(7),
+ * E8); in MVEM_SPEED mode it reads the demanded power instead.  After the step, omega_e is clamped at 0 and out
  * is evaluated at the new state.  Returns NULL while the state is in the
  * physical domain, else a static message saying what left it.
  */
@@ -52,7 +51,7 @@ const char *mvem_step(struct mvem_sim *s);
 void mvem_state_text(const struct mvem_sim *s, const char *msg, char *buf,
     size_t n);
 
-/* The windowed steady-state criterion of mvem-spec 3.10. */
+/* The windowed steady-state criterion of mvem(7), Steady states. */
 struct mvem_steady {
 	double window_s;	/* W: compare the state with W seconds ago */
 	double tol_dx;		/* max |x(t) - x(t - W)| / scale */
@@ -60,7 +59,7 @@ struct mvem_steady {
 	double t_max_s;		/* time-out */
 };
 
-/* The defaults of mvem-spec 3.10: W 3 s, 2e-5, 1e-5 1/s, 200 s. */
+/* Its defaults (mvem(7)): W 3 s, 2e-5, 1e-5 1/s, 200 s. */
 void mvem_steady_default(struct mvem_steady *c);
 
 /*

@@ -12,7 +12,7 @@
 #include "table.h"
 
 #define LINE_GAP_RPM 20		/* closer rows share a speed line */
-#define PHI_LO100 15.0	/* phi grid of mvem-spec 3.7, in hundredths */
+#define PHI_LO100 15.0	/* phi grid of mvem(7), in hundredths */
 #define PHI_STEP100 5.0
 #define PHI_N 13
 
@@ -57,7 +57,7 @@ read_training(const struct mvem_run_opts *o, struct csv_reader *r,
 		if (!(q->n_rpm > 0 && q->pe_kw > 0 && bsfc > 0))
 			die_at(csv_name(r), csv_line(r), "n_rpm, pe_kw and "
 			    "bsfc_g_kwh must be positive numbers");
-		/* mvem-spec 3.7 steps 1-2 (paper Eq. 4) */
+		/* the map's steps 1-2 (mvem(7); paper Eq. 4) */
 		q->eta_i = eng_eta_i(p->eng, q->n_rpm, q->pe_kw, bsfc);
 		if (!(q->eta_i > 0.01 && q->eta_i < 0.99))
 			die_at(csv_name(r), csv_line(r), "indicated "
@@ -252,7 +252,7 @@ mvem_build_map(const struct mvem_run_opts *o, struct csv_reader *r,
 	if (t == NULL)
 		die_at(csv_name(r), 0, "the map needs at least 2 speed lines");
 	fprintf(out, "# eta_i over phi = 1/lambda (rows) and n_rpm (columns):"
-	    " Method 1 (mvem-spec 3.7)\n# built by mvem-sim --build-map from"
+	    " Method 1 (mvem(7))\n# built by mvem-sim --build-map from"
 	    " %zu training rows of %s, lambda %s\n", n, csv_name(r),
 	    measured ? "measured" : "from the engine model");
 	table_write(t, out, o->digits);

@@ -11,7 +11,7 @@
 struct table;
 
 /*
- * Build the Method 1 map (mvem-spec 3.7) from the training rows in r
+ * Build the Method 1 map (mvem(7), The Method 1 map) from the training rows in r
  * (n_rpm, pe_kw, bsfc_g_kwh; with a set column only its 'train' rows):
  * eta_i from Eq. 4, lambda from the rows' lambda column when there is
  * one (a test bed's map is made from its own measurements), else from

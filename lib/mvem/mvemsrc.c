@@ -13,7 +13,7 @@
 static void open_map(struct mvem_src *s, const char *path);
 static void open_rf(struct mvem_src *s, const char *path);
 
-/* The map's row axis is phi = 1/lambda (mvem-spec 3.7) or lambda. */
+/* The map's row axis is phi = 1/lambda (mvem(7), The Method 1 map) or lambda. */
 static void
 open_map(struct mvem_src *s, const char *path)
 {
@@ -25,7 +25,7 @@ open_map(struct mvem_src *s, const char *path)
 		    "'%s'", s->map->xname);
 }
 
-/* The forest must map (n_rpm, pe_kw) to eta_i (mvem-spec 3.8). */
+/* The forest must map (n_rpm, pe_kw) to eta_i (mvem(7), E8). */
 static void
 open_rf(struct mvem_src *s, const char *path)
 {

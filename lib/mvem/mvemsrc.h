@@ -40,7 +40,7 @@ struct mvem_src *mvem_src_open(const char *spec);
 void mvem_src_free(struct mvem_src *s);
 
 /* 1 when the source reads brake power (the forest), so that the caller
- * must hold its value over a step (mvem-spec 3.8); 0 otherwise. */
+ * must hold its value over a step (mvem(7), E8); 0 otherwise. */
 int mvem_src_uses_power(const struct mvem_src *s);
 
 /*

@@ -17,9 +17,10 @@
  * (x[MVEM_WE] is ignored) and receives the solution, the optional lag
  * states set to their steady values; o receives the algebraic variables.
  * A power-based source (the forest) is read at the demanded power
- * (mvem-spec 3.8, option 2).  Damped Newton steps with a
+ * (mvem(7), E8).  Damped Newton steps with a
  * finite-difference Jacobian; when they stall, the model is marched in
- * time to the window criterion of mvem-spec 3.10 and polished again.
+ * time to the window criterion of mvem(7), Steady states, and polished
+ * again.
  * Returns the number of Newton iterations (>= 0) on success, -1 when no
  * steady state was found (x and o then hold the last iterate).
  * Allocates nothing; safe on several threads with distinct x and o.
