@@ -75,10 +75,6 @@ main(int argc, char **argv)
 		opt_fail("--spread and --quantiles describe a plain forest's "
 		    "trees; %s is a smooth forest (%s)", model,
 		    rf_smooth_name(rf_model_params(m)->smooth));
-	/* Not rf_predict_run's decision twice: that one only builds a table
-	 * for a long input; this drops the one rf_load built (when cheap). */
-	if (!o.compile)
-		rf_compile(m, 0);
 	outside = rf_predict_run(m, &o, stdout, &missing);
 	if (outside > 0)
 		warnx("%zu row%s outside the training data's envelope",

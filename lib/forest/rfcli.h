@@ -87,7 +87,8 @@ struct rf_pred_opts {
  * envelope and set *missing to the number predicted NaN for a missing
  * input (the caller reports both).  With o->compile, m gets a compiled
  * table (rf_compile) when the input runs past its first block; that is
- * decided once, a refusal stands for the rest of the input. */
+ * decided once, a refusal stands for the rest of the input.  Without
+ * it, a table m has is dropped first: every row walks the trees. */
 size_t rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o,
     FILE *out, size_t *missing);
 

@@ -157,6 +157,9 @@ rf_predict_run(struct rf_model *m, const struct rf_pred_opts *o, FILE *out,
 	int more = 1, nth = o->nthreads > 1 ? o->nthreads : 1;
 	int decided = !o->compile;
 
+	/* --no-compile: drop the table rf_load built when it was cheap */
+	if (!o->compile)
+		rf_compile(m, 0);
 	memset(&recs, 0, sizeof(recs));
 	memset(&b, 0, sizeof(b));
 	*missing = 0;
