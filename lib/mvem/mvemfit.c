@@ -904,13 +904,18 @@ refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 	double v[CP_NP], w[CP_NP], vl[CP_NP], best = HUGE_VAL, bl = HUGE_VAL;
 	double cost, fstat = 0;
 	size_t j, start;
-	int left = 0;
+	int left = 0, held;
 
 	/* two starts: stage 4a's speed lines, and a choke flow that does
 	 * not change with speed (its value at N = 1); the better wins */
 	for (start = 0; start < 2; start++) {
 		for (j = 0; j < CP_NP; j++)
 			w[j] = f->v[cp_key[j]];
+		/* the right branch alone: the peak at zero flow, unless
+		 * --fix holds it elsewhere */
+		for (j = 6; j < 8; j++)
+			if (!(f->o->fixed != NULL && f->o->fixed[cp_key[j]]))
+				w[j] = 0;
 		if (start == 1 && !(f->o->fixed != NULL && (f->o->fixed[FP_A0] ||
 		    f->o->fixed[FP_A1] || f->o->fixed[FP_A2]))) {
 			w[3] = mvem_comp_mmax(&f->par, 1);
@@ -939,7 +944,10 @@ refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 	if (bl < best && bl > 0)
 		fstat = (best - bl) / (CP_NP - CP_NRIGHT) / (bl / (double)(m -
 		    CP_NP));
-	if (fstat > LEFT_F && (vl[6] > 0 || vl[7] > 0)) {
+	/* held by --fix at a peak above zero flow, the left branch stays */
+	held = f->o->fixed != NULL && f->o->fixed[FP_MUS0] && v[6] > 0;
+	if (bl < HUGE_VAL && (held || (fstat > LEFT_F && (vl[6] > 0 ||
+	    vl[7] > 0)))) {
 		memcpy(v, vl, sizeof(v));
 		left = 1;
 	}
