@@ -471,7 +471,13 @@ load_engine(struct fit *f)
 	mvem_par_init(&f->par, f->e);
 	for (k = 0; k < FP_N; k++)
 		f->v0[k] = f->e->num[fit_par_info[k].key];
+	/* a base file's left branch is held with --fix, else no more than
+	 * stage 4b's to find: the fit starts without one */
+	for (k = FP_MUS0; k <= FP_MUS1; k++)
+		if (!(f->o->fixed != NULL && f->o->fixed[k]))
+			f->v0[k] = 0;
 	memcpy(f->v, f->v0, sizeof(f->v));
+	fit_set_par(&f->par, f->v);
 }
 
 /* Steady state of one point at its measured fuel and eta_i. */
@@ -913,7 +919,7 @@ refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 			w[j] = f->v[cp_key[j]];
 		/* the right branch alone: the peak at zero flow, unless
 		 * --fix holds it elsewhere */
-		for (j = 6; j < 8; j++)
+		for (j = CP_NRIGHT; j < CP_NRIGHT + 2; j++)
 			if (!(f->o->fixed != NULL && f->o->fixed[cp_key[j]]))
 				w[j] = 0;
 		if (start == 1 && !(f->o->fixed != NULL && (f->o->fixed[FP_A0] ||
@@ -934,7 +940,7 @@ refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 	for (start = 0; m > 2 * CP_NP && start < 2 * NPEAK; start++) {
 		memcpy(w, v, sizeof(w));
 		if (!(f->o->fixed != NULL && f->o->fixed[FP_MUS0]))
-			w[6] = peak[start / 2];
+			w[CP_NRIGHT] = peak[start / 2];
 		left_start(f, c, m, w, start % 2);
 		if ((cost = comp_lm(f, &cf, w, 1)) < bl) {
 			bl = cost;
@@ -945,16 +951,18 @@ refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 		fstat = (best - bl) / (CP_NP - CP_NRIGHT) / (bl / (double)(m -
 		    CP_NP));
 	/* held by --fix at a peak above zero flow, the left branch stays */
-	held = f->o->fixed != NULL && f->o->fixed[FP_MUS0] && v[6] > 0;
-	if (bl < HUGE_VAL && (held || (fstat > LEFT_F && (vl[6] > 0 ||
-	    vl[7] > 0)))) {
+	held = f->o->fixed != NULL && f->o->fixed[FP_MUS0] &&
+	    v[CP_NRIGHT] > 0;
+	if (bl < HUGE_VAL && (held || (fstat > LEFT_F && (vl[CP_NRIGHT] > 0 ||
+	    vl[CP_NRIGHT + 1] > 0)))) {
 		memcpy(v, vl, sizeof(v));
 		left = 1;
 	}
-	for (j = 0; j < (left ? CP_NP : CP_NRIGHT); j++)
+	/* without one, the peak at zero flow (v holds it there) */
+	for (j = 0; j < (left ? CP_NP : CP_NRIGHT + 2); j++)
 		stage_set(f, cp_key[j], v[j]);
 	fit_set_par(&f->par, f->v);
-	if (left) {
+	if (left && !f->e->set[ENG_K_comp_left_tau_s]) {
 		f->how[ENG_K_comp_left_tau_s] = HOW_SCALED;
 		free(f->note[ENG_K_comp_left_tau_s]);
 		f->note[ENG_K_comp_left_tau_s] = estrdup("twice the intake "

@@ -43,6 +43,7 @@ static const char *const fp_data[FP_N] = {
 	[FP_WGF] = "stage 5 (the boost plateau)",
 };
 
+static int left_key(enum eng_key k);
 static int written(const struct fit *f, enum eng_key k);
 static int par_of(enum eng_key k);
 static double key_value(const struct fit *f, enum eng_key k);
@@ -51,14 +52,21 @@ static void put_comment(const struct fit *f, FILE *out, enum eng_key k);
 static void put_residuals(const struct fit *f, FILE *out);
 static void copy_base(const struct fit *f, FILE *out);
 
+/* The keys of the speed lines' left branch (E2). */
+static int
+left_key(enum eng_key k)
+{
+	return k == ENG_K_comp_peak_mu || k == ENG_K_comp_peak_mu_n1 ||
+	    k == ENG_K_comp_left_c || k == ENG_K_comp_flow_tau_s ||
+	    k == ENG_K_comp_left_tau_s;
+}
+
 /* The keys mvem-fit writes: the MVEM group, the wastegate, and the left
  * branch of the speed lines where the fit found one. */
 static int
 written(const struct fit *f, enum eng_key k)
 {
-	if (k == ENG_K_comp_peak_mu || k == ENG_K_comp_peak_mu_n1 ||
-	    k == ENG_K_comp_left_c || k == ENG_K_comp_flow_tau_s ||
-	    k == ENG_K_comp_left_tau_s)
+	if (left_key(k))
 		return f->par.c_state;
 	return eng_keys[k].group == ENG_MVEM || k == ENG_K_wg_area_m2 ||
 	    k == ENG_K_wg_p_open_kpa || k == ENG_K_wg_p_full_kpa ||
@@ -182,7 +190,8 @@ copy_base(const struct fit *f, FILE *out)
 			for (k = 0; k < ENG_NKEYS; k++)
 				if (strcmp(eng_keys[k].key, key) == 0)
 					break;
-			if (k < ENG_NKEYS && written(f, (enum eng_key)k))
+			if (k < ENG_NKEYS && (written(f, (enum eng_key)k) ||
+			    left_key((enum eng_key)k)))
 				continue;
 		}
 		fputs(line, out);
