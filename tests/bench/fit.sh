@@ -39,8 +39,8 @@ echo "load characteristic of $n points: $t s wall"
 
 echo
 echo "fuel-map regime: Method 2 (forest in the loop, speed imposed) on every map point"
-printf '%-34s %-6s %5s %5s %9s %9s %5s %11s %6s %6s %9s\n' engine forest pts conv \
-    "max fit" "max held" ">5%" "lambda fl" "p_im" "t_em" "mu fl"
+printf '%-34s %-6s %5s %5s %9s %9s %5s %11s %6s %6s %6s %9s\n' engine forest pts conv \
+    "max fit" "max held" ">5%" "lambda fl" "l >n_r" "p_im" "t_em" "mu fl"
 grep -v '^#' "$TOP/data/engines.list" | grep -v '^paper-engine/' |
 while read -r base pts out; do
 	e=$TOP/data/$out u=$TOP/data/$pts
@@ -50,13 +50,14 @@ while read -r base pts out; do
 	    sort -n -u | paste -s -d, -)
 	fl=$(sed -n 's/^full_load_curve = \([^ #]*\).*/\1/p' "$e")
 	fl=$(dirname "$e")/$fl
+	nr=$(sed -n 's/^rated_speed_rpm = \([^ #]*\).*/\1/p' "$e")
 	for kind in paper smooth; do
 		opt=; [ $kind = smooth ] && opt=--smooth
 		rf-train -x n_rpm,pe_kw -y eta_i --holdout 0.2 $opt -o "$work/f.rf" \
 		    --split-out "$work/split.csv" "$work/eta.csv" > /dev/null || exit 1
 		mvem-sim --load-char -e "$e" --eta "rf:$work/f.rf" --speeds "$sp" \
 		    --speed-tol 0.5 "$work/split.csv" > "$work/lc.csv" 2> /dev/null
-		awk -F, -v name="${out%.conf}" -v kind=$kind -v fl="$fl" '
+		awk -F, -v name="${out%.conf}" -v kind=$kind -v fl="$fl" -v nr="$nr" '
 		# the full-load curve pe_max(n): a point within 10 % of it is
 		# at full load (as mvem-fit takes it)
 		function pmax(n,   j) { if (n <= cx[1]) return cy[1]
@@ -72,15 +73,23 @@ while read -r base pts out; do
 		  if ($c["set"] == "test") { if (a > mt) mt = a } else if (a > mf) mf = a
 		  if ($c["p_im_bar"] > pim) pim = $c["p_im_bar"]
 		  if ($c["t_em_c"] > tem) tem = $c["t_em_c"]
-		  if ($c["pe_kw"] >= 0.9 * pmax($c["n_rpm"])) { nfl++
+		  # full load up to the rated speed; above it, on the governor
+		  # line, apart
+		  if ($c["pe_kw"] >= 0.9 * pmax($c["n_rpm"])) {
+			if ($c["n_rpm"] > 1.005 * nr) {
+				if ($c["lambda"] > lgov) lgov = $c["lambda"]
+				next
+			}
+			nfl++
 			if ($c["lambda"] < lmin || nfl == 1) lmin = $c["lambda"]
 			if ($c["lambda"] > lmax) lmax = $c["lambda"]
 			if ($c["mu"] < mmin || nfl == 1) mmin = $c["mu"]
 			if ($c["mu"] > mmax) mmax = $c["mu"] } }
 		END {
-		  printf "%-34s %-6s %5d %5d %8.2f%% %8.2f%% %5d %5.2f-%-5.2f %6.2f %6.0f %4.2f-%-4.2f\n",
-		      name, kind, n, nc, mf, mt, over, lmin, lmax, pim, tem, mmin, mmax }' "$work/lc.csv"
+		  printf "%-34s %-6s %5d %5d %8.2f%% %8.2f%% %5d %5.2f-%-5.2f %6.2f %6.2f %6.0f %4.2f-%-4.2f\n",
+		      name, kind, n, nc, mf, mt, over, lmin, lmax, lgov, pim, tem, mmin, mmax }' "$work/lc.csv"
 	done
 done
-echo "# lambda and mu over the full-load points (within 10 % of the curve);"
+echo "# lambda and mu over the full-load points (within 10 % of the curve) up to"
+echo "# the rated speed; l >n_r the largest lambda at full load above it;"
 echo "# p_im [bar] and t_em [C] the largest over the map; errors relative, in %"
