@@ -92,6 +92,8 @@ static char *engine_path(const struct eng *e, const char *v);
 static struct table *load_comp_table(const struct eng *e, enum eng_key k,
     double zmax);
 static double zero_flow_pr(const struct mvem_par *p, double y);
+static double pi_line_at(const struct mvem_par *p, double m, double n,
+    double pimax, double mmax, double *slope);
 static void compressor_out(const struct mvem_par *p, struct mvem_out *o);
 static void ellipse_out(const struct mvem_par *p, struct mvem_out *o);
 static void tabulated_compressor(const struct mvem_par *p,
@@ -247,6 +249,7 @@ mvem_par_derive(struct mvem_par *p)
 	p->k_we = p->vd_m3 / (120 * p->r_a);
 	p->k_smoke = 120 / (p->z * p->lambda_min * p->afs * p->q_r_kg);
 	p->hu_cpe = p->hu_j_kg / p->cp_e;
+	p->t_flin = mvem_turb_flow(p, p->t_pilin);
 }
 
 void
@@ -311,7 +314,17 @@ mvem_comp_pi_line(const struct mvem_par *p, double m, double wc,
     double *slope)
 {
 	double n = wc * p->inv_wn, pimax = mvem_comp_pimax(p, wc);
-	double mmax = mvem_comp_mmax(p, n), mu_s, ms, x, r, d, pi, sl;
+
+	return pi_line_at(p, m, n, pimax, mvem_comp_mmax(p, n), slope);
+}
+
+/* mvem_comp_pi_line at corrected speed n with its Pi_max and m_max known
+ * (the model needs them again: computed once per evaluation). */
+static double
+pi_line_at(const struct mvem_par *p, double m, double n, double pimax,
+    double mmax, double *slope)
+{
+	double mu_s, ms, x, r, d, pi, sl;
 
 	mu_s = clampd(p->c_peak0 + p->c_peak1 * (n - 1), 0, 0.9);
 	ms = mu_s * mmax;
@@ -348,12 +361,14 @@ compressor_state(const struct mvem_par *p, double p_im, double w_tc,
     double w_cs, struct mvem_out *o)
 {
 	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf, m = w_cs / p->k_wc;
-	double mmax, slope, eps;
+	double mmax, pimax, slope, eps;
 
 	o->pi_c = maxd(p_im * p->k_pic, 1);
 	o->n_corr = wc * p->inv_wn;
 	mmax = mvem_comp_mmax(p, o->n_corr);
-	o->pi_gap = mvem_comp_pi_line(p, m, wc, &slope) - o->pi_c;
+	pimax = mvem_comp_pimax(p, wc);
+	o->pi_gap = pi_line_at(p, m, o->n_corr, pimax, mmax, &slope) -
+	    o->pi_c;
 	o->mu = clampd(m / mmax, 0, 1);
 	o->w_c = w_cs;
 	ellipse_out(p, o);
@@ -361,7 +376,7 @@ compressor_state(const struct mvem_par *p, double p_im, double w_tc,
 	 * where the slope is held above eps, 5 % of Pi_max over m_max:
 	 * flatter, the manifold's pressure would be pinned too stiffly for
 	 * the explicit integrator */
-	eps = 0.05 * mvem_comp_pimax(p, wc) / mmax;
+	eps = 0.05 * pimax / mmax;
 	if (slope <= 0)
 		return o->pi_gap * p->k_wc / (p->c_tau_r * (eps - slope));
 	/* no flow backwards: deep surge is not modelled */
@@ -574,14 +589,12 @@ static void
 turbine(const struct mvem_par *p, double p_im, double p_em, double w_tc,
     double t_t, struct mvem_out *o)
 {
-	double pi = p->p_es / p_em, f, fl, dh, a, uwg;
+	double pi = p->p_es / p_em, f, dh, a, uwg;
 
 	if (pi <= p->t_pilin)
 		f = mvem_turb_flow(p, pi);
-	else {
-		fl = mvem_turb_flow(p, p->t_pilin);
-		f = pi < 1 ? fl * (1 - pi) / (1 - p->t_pilin) : 0;
-	}
+	else
+		f = pi < 1 ? p->t_flin * (1 - pi) / (1 - p->t_pilin) : 0;
 	o->pi_t = pi;
 	o->t_t = t_t;
 	a = p_em * f / sqrt(p->r_e * t_t);

@@ -200,6 +200,8 @@ struct mvem_par {
 	double k_smoke;		/* [s/(kg min)] 120 / (z lambda_min AFs
 				   q_r): q_smoke = W_e k_smoke / n (E6) */
 	double hu_cpe;		/* [K] Hu / cp_e (E10) */
+	double t_flin;		/* [-] the flow function at Pi_lin,
+				   sqrt(1 - Pi_lin^K) (E11) */
 };
 
 /*
@@ -238,7 +240,7 @@ double mvem_comp_pi_line(const struct mvem_par *p, double m, double wc,
 
 void mvem_par_free(struct mvem_par *p);
 
-/* Recompute the derived constants of p (ka .. hu_cpe) after a change of
+/* Recompute the derived constants of p (ka .. t_flin) after a change of
  * its parameters (mvem-fit sets them one by one). */
 void mvem_par_derive(struct mvem_par *p);
 
