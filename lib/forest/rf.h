@@ -122,9 +122,18 @@ double rf_predict_box(const struct rf_model *m, const double *x,
  * point): direct-mapped, RF_MEMO_SIZE cells.  Owned by one thread.
  */
 #define RF_MEMO_SIZE 8192
+/* Trees whose last leaves a memo keeps (a larger forest walks them all). */
+#define RF_MEMO_TREES 512
 struct rf_memo {
 	uint32_t key[RF_MEMO_SIZE][RF_COMPILE_MAXDIM];	/* cell indices */
 	double val[RF_MEMO_SIZE];			/* NaN: empty */
+	/* the leaf each tree gave at the last cell computed, and the box
+	 * lo < x <= hi of that leaf: a new cell walks only the trees whose
+	 * box it left (for model `of`; NULL: none kept) */
+	const struct rf_model *of;
+	double leaf_v[RF_MEMO_TREES];
+	double leaf_lo[RF_MEMO_TREES][RF_COMPILE_MAXDIM];
+	double leaf_hi[RF_MEMO_TREES][RF_COMPILE_MAXDIM];
 };
 
 /* Forget every cell (also what a new memo needs before its first use). */
@@ -133,7 +142,10 @@ void rf_memo_clear(struct rf_memo *c);
 /*
  * As rf_predict_box, but a cell met before is answered from memo
  * without walking the trees (the same value: the forest is constant on
- * the cell).  memo NULL, or a model of more inputs: rf_predict_box.
+ * the cell), and a new cell walks only the trees whose leaf differs from
+ * the last cell's (the same leaves, added in the same order: the same
+ * value as rf_predict).  memo NULL, or a model of more inputs:
+ * rf_predict_box.
  */
 double rf_predict_memo(const struct rf_model *m, const double *x,
     double *lo, double *hi, struct rf_memo *memo);

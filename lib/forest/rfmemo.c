@@ -11,6 +11,10 @@
 
 static int cell_box(const struct rf_model *m, const double *x, double *lo,
     double *hi, uint32_t *k);
+static void walk_box(const struct rf_model *m, size_t t, const double *x,
+    struct rf_memo *c);
+static double tracked_predict(const struct rf_model *m, const double *x,
+    struct rf_memo *c);
 
 void
 rf_build_cuts(struct rf_model *m)
@@ -70,6 +74,61 @@ rf_memo_clear(struct rf_memo *c)
 	memset(c->key, 0, sizeof(c->key));
 	for (i = 0; i < RF_MEMO_SIZE; i++)
 		c->val[i] = NUM_NAN;
+	c->of = NULL;
+}
+
+/* Walk tree t for x (rf_walk's path), keeping its leaf and the box of
+ * points that reach it: lo < x <= hi on each input. */
+static void
+walk_box(const struct rf_model *m, size_t t, const double *x,
+    struct rf_memo *c)
+{
+	const struct rf_node *tree = m->tree[t].node, *nd = tree;
+	double *lo = c->leaf_lo[t], *hi = c->leaf_hi[t];
+	size_t f;
+
+	for (f = 0; f < m->p; f++) {
+		lo[f] = -HUGE_VAL;
+		hi[f] = HUGE_VAL;
+	}
+	while (nd->feat >= 0) {
+		f = (size_t)nd->feat;
+		if (x[f] <= nd->v) {
+			if (nd->v < hi[f])
+				hi[f] = nd->v;
+			nd++;
+		} else {
+			if (nd->v > lo[f])
+				lo[f] = nd->v;
+			nd = tree + nd->right;
+		}
+	}
+	c->leaf_v[t] = nd->v;
+}
+
+/*
+ * rf_predict(m, x) for a model without NaN in x, a table or smoothing:
+ * a tree whose kept leaf box holds x gives that leaf again (each split
+ * on its path decides as before), the others are walked; the mean adds
+ * the trees in order, as rf_predict does.
+ */
+static double
+tracked_predict(const struct rf_model *m, const double *x, struct rf_memo *c)
+{
+	double mean = 0;
+	size_t t, f;
+
+	for (t = 0; t < m->ntrees; t++) {
+		for (f = 0; c->of == m && f < m->p; f++)
+			if (!(x[f] > c->leaf_lo[t][f] && x[f] <= c->leaf_hi[t][f]))
+				break;
+		if (c->of != m || f < m->p)
+			walk_box(m, t, x, c);
+	}
+	c->of = m;
+	for (t = 0; t < m->ntrees; t++)
+		mean += (c->leaf_v[t] - mean) * m->inv[t];
+	return mean;
 }
 
 double
@@ -90,5 +149,7 @@ rf_predict_memo(const struct rf_model *m, const double *x, double *lo,
 	    memcmp(memo->key[slot], k, sizeof(k)) == 0)
 		return memo->val[slot];
 	memcpy(memo->key[slot], k, sizeof(k));
+	if (m->table == NULL && m->ntrees <= RF_MEMO_TREES)
+		return memo->val[slot] = tracked_predict(m, x, memo);
 	return memo->val[slot] = rf_predict(m, x);
 }

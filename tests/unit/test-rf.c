@@ -431,7 +431,9 @@ test_compiled(void)
 /*
  * The cell box holds the query, the forest gives the same value at its
  * inclusive upper corner and just above its lower one, and the memo
- * answers exactly as the trees do over a walk that comes back to cells.
+ * answers exactly as the trees do over a walk that comes back to cells
+ * (and at the corners, where its kept leaf boxes are tested on their
+ * bounds).
  */
 static void
 test_box_memo(void)
@@ -441,7 +443,7 @@ test_box_memo(void)
 	struct rf_params prm;
 	struct rf_model *m;
 	struct rng r;
-	size_t i, inside = 0, same = 0, memo_ok = 0, n = 4000;
+	size_t i, inside = 0, same = 0, memo_ok = 0, corner_ok = 0, n = 4000;
 	double x[2] = { 5, 5 };
 
 	make_ds(&s, 150, 2, 29, 0);
@@ -464,10 +466,16 @@ test_box_memo(void)
 		c[1] = isinf(lo[1]) ? x[1] - 1 : nextafter(lo[1], HUGE_VAL);
 		same += rf_predict(m, c) == v;
 		memo_ok += rf_predict_memo(m, x, lo, hi, &memo) == v;
+		/* a corner, on a threshold: the kept leaf boxes must take it
+		 * as the walk does */
+		corner_ok += rf_predict_memo(m, c, lo, hi, &memo) ==
+		    rf_predict(m, c);
 	}
 	CHECK(inside == n, "the cell box holds the query");
 	CHECK(same == n, "the forest is constant on the cell box");
 	CHECK(memo_ok == n, "the cell memo answers as the trees do");
+	CHECK(corner_ok == n, "the memo's kept leaves answer as the trees do "
+	    "on a threshold");
 	x[0] = NUM_NAN;
 	{
 		double lo[2], hi[2];
