@@ -118,6 +118,11 @@ static void turbine(const struct mvem_par *p, double p_im, double p_em,
     double w_tc, double t_t, struct mvem_out *o);
 static double load_torque(const struct mvem_par *p, const struct mvem_in *in,
     double w);
+static double crank_speed(const struct mvem_in *in, const double *x);
+static void air_path(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o);
+static void fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o);
 
 /* A path named in the engine file, relative to the file's directory. */
 static char *
@@ -630,26 +635,45 @@ load_torque(const struct mvem_par *p, const struct mvem_in *in, double w)
 	}
 }
 
-void
-mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
+/* The crank speed [rad/s] the inputs give at x: the state with the crank
+ * free, else the imposed speed. */
+static double
+crank_speed(const struct mvem_in *in, const double *x)
+{
+	return in->mode == MVEM_FREE ? maxd(x[MVEM_WE], 0) :
+	    in->n_set_rpm * NUM_PI / 30;
+}
+
+/* (E1)-(E5): the air path at x, which no input but the crank speed
+ * enters: compressor, cooler, cylinder air, and the derivatives of p_im
+ * and W_c. */
+static void
+air_path(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o)
 {
-	struct mvem_out tmp;
-	double w, p_im = maxd(x[MVEM_PIM], P_GUARD);
-	double p_em = maxd(x[MVEM_PEM], P_GUARD), q, dxi, dqact, pref;
-	double dwcs = 0;
+	double p_im = maxd(x[MVEM_PIM], P_GUARD);
+	double p_em = maxd(x[MVEM_PEM], P_GUARD), dwcs = 0;
 
-	if (o == NULL)
-		o = &tmp;
-	w = in->mode == MVEM_FREE ? maxd(x[MVEM_WE], 0) :
-	    in->n_set_rpm * NUM_PI / 30;
-	o->n_rpm = RPM(w);
+	o->n_rpm = RPM(crank_speed(in, x));
 	o->pi_gap = 0;
 	if (p->c_state)
 		dwcs = compressor_state(p, p_im, x[MVEM_WTC], x[MVEM_WCS], o);
 	else
 		compressor(p, p_im, x[MVEM_WTC], o);
 	cylinder_air(p, p_im, p_em, o);
+	dx[MVEM_PIM] = p->r_a * o->t_im * (o->w_c - o->w_e) / p->v_im; /* E5 */
+	dx[MVEM_WCS] = dwcs;
+}
+
+/* (E6)-(E14) after air_path: fuel, exhaust, turbine, torques and the
+ * other derivatives. */
+static void
+fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o)
+{
+	double w = crank_speed(in, x), p_im = maxd(x[MVEM_PIM], P_GUARD);
+	double p_em = maxd(x[MVEM_PEM], P_GUARD), q, dxi, dqact, pref;
+
 	q = fuel(p, in, x, o, &dxi);
 	set_fuel(p, in, q, o);
 	exhaust_temp(p, in, o);
@@ -675,7 +699,6 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 	}
 	dx[MVEM_WE] = in->mode == MVEM_FREE ?
 	    (o->t_e_nm - o->t_load_nm) / p->j_e : 0;
-	dx[MVEM_PIM] = p->r_a * o->t_im * (o->w_c - o->w_e) / p->v_im; /* E5 */
 	dx[MVEM_PEM] = p->r_e * o->t_t *
 	    (o->w_e + o->mf_kg_s - o->w_t - o->w_wg) / p->v_em;	/* E12 */
 	dx[MVEM_WTC] = (o->p_t_w - o->p_c_w) /
@@ -684,7 +707,32 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 	dx[MVEM_QACT] = dqact;
 	dx[MVEM_TEMD] = p->tem_tau_s > 0 ? (o->t_em - x[MVEM_TEMD]) /
 	    p->tem_tau_s : 0;
-	dx[MVEM_WCS] = dwcs;
+}
+
+void
+mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o)
+{
+	struct mvem_out tmp;
+
+	if (o == NULL)
+		o = &tmp;
+	air_path(p, in, x, dx, o);
+	fuel_to_crank(p, in, x, dx, o);
+}
+
+int
+mvem_same_air(const struct mvem_in *a, const struct mvem_in *b)
+{
+	return (a->mode == MVEM_FREE) == (b->mode == MVEM_FREE) &&
+	    (a->mode == MVEM_FREE || a->n_set_rpm == b->n_set_rpm);
+}
+
+void
+mvem_deriv_inputs(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o)
+{
+	fuel_to_crank(p, in, x, dx, o);
 }
 
 const char *

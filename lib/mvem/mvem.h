@@ -280,6 +280,21 @@ struct mvem_out {
 void mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o);
 
+/* 1 when inputs a and b give the same crank speed at any state (both
+ * with the crank free, or the same imposed speed): the air path (E1-E5)
+ * of a state is then the same under both. */
+int mvem_same_air(const struct mvem_in *a, const struct mvem_in *b);
+
+/*
+ * mvem_deriv at the same x under new inputs in, where dx and o hold
+ * mvem_deriv's results at x under inputs that mvem_same_air calls equal
+ * to in: the air path (E1-E5: o's compressor, cooler and cylinder air,
+ * dx of p_im and W_c) is kept, the rest recomputed; the results are
+ * those of mvem_deriv(p, in, x, dx, o).
+ */
+void mvem_deriv_inputs(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o);
+
 /* The turbine's flow function sqrt(1 - Pi^K) (E11) at the pressure ratio
  * pi = p_es / p_em <= turb_pi_lin, K = turb_flow_exp (2 by default). */
 double mvem_turb_flow(const struct mvem_par *p, double pi);

@@ -105,10 +105,15 @@ mvem_step(struct mvem_sim *s)
 	static const double c[3] = { 0.5, 0.5, 1 };
 
 	hold_eta(s);
-	if (same_in(&s->in, &s->in_dx))
-		memcpy(k[0], s->dx, sizeof(k[0]));
-	else
-		mvem_deriv(s->p, &s->in, s->x, k[0], NULL);
+	memcpy(k[0], s->dx, sizeof(k[0]));
+	/* new inputs (a ramp changes them every step): the air path of x
+	 * under the old ones still holds when the crank speed is the same */
+	if (!same_in(&s->in, &s->in_dx)) {
+		if (mvem_same_air(&s->in, &s->in_dx))
+			mvem_deriv_inputs(s->p, &s->in, s->x, k[0], &s->out);
+		else
+			mvem_deriv(s->p, &s->in, s->x, k[0], NULL);
+	}
 	for (j = 0; j < 3; j++) {
 		for (i = 0; i < MVEM_NX; i++)
 			xs[i] = s->x[i] + c[j] * h * k[j][i];

@@ -42,7 +42,10 @@ void mvem_sim_init(struct mvem_sim *s, const struct mvem_par *p,
  * power of the previous step, and held for all four stages (mvem(7),
  * E8); in MVEM_SPEED mode it reads the demanded power instead.  After the step, omega_e is clamped at 0 and out
  * is evaluated at the new state.  Returns NULL while the state is in the
- * physical domain, else a static message saying what left it.
+ * physical domain, else a static message saying what left it.  The step
+ * starts from out and dx of the last one (all of them when the inputs
+ * are the same, the air path when the crank speed is, mvem_same_air):
+ * change s->x between steps only through mvem_sim_init.
  */
 const char *mvem_step(struct mvem_sim *s);
 

@@ -315,6 +315,46 @@ test_left_branch(void)
 	    "a 5 % push on the flow dies out");
 }
 
+/* mvem_deriv_inputs after new inputs at the same crank speed gives what
+ * mvem_deriv gives, bit for bit: with the crank free (a new load and set
+ * point) and with the speed imposed (a new demanded power). */
+static void
+test_deriv_inputs(void)
+{
+	struct mvem_sim s;
+	struct mvem_in a, b;
+	struct mvem_out oa, ob;
+	double dxa[MVEM_NX], dxb[MVEM_NX];
+	int k, same = 1;
+
+	CHECK(steady_point(1200, 400, MVEM_H_STEADY, &s), "deriv_inputs: "
+	    "1200 r/min, 400 kW steady");
+	for (k = 0; k < 2; k++) {
+		a = b = s.in;
+		if (k == 0) {
+			a.mode = b.mode = MVEM_FREE;
+			a.load = b.load = MVEM_LOAD_GENERATOR;
+			a.load_val = 400;
+			b.load_val = 450;
+			b.n_set_rpm = 1210;
+		} else
+			b.p_dem_kw = 430;
+		CHECK(mvem_same_air(&a, &b), "deriv_inputs: the same air path");
+		mvem_deriv(&par, &a, s.x, dxa, &oa);
+		mvem_deriv_inputs(&par, &b, s.x, dxa, &oa);
+		mvem_deriv(&par, &b, s.x, dxb, &ob);
+		same &= memcmp(dxa, dxb, sizeof(dxa)) == 0 &&
+		    oa.pe_w == ob.pe_w && oa.t_em == ob.t_em &&
+		    oa.w_t == ob.w_t && oa.t_load_nm == ob.t_load_nm &&
+		    oa.q_pu == ob.q_pu && oa.limiter == ob.limiter;
+	}
+	CHECK(same, "deriv_inputs: bit for bit mvem_deriv under the new "
+	    "inputs");
+	a.n_set_rpm = 1300;
+	CHECK(!mvem_same_air(&a, &b), "deriv_inputs: another imposed speed "
+	    "is another air path");
+}
+
 int
 main(void)
 {
@@ -329,6 +369,7 @@ main(void)
 	test_tem_limiter();
 	test_speed_line();
 	test_left_branch();
+	test_deriv_inputs();
 	mvem_par_free(&par);
 	eng_free(eng);
 	return unit_done();
