@@ -130,6 +130,9 @@ struct rf_memo {
 	/* the leaf each tree gave at the last cell computed, and the box
 	 * lo < x <= hi of that leaf: a new cell walks only the trees whose
 	 * box it left (for model `of`; NULL: none kept) */
+	uint32_t near[RF_COMPILE_MAXDIM];	/* cell indices of the last
+						   query: where the next
+						   search starts */
 	const struct rf_model *of;
 	double leaf_v[RF_MEMO_TREES];
 	double leaf_lo[RF_MEMO_TREES][RF_COMPILE_MAXDIM];

@@ -9,8 +9,10 @@
 #include "rf.h"
 #include "rfint.h"
 
+static size_t lower_bound_near(const double *t, size_t n, double x,
+    size_t i);
 static int cell_box(const struct rf_model *m, const double *x, double *lo,
-    double *hi, uint32_t *k);
+    double *hi, uint32_t *k, const uint32_t *near);
 static void walk_box(const struct rf_model *m, size_t t, const double *x,
     struct rf_memo *c);
 static double tracked_predict(const struct rf_model *m, const double *x,
@@ -26,11 +28,41 @@ rf_build_cuts(struct rf_model *m)
 	rf_collect_cuts(m, m->cut, m->ncut);
 }
 
+/* rf_lower_bound(t, n, x), searched outwards from index i (a query
+ * close to the last one lands in a cell close to its cell): steps of 1,
+ * 2, 4 ... until x is passed, then bisection within the last step. */
+static size_t
+lower_bound_near(const double *t, size_t n, double x, size_t i)
+{
+	size_t step = 1, lo, hi;
+
+	if (i > n)
+		i = n;
+	if (i < n && t[i] < x) {	/* the answer is right of i */
+		lo = i + 1;
+		while (lo + step - 1 < n && t[lo + step - 1] < x) {
+			lo += step;
+			step *= 2;
+		}
+		hi = lo + step - 1 < n ? lo + step - 1 : n;
+	} else if (i > 0 && t[i - 1] >= x) {	/* left of i */
+		hi = i - 1;
+		while (hi >= step && t[hi - step] >= x) {
+			hi -= step;
+			step *= 2;
+		}
+		lo = hi >= step ? hi - step + 1 : 0;
+	} else
+		return i;
+	return lo + rf_lower_bound(t + lo, hi - lo, x);
+}
+
 /* The box of the grid cell holding x, its cell indices into k (when
- * not NULL); 0 when there is no box (no cuts, or a NaN input). */
+ * not NULL; the search starts at near when that is not NULL); 0 when
+ * there is no box (no cuts, or a NaN input). */
 static int
 cell_box(const struct rf_model *m, const double *x, double *lo, double *hi,
-    uint32_t *k)
+    uint32_t *k, const uint32_t *near)
 {
 	size_t f, i;
 	int ok = m->cut != NULL;
@@ -41,7 +73,9 @@ cell_box(const struct rf_model *m, const double *x, double *lo, double *hi,
 			ok = 0;
 			continue;
 		}
-		i = rf_lower_bound(m->cut[f], m->ncut[f], x[f]);
+		i = near != NULL && f < RF_COMPILE_MAXDIM ?
+		    lower_bound_near(m->cut[f], m->ncut[f], x[f], near[f]) :
+		    rf_lower_bound(m->cut[f], m->ncut[f], x[f]);
 		lo[f] = i > 0 ? m->cut[f][i - 1] : -HUGE_VAL;
 		hi[f] = i < m->ncut[f] ? m->cut[f][i] : HUGE_VAL;
 		if (k != NULL && f < RF_COMPILE_MAXDIM)
@@ -62,7 +96,7 @@ rf_predict_box(const struct rf_model *m, const double *x, double *lo,
 			lo[f] = hi[f] = NUM_NAN;
 		return rf_predict(m, x);
 	}
-	cell_box(m, x, lo, hi, NULL);
+	cell_box(m, x, lo, hi, NULL, NULL);
 	return rf_predict(m, x);
 }
 
@@ -72,6 +106,7 @@ rf_memo_clear(struct rf_memo *c)
 	size_t i;
 
 	memset(c->key, 0, sizeof(c->key));
+	memset(c->near, 0, sizeof(c->near));
 	for (i = 0; i < RF_MEMO_SIZE; i++)
 		c->val[i] = NUM_NAN;
 	c->of = NULL;
@@ -140,8 +175,10 @@ rf_predict_memo(const struct rf_model *m, const double *x, double *lo,
 	size_t f, slot;
 
 	if (memo == NULL || m->p > RF_COMPILE_MAXDIM ||
-	    m->prm.smooth != RF_SMOOTH_NONE || !cell_box(m, x, lo, hi, k))
+	    m->prm.smooth != RF_SMOOTH_NONE ||
+	    !cell_box(m, x, lo, hi, k, memo->near))
 		return rf_predict_box(m, x, lo, hi);
+	memcpy(memo->near, k, sizeof(k));
 	for (f = 0; f < m->p; f++)
 		h = (h ^ k[f]) * 0x9e3779b97f4a7c15u;
 	slot = (size_t)(h >> 51) & (RF_MEMO_SIZE - 1);

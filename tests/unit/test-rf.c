@@ -454,18 +454,22 @@ test_box_memo(void)
 	rf_memo_clear(&memo);
 	rng_seed(&r, 3, 0);
 	for (i = 0; i < n; i++) {
-		double lo[2], hi[2], v, c[2];
+		double lo[2], hi[2], ml[2], mh[2], v, c[2];
+		/* a random walk: small steps revisit cells; now and then a
+		 * jump (the memo's search starts at the last cell) */
+		double jump = i % 500 == 499 ? 12 : 0.4;
 
-		/* a random walk: small steps revisit cells */
-		x[0] += (rng_uniform(&r) - 0.5) * 0.4;
-		x[1] += (rng_uniform(&r) - 0.5) * 0.4;
+		x[0] += (rng_uniform(&r) - 0.5) * jump;
+		x[1] += (rng_uniform(&r) - 0.5) * jump;
 		v = rf_predict_box(m, x, lo, hi);
 		inside += lo[0] < x[0] && x[0] <= hi[0] && lo[1] < x[1] &&
 		    x[1] <= hi[1];
 		c[0] = isinf(hi[0]) ? x[0] + 1 : hi[0];
 		c[1] = isinf(lo[1]) ? x[1] - 1 : nextafter(lo[1], HUGE_VAL);
 		same += rf_predict(m, c) == v;
-		memo_ok += rf_predict_memo(m, x, lo, hi, &memo) == v;
+		memo_ok += rf_predict_memo(m, x, ml, mh, &memo) == v &&
+		    ml[0] == lo[0] && ml[1] == lo[1] && mh[0] == hi[0] &&
+		    mh[1] == hi[1];
 		/* a corner, on a threshold: the kept leaf boxes must take it
 		 * as the walk does */
 		corner_ok += rf_predict_memo(m, c, lo, hi, &memo) ==
@@ -473,7 +477,8 @@ test_box_memo(void)
 	}
 	CHECK(inside == n, "the cell box holds the query");
 	CHECK(same == n, "the forest is constant on the cell box");
-	CHECK(memo_ok == n, "the cell memo answers as the trees do");
+	CHECK(memo_ok == n, "the cell memo answers as the trees do, with the "
+	    "same cell");
 	CHECK(corner_ok == n, "the memo's kept leaves answer as the trees do "
 	    "on a threshold");
 	x[0] = NUM_NAN;
