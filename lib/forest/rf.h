@@ -109,8 +109,9 @@ void rf_build_cuts(struct rf_model *m);
  * lo[f] < x[f] <= hi[f] for every input f (-HUGE_VAL and HUGE_VAL past
  * the outer thresholds).  rf_predict gives the same value anywhere in
  * the box, so a caller whose next query stays inside can keep it.  Needs
- * rf_build_cuts (else, and for a NaN input, the bounds are NaN: an empty
- * box).  Allocates nothing; safe from several threads.
+ * rf_build_cuts, or a compile refused after sorting the thresholds (the
+ * loader's: it keeps them), else, and for a NaN input, the bounds are
+ * NaN: an empty box.  Allocates nothing; safe from several threads.
  */
 double rf_predict_box(const struct rf_model *m, const double *x,
     double *lo, double *hi);

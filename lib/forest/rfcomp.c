@@ -28,6 +28,7 @@ static int table_size(const size_t *nt, size_t p, size_t *stride,
 static int bound_refuses(struct rf_model *m, size_t max_bytes,
     size_t max_work);
 static int thresholds(struct rf_model *m, struct rf_table *t);
+static void keep_cuts(struct rf_model *m, struct rf_table *tb);
 static void fill_leaf(struct rf_table *tb, const struct box *b, double v,
     double inv);
 static void fill_tree(struct rf_table *tb, const struct rf_tree *tree,
@@ -153,6 +154,25 @@ thresholds(struct rf_model *m, struct rf_table *tb)
 	return 1;
 }
 
+/* A refused table's sorted thresholds become m's grid (rf_build_cuts)
+ * when it has none: a caller asking for the grid next (mvem-sim) need
+ * not sort them again. */
+static void
+keep_cuts(struct rf_model *m, struct rf_table *tb)
+{
+	size_t f;
+
+	if (m->cut != NULL)
+		return;
+	m->cut = ecalloc(m->p, sizeof(*m->cut));
+	m->ncut = ecalloc(m->p, sizeof(*m->ncut));
+	for (f = 0; f < m->p; f++) {
+		m->cut[f] = tb->t[f];
+		m->ncut[f] = tb->nt[f];
+		tb->t[f] = NULL;
+	}
+}
+
 size_t
 rf_lower_bound(const double *t, size_t n, double x)
 {
@@ -262,6 +282,7 @@ rf_compile_work(struct rf_model *m, size_t max_bytes, size_t max_work)
 	tb->dim = m->p;
 	if (!thresholds(m, tb) || tb->bytes > max_bytes ||
 	    tb->cells > max_work / m->ntrees) {
+		keep_cuts(m, tb);
 		rf_table_free(tb);
 		return 0;
 	}
