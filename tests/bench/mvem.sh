@@ -55,23 +55,27 @@ for s in $srcs; do
 done
 
 # The whole command for 600 s (process start, model load, output): the
-# issue's measure, medians of 3.
+# issue's measure.  A run takes about 0.1 s, near the 0.01 s resolution
+# of time(1): each sample times 5 runs in a row, the median of 5 samples
+# divided by 5.
 awk 'BEGIN { print "t_s,n_set_rpm,load_kw"
 	for (i = 0; i <= 60; i++) printf "%d,1500,%g\n", 10 * i,
 	    150 + 300 * ((i * 37) % 11) / 10 }' > "$w/600.csv"
 echo
-echo "600 s of generator load steps from the command line (medians of 3)"
+echo "600 s of generator load steps from the command line (per run:"
+echo "median of 5 samples of 5 runs each)"
 printf '%-6s %9s %9s %9s %9s\n' source wall_s cpu_s rtf_wall rtf_cpu
 for s in $srcs; do
-	for k in 1 2 3; do
-		wall mvem-sim -e "$E" --eta "$s" --load-mode generator "$w/600.csv"
+	for k in 1 2 3 4 5; do
+		wall sh -c 'for i in 1 2 3 4 5; do mvem-sim "$@" || exit 1; done' \
+		    sh -e "$E" --eta "$s" --load-mode generator "$w/600.csv"
 		echo
 	done > "$w/t600"
-	wm=$(cut -d' ' -f1 "$w/t600" | sort -n | sed -n 2p)
-	cm=$(cut -d' ' -f2 "$w/t600" | sort -n | sed -n 2p)
-	echo "${s%%:*} $wm $cm" | awk '{ w = $2 > 0 ? $2 : 1e-3
-	    c = $3 > 0 ? $3 : 1e-3
-	    printf "%-6s %9.3f %9.3f %9.0f %9.0f\n", $1, $2, $3, 600 / w, 600 / c }'
+	wm=$(cut -d' ' -f1 "$w/t600" | sort -n | sed -n 3p)
+	cm=$(cut -d' ' -f2 "$w/t600" | sort -n | sed -n 3p)
+	echo "${s%%:*} $wm $cm" | awk '{ w = $2 > 0 ? $2 / 5 : 1e-3
+	    c = $3 > 0 ? $3 / 5 : 1e-3
+	    printf "%-6s %9.4f %9.4f %9.0f %9.0f\n", $1, w, c, 600 / w, 600 / c }'
 done
 
 echo
