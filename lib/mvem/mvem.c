@@ -123,6 +123,7 @@ static void air_path(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o);
 static void fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o);
+static void brake_out(struct mvem_out *o);
 
 /* A path named in the engine file, relative to the file's directory. */
 static char *
@@ -686,8 +687,6 @@ fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
 	o->t_f_nm = eng_friction_torque_nm(p->eng, o->n_rpm);
 	o->t_e_nm = o->t_i_nm - o->t_f_nm;
 	o->pe_w = o->t_e_nm * w;
-	o->bsfc_g_kwh = o->pe_w > 0 ? 3.6e9 * o->mf_kg_s / o->pe_w :
-	    (double)NAN;
 	o->t_load_nm = in->mode == MVEM_FREE ? load_torque(p, in, w) :
 	    o->t_e_nm;
 	if (in->mode == MVEM_SPEED) {
@@ -713,12 +712,20 @@ void
 mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o)
 {
-	struct mvem_out tmp;
+	struct mvem_out tmp, *v = o != NULL ? o : &tmp;
 
-	if (o == NULL)
-		o = &tmp;
-	air_path(p, in, x, dx, o);
-	fuel_to_crank(p, in, x, dx, o);
+	air_path(p, in, x, dx, v);
+	fuel_to_crank(p, in, x, dx, v);
+	if (o != NULL)	/* the RK stages read dx alone */
+		brake_out(o);
+}
+
+/* What only the caller reads, no derivative: the BSFC (E9). */
+static void
+brake_out(struct mvem_out *o)
+{
+	o->bsfc_g_kwh = o->pe_w > 0 ? 3.6e9 * o->mf_kg_s / o->pe_w :
+	    (double)NAN;
 }
 
 int
@@ -733,6 +740,7 @@ mvem_deriv_inputs(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o)
 {
 	fuel_to_crank(p, in, x, dx, o);
+	brake_out(o);
 }
 
 const char *
