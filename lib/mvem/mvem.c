@@ -114,8 +114,10 @@ static void exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
     struct mvem_out *o);
 static double fuel_actuator(const struct mvem_par *p,
     const struct mvem_in *in, const double *x, struct mvem_out *o);
-static void turbine(const struct mvem_par *p, double p_im, double p_em,
-    double w_tc, double t_t, struct mvem_out *o);
+static void turbine_state(const struct mvem_par *p, double p_im,
+    double p_em, struct mvem_out *o);
+static void turbine(const struct mvem_par *p, double w_tc, double t_t,
+    struct mvem_out *o);
 static double load_torque(const struct mvem_par *p, const struct mvem_in *in,
     double w);
 static double crank_speed(const struct mvem_in *in, const double *x);
@@ -590,28 +592,42 @@ mvem_turb_flow(const struct mvem_par *p, double pi)
 	return sqrt(1 - pow(pi, p->t_kexp));
 }
 
-/* (E11): turbine (ellipse flow law, linear near Pi = 1) and wastegate. */
+/* (E11), what the state alone sets: the turbine's pressure ratio and
+ * flow law (ellipse, linear near Pi = 1), its isentropic drop and the
+ * wastegate's opening. */
 static void
-turbine(const struct mvem_par *p, double p_im, double p_em, double w_tc,
-    double t_t, struct mvem_out *o)
+turbine_state(const struct mvem_par *p, double p_im, double p_em,
+    struct mvem_out *o)
 {
-	double pi = p->p_es / p_em, f, dh, a, uwg;
+	double pi = p->p_es / p_em, f, uwg;
 
 	if (pi <= p->t_pilin)
 		f = mvem_turb_flow(p, pi);
 	else
 		f = pi < 1 ? p->t_flin * (1 - pi) / (1 - p->t_pilin) : 0;
 	o->pi_t = pi;
-	o->t_t = t_t;
-	a = p_em * f / sqrt(p->r_e * t_t);
-	o->w_t = p->t_area * a;
+	o->pf_t = p_em * f;
 	/* the wastegate opens smoothly over its band (a cubic, continuous
 	 * in slope at both ends: a kink would cost RK4 its order) */
 	uwg = clampd((p_im - p->wg_p_open) /
 	    (p->wg_p_full - p->wg_p_open), 0, 1);
-	uwg = uwg * uwg * (3 - 2 * uwg);
-	o->w_wg = p->wg_area > 0 ? uwg * p->wg_area * a : 0;
-	dh = pi < 1 ? p->cp_e * t_t * (1 - pow(pi, p->ke)) : 0;
+	o->u_wg = uwg * uwg * (3 - 2 * uwg);
+	o->dh_t = pi < 1 ? 1 - pow(pi, p->ke) : 0;
+}
+
+/* (E11): turbine and wastegate flows, efficiency and power at the inlet
+ * temperature t_t, after turbine_state. */
+static void
+turbine(const struct mvem_par *p, double w_tc, double t_t,
+    struct mvem_out *o)
+{
+	double dh, a;
+
+	o->t_t = t_t;
+	a = o->pf_t / sqrt(p->r_e * t_t);
+	o->w_t = p->t_area * a;
+	o->w_wg = p->wg_area > 0 ? o->u_wg * p->wg_area * a : 0;
+	dh = o->pi_t < 1 ? p->cp_e * t_t * o->dh_t : 0;
 	o->bsr = p->t_r * maxd(w_tc, 0) / sqrt(2 * dh + 1e-6);
 	o->eta_t = clampd(p->t_etamax - p->t_cm * (o->bsr - p->t_bsropt) *
 	    (o->bsr - p->t_bsropt), 0.30, 0.90);
@@ -645,9 +661,10 @@ crank_speed(const struct mvem_in *in, const double *x)
 	    in->n_set_rpm * NUM_PI / 30;
 }
 
-/* (E1)-(E5): the air path at x, which no input but the crank speed
- * enters: compressor, cooler, cylinder air, and the derivatives of p_im
- * and W_c. */
+/* (E1)-(E5) and part of (E11): the air path at x, which no input but
+ * the crank speed enters: compressor, cooler, cylinder air, the
+ * turbine's flow law and the wastegate, and the derivatives of p_im and
+ * W_c. */
 static void
 air_path(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o)
@@ -662,6 +679,7 @@ air_path(const struct mvem_par *p, const struct mvem_in *in,
 	else
 		compressor(p, p_im, x[MVEM_WTC], o);
 	cylinder_air(p, p_im, p_em, o);
+	turbine_state(p, p_im, p_em, o);
 	dx[MVEM_PIM] = p->r_a * o->t_im * (o->w_c - o->w_e) / p->v_im; /* E5 */
 	dx[MVEM_WCS] = dwcs;
 }
@@ -672,15 +690,14 @@ static void
 fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o)
 {
-	double w = crank_speed(in, x), p_im = maxd(x[MVEM_PIM], P_GUARD);
-	double p_em = maxd(x[MVEM_PEM], P_GUARD), q, dxi, dqact, pref;
+	double w = crank_speed(in, x), q, dxi, dqact, pref;
 
 	q = fuel(p, in, x, o, &dxi);
 	set_fuel(p, in, q, o);
 	exhaust_temp(p, in, o);
 	dqact = fuel_actuator(p, in, x, o);
 	/* the optional thermal lag: the turbine sees the manifold's T_emd */
-	turbine(p, p_im, p_em, x[MVEM_WTC], p->tem_tau_s > 0 ?
+	turbine(p, x[MVEM_WTC], p->tem_tau_s > 0 ?
 	    maxd(x[MVEM_TEMD], 200) : o->t_em, o);
 	/* (E9), paper Eq. 9 and Eq. 11-13 */
 	o->t_i_nm = o->eta_i * p->hu_j_kg * o->mf_kg_s / maxd(w, 1);

@@ -263,6 +263,11 @@ struct mvem_out {
 	double pi_c, eta_c, mu, n_corr, w_c, t_c, p_c_w, t_im;
 	double q_cmd_pu;	/* fuel command (q_pu without actuator lag) */
 	double eta_v, w_e, t_em, pi_t, eta_t, bsr, w_t, w_wg, p_t_w;
+	double pf_t;		/* [Pa] p_em times the turbine's flow
+				   function (E11) */
+	double dh_t;		/* [-] 1 - Pi_t^((gamma_e - 1) / gamma_e): the
+				   isentropic drop over cp_e T_t (E11) */
+	double u_wg;		/* [-] wastegate opening, 0 to 1 (E11) */
 	double t_t;		/* turbine inlet: t_em, or the lagged T_emd */
 	double pi_gap;		/* with a left branch: the speed line's Pi at
 				   the flow state minus p_c / p_af, 0 in
@@ -289,7 +294,8 @@ int mvem_same_air(const struct mvem_in *a, const struct mvem_in *b);
  * mvem_deriv at the same x under new inputs in, where dx and o hold
  * mvem_deriv's results at x under inputs that mvem_same_air calls equal
  * to in: the air path (E1-E5: o's compressor, cooler and cylinder air,
- * dx of p_im and W_c) is kept, the rest recomputed; the results are
+ * dx of p_im and W_c; of E11 the turbine's flow law and the wastegate
+ * opening) is kept, the rest recomputed; the results are
  * those of mvem_deriv(p, in, x, dx, o).
  */
 void mvem_deriv_inputs(const struct mvem_par *p, const struct mvem_in *in,
