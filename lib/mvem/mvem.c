@@ -92,6 +92,8 @@ static char *engine_path(const struct eng *e, const char *v);
 static struct table *load_comp_table(const struct eng *e, enum eng_key k,
     double zmax);
 static double zero_flow_pr(const struct mvem_par *p, double y);
+static double pi_line_at(const struct mvem_par *p, double m, double n,
+    double pimax, double mmax, double *slope);
 static void compressor_out(const struct mvem_par *p, struct mvem_out *o);
 static void ellipse_out(const struct mvem_par *p, struct mvem_out *o);
 static void tabulated_compressor(const struct mvem_par *p,
@@ -112,10 +114,18 @@ static void exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
     struct mvem_out *o);
 static double fuel_actuator(const struct mvem_par *p,
     const struct mvem_in *in, const double *x, struct mvem_out *o);
-static void turbine(const struct mvem_par *p, double p_im, double p_em,
-    double w_tc, double t_t, struct mvem_out *o);
+static void turbine_state(const struct mvem_par *p, double p_im,
+    double p_em, struct mvem_out *o);
+static void turbine(const struct mvem_par *p, double w_tc, double t_t,
+    struct mvem_out *o);
 static double load_torque(const struct mvem_par *p, const struct mvem_in *in,
     double w);
+static double crank_speed(const struct mvem_in *in, const double *x);
+static void air_path(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o);
+static void fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o);
+static void brake_out(struct mvem_out *o);
 
 /* A path named in the engine file, relative to the file's directory. */
 static char *
@@ -247,6 +257,7 @@ mvem_par_derive(struct mvem_par *p)
 	p->k_we = p->vd_m3 / (120 * p->r_a);
 	p->k_smoke = 120 / (p->z * p->lambda_min * p->afs * p->q_r_kg);
 	p->hu_cpe = p->hu_j_kg / p->cp_e;
+	p->t_flin = mvem_turb_flow(p, p->t_pilin);
 }
 
 void
@@ -311,7 +322,17 @@ mvem_comp_pi_line(const struct mvem_par *p, double m, double wc,
     double *slope)
 {
 	double n = wc * p->inv_wn, pimax = mvem_comp_pimax(p, wc);
-	double mmax = mvem_comp_mmax(p, n), mu_s, ms, x, r, d, pi, sl;
+
+	return pi_line_at(p, m, n, pimax, mvem_comp_mmax(p, n), slope);
+}
+
+/* mvem_comp_pi_line at corrected speed n with its Pi_max and m_max known
+ * (the model needs them again: computed once per evaluation). */
+static double
+pi_line_at(const struct mvem_par *p, double m, double n, double pimax,
+    double mmax, double *slope)
+{
+	double mu_s, ms, x, r, d, pi, sl;
 
 	mu_s = clampd(p->c_peak0 + p->c_peak1 * (n - 1), 0, 0.9);
 	ms = mu_s * mmax;
@@ -348,12 +369,14 @@ compressor_state(const struct mvem_par *p, double p_im, double w_tc,
     double w_cs, struct mvem_out *o)
 {
 	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf, m = w_cs / p->k_wc;
-	double mmax, slope, eps;
+	double mmax, pimax, slope, eps;
 
 	o->pi_c = maxd(p_im * p->k_pic, 1);
 	o->n_corr = wc * p->inv_wn;
 	mmax = mvem_comp_mmax(p, o->n_corr);
-	o->pi_gap = mvem_comp_pi_line(p, m, wc, &slope) - o->pi_c;
+	pimax = mvem_comp_pimax(p, wc);
+	o->pi_gap = pi_line_at(p, m, o->n_corr, pimax, mmax, &slope) -
+	    o->pi_c;
 	o->mu = clampd(m / mmax, 0, 1);
 	o->w_c = w_cs;
 	ellipse_out(p, o);
@@ -361,7 +384,7 @@ compressor_state(const struct mvem_par *p, double p_im, double w_tc,
 	 * where the slope is held above eps, 5 % of Pi_max over m_max:
 	 * flatter, the manifold's pressure would be pinned too stiffly for
 	 * the explicit integrator */
-	eps = 0.05 * mvem_comp_pimax(p, wc) / mmax;
+	eps = 0.05 * pimax / mmax;
 	if (slope <= 0)
 		return o->pi_gap * p->k_wc / (p->c_tau_r * (eps - slope));
 	/* no flow backwards: deep surge is not modelled */
@@ -569,30 +592,42 @@ mvem_turb_flow(const struct mvem_par *p, double pi)
 	return sqrt(1 - pow(pi, p->t_kexp));
 }
 
-/* (E11): turbine (ellipse flow law, linear near Pi = 1) and wastegate. */
+/* (E11), what the state alone sets: the turbine's pressure ratio and
+ * flow law (ellipse, linear near Pi = 1), its isentropic drop and the
+ * wastegate's opening. */
 static void
-turbine(const struct mvem_par *p, double p_im, double p_em, double w_tc,
-    double t_t, struct mvem_out *o)
+turbine_state(const struct mvem_par *p, double p_im, double p_em,
+    struct mvem_out *o)
 {
-	double pi = p->p_es / p_em, f, fl, dh, a, uwg;
+	double pi = p->p_es / p_em, f, uwg;
 
 	if (pi <= p->t_pilin)
 		f = mvem_turb_flow(p, pi);
-	else {
-		fl = mvem_turb_flow(p, p->t_pilin);
-		f = pi < 1 ? fl * (1 - pi) / (1 - p->t_pilin) : 0;
-	}
+	else
+		f = pi < 1 ? p->t_flin * (1 - pi) / (1 - p->t_pilin) : 0;
 	o->pi_t = pi;
-	o->t_t = t_t;
-	a = p_em * f / sqrt(p->r_e * t_t);
-	o->w_t = p->t_area * a;
+	o->pf_t = p_em * f;
 	/* the wastegate opens smoothly over its band (a cubic, continuous
 	 * in slope at both ends: a kink would cost RK4 its order) */
 	uwg = clampd((p_im - p->wg_p_open) /
 	    (p->wg_p_full - p->wg_p_open), 0, 1);
-	uwg = uwg * uwg * (3 - 2 * uwg);
-	o->w_wg = p->wg_area > 0 ? uwg * p->wg_area * a : 0;
-	dh = pi < 1 ? p->cp_e * t_t * (1 - pow(pi, p->ke)) : 0;
+	o->u_wg = uwg * uwg * (3 - 2 * uwg);
+	o->dh_t = pi < 1 ? 1 - pow(pi, p->ke) : 0;
+}
+
+/* (E11): turbine and wastegate flows, efficiency and power at the inlet
+ * temperature t_t, after turbine_state. */
+static void
+turbine(const struct mvem_par *p, double w_tc, double t_t,
+    struct mvem_out *o)
+{
+	double dh, a;
+
+	o->t_t = t_t;
+	a = o->pf_t / sqrt(p->r_e * t_t);
+	o->w_t = p->t_area * a;
+	o->w_wg = p->wg_area > 0 ? o->u_wg * p->wg_area * a : 0;
+	dh = o->pi_t < 1 ? p->cp_e * t_t * o->dh_t : 0;
 	o->bsr = p->t_r * maxd(w_tc, 0) / sqrt(2 * dh + 1e-6);
 	o->eta_t = clampd(p->t_etamax - p->t_cm * (o->bsr - p->t_bsropt) *
 	    (o->bsr - p->t_bsropt), 0.30, 0.90);
@@ -617,40 +652,58 @@ load_torque(const struct mvem_par *p, const struct mvem_in *in, double w)
 	}
 }
 
-void
-mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
+/* The crank speed [rad/s] the inputs give at x: the state with the crank
+ * free, else the imposed speed. */
+static double
+crank_speed(const struct mvem_in *in, const double *x)
+{
+	return in->mode == MVEM_FREE ? maxd(x[MVEM_WE], 0) :
+	    in->n_set_rpm * NUM_PI / 30;
+}
+
+/* (E1)-(E5) and part of (E11): the air path at x, which no input but
+ * the crank speed enters: compressor, cooler, cylinder air, the
+ * turbine's flow law and the wastegate, and the derivatives of p_im and
+ * W_c. */
+static void
+air_path(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o)
 {
-	struct mvem_out tmp;
-	double w, p_im = maxd(x[MVEM_PIM], P_GUARD);
-	double p_em = maxd(x[MVEM_PEM], P_GUARD), q, dxi, dqact, pref;
-	double dwcs = 0;
+	double p_im = maxd(x[MVEM_PIM], P_GUARD);
+	double p_em = maxd(x[MVEM_PEM], P_GUARD), dwcs = 0;
 
-	if (o == NULL)
-		o = &tmp;
-	w = in->mode == MVEM_FREE ? maxd(x[MVEM_WE], 0) :
-	    in->n_set_rpm * NUM_PI / 30;
-	o->n_rpm = RPM(w);
+	o->n_rpm = RPM(crank_speed(in, x));
 	o->pi_gap = 0;
 	if (p->c_state)
 		dwcs = compressor_state(p, p_im, x[MVEM_WTC], x[MVEM_WCS], o);
 	else
 		compressor(p, p_im, x[MVEM_WTC], o);
 	cylinder_air(p, p_im, p_em, o);
+	turbine_state(p, p_im, p_em, o);
+	dx[MVEM_PIM] = p->r_a * o->t_im * (o->w_c - o->w_e) / p->v_im; /* E5 */
+	dx[MVEM_WCS] = dwcs;
+}
+
+/* (E6)-(E14) after air_path: fuel, exhaust, turbine, torques and the
+ * other derivatives. */
+static void
+fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o)
+{
+	double w = crank_speed(in, x), q, dxi, dqact, pref;
+
 	q = fuel(p, in, x, o, &dxi);
 	set_fuel(p, in, q, o);
 	exhaust_temp(p, in, o);
 	dqact = fuel_actuator(p, in, x, o);
 	/* the optional thermal lag: the turbine sees the manifold's T_emd */
-	turbine(p, p_im, p_em, x[MVEM_WTC], p->tem_tau_s > 0 ?
+	turbine(p, x[MVEM_WTC], p->tem_tau_s > 0 ?
 	    maxd(x[MVEM_TEMD], 200) : o->t_em, o);
 	/* (E9), paper Eq. 9 and Eq. 11-13 */
 	o->t_i_nm = o->eta_i * p->hu_j_kg * o->mf_kg_s / maxd(w, 1);
 	o->t_f_nm = eng_friction_torque_nm(p->eng, o->n_rpm);
 	o->t_e_nm = o->t_i_nm - o->t_f_nm;
 	o->pe_w = o->t_e_nm * w;
-	o->bsfc_g_kwh = o->pe_w > 0 ? 3.6e9 * o->mf_kg_s / o->pe_w :
-	    (double)NAN;
 	o->t_load_nm = in->mode == MVEM_FREE ? load_torque(p, in, w) :
 	    o->t_e_nm;
 	if (in->mode == MVEM_SPEED) {
@@ -662,7 +715,6 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 	}
 	dx[MVEM_WE] = in->mode == MVEM_FREE ?
 	    (o->t_e_nm - o->t_load_nm) / p->j_e : 0;
-	dx[MVEM_PIM] = p->r_a * o->t_im * (o->w_c - o->w_e) / p->v_im; /* E5 */
 	dx[MVEM_PEM] = p->r_e * o->t_t *
 	    (o->w_e + o->mf_kg_s - o->w_t - o->w_wg) / p->v_em;	/* E12 */
 	dx[MVEM_WTC] = (o->p_t_w - o->p_c_w) /
@@ -671,7 +723,41 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 	dx[MVEM_QACT] = dqact;
 	dx[MVEM_TEMD] = p->tem_tau_s > 0 ? (o->t_em - x[MVEM_TEMD]) /
 	    p->tem_tau_s : 0;
-	dx[MVEM_WCS] = dwcs;
+}
+
+void
+mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o)
+{
+	struct mvem_out tmp, *v = o != NULL ? o : &tmp;
+
+	air_path(p, in, x, dx, v);
+	fuel_to_crank(p, in, x, dx, v);
+	if (o != NULL)	/* the RK stages read dx alone */
+		brake_out(o);
+}
+
+/* What only the caller reads, no derivative: the BSFC (E9). */
+static void
+brake_out(struct mvem_out *o)
+{
+	o->bsfc_g_kwh = o->pe_w > 0 ? 3.6e9 * o->mf_kg_s / o->pe_w :
+	    (double)NAN;
+}
+
+int
+mvem_same_air(const struct mvem_in *a, const struct mvem_in *b)
+{
+	return (a->mode == MVEM_FREE) == (b->mode == MVEM_FREE) &&
+	    (a->mode == MVEM_FREE || a->n_set_rpm == b->n_set_rpm);
+}
+
+void
+mvem_deriv_inputs(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o)
+{
+	fuel_to_crank(p, in, x, dx, o);
+	brake_out(o);
 }
 
 const char *

@@ -200,6 +200,8 @@ struct mvem_par {
 	double k_smoke;		/* [s/(kg min)] 120 / (z lambda_min AFs
 				   q_r): q_smoke = W_e k_smoke / n (E6) */
 	double hu_cpe;		/* [K] Hu / cp_e (E10) */
+	double t_flin;		/* [-] the flow function at Pi_lin,
+				   sqrt(1 - Pi_lin^K) (E11) */
 };
 
 /*
@@ -238,7 +240,7 @@ double mvem_comp_pi_line(const struct mvem_par *p, double m, double wc,
 
 void mvem_par_free(struct mvem_par *p);
 
-/* Recompute the derived constants of p (ka .. hu_cpe) after a change of
+/* Recompute the derived constants of p (ka .. t_flin) after a change of
  * its parameters (mvem-fit sets them one by one). */
 void mvem_par_derive(struct mvem_par *p);
 
@@ -261,6 +263,11 @@ struct mvem_out {
 	double pi_c, eta_c, mu, n_corr, w_c, t_c, p_c_w, t_im;
 	double q_cmd_pu;	/* fuel command (q_pu without actuator lag) */
 	double eta_v, w_e, t_em, pi_t, eta_t, bsr, w_t, w_wg, p_t_w;
+	double pf_t;		/* [Pa] p_em times the turbine's flow
+				   function (E11) */
+	double dh_t;		/* [-] 1 - Pi_t^((gamma_e - 1) / gamma_e): the
+				   isentropic drop over cp_e T_t (E11) */
+	double u_wg;		/* [-] wastegate opening, 0 to 1 (E11) */
 	double t_t;		/* turbine inlet: t_em, or the lagged T_emd */
 	double pi_gap;		/* with a left branch: the speed line's Pi at
 				   the flow state minus p_c / p_af, 0 in
@@ -276,6 +283,22 @@ struct mvem_out {
  * gives finite results; the caller checks the domain.
  */
 void mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o);
+
+/* 1 when inputs a and b give the same crank speed at any state (both
+ * with the crank free, or the same imposed speed): the air path (E1-E5)
+ * of a state is then the same under both. */
+int mvem_same_air(const struct mvem_in *a, const struct mvem_in *b);
+
+/*
+ * mvem_deriv at the same x under new inputs in, where dx and o hold
+ * mvem_deriv's results at x under inputs that mvem_same_air calls equal
+ * to in: the air path (E1-E5: o's compressor, cooler and cylinder air,
+ * dx of p_im and W_c; of E11 the turbine's flow law and the wastegate
+ * opening) is kept, the rest recomputed; the results are
+ * those of mvem_deriv(p, in, x, dx, o).
+ */
+void mvem_deriv_inputs(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o);
 
 /* The turbine's flow function sqrt(1 - Pi^K) (E11) at the pressure ratio
