@@ -143,6 +143,7 @@ static const char help[] =
 "                          a terminal); --no-progress never\n"
 "      --smooth            smooth forest: local linear or quadratic, on OOB,\n"
 "                          of --split mixed trees unless --split is given\n"
+"                          (or of a quadratic trend's residuals, on OOB)\n"
 "      --local K           local regression on the forest weights: linear,\n"
 "                          quadratic (the penalty chosen on OOB)\n"
 "      --leaf K            leaf model: constant (default) or linear\n"

@@ -319,6 +319,8 @@ struct rf_fit {
 				   the input is permuted, or NULL */
 	uint32_t *inbag;	/* ntrees * n bootstrap counts, or NULL */
 	size_t nodes;		/* total nodes */
+	int trend;		/* 1: the trees split the residuals of a
+				   global quadratic (rf_smooth_train) */
 };
 
 /*
@@ -330,6 +332,30 @@ struct rf_fit {
 struct rf_model *rf_train(const struct rf_data *d,
     const struct rf_params *prm, struct rf_fit *fit);
 void rf_fit_free(struct rf_fit *fit);
+
+/*
+ * Grow a forest on d with prm and make it smooth (rf_smooth_choose with
+ * kinds, penalty, penalty2).  When the penalties are chosen (penalty
+ * NaN), kinds has LINEAR or QUADRATIC and d has at most
+ * RF_SMOOTH_TREND_ROWS rows and RF_SMOOTH_KERNEL_MAXP inputs, a second
+ * forest, from the same seed, splits the residuals of the targets from
+ * their least-squares quadratic in the inputs (each scaled to [0, 1];
+ * the full-data regression that grf's local linear splits fall back to,
+ * Friedberg et al. 2020), its leaves holding the targets themselves, and
+ * is made smooth the same way; it is kept when its OOB MSE is lower.
+ * Sets fit (NULL or as rf_train's) to the model returned: OOB and
+ * training predictions, oob_mse, nodes, trend; importance and
+ * oob_mse_plain stay those of the forest on the targets.  The same for
+ * any nthreads.
+ */
+struct rf_model *rf_smooth_train(const struct rf_data *d,
+    const struct rf_params *prm, unsigned kinds, double penalty,
+    double penalty2, struct rf_fit *fit);
+
+/* Most training rows on which rf_smooth_train grows the residuals'
+ * forest (as the kernels: the choice is then cheap beside the forest;
+ * large sets keep the training time of one forest and its choice). */
+#define RF_SMOOTH_TREND_ROWS 1000
 
 /* Metadata of a model (as trained or loaded). */
 const struct rf_params *rf_model_params(const struct rf_model *m);

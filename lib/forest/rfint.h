@@ -148,6 +148,10 @@ void rf_honest_split(uint32_t *cnt, uint32_t *est, uint32_t *perm, size_t n,
 void rf_tree_draw(const struct rf_params *prm, size_t n, uint32_t *cnt,
     uint32_t *est, uint32_t *perm, struct rng *r);
 
+/* Make y (m->nrows) m's training targets, those its leaves average
+ * (rftrain.c): a forest grown on other targets then predicts these. */
+void rf_model_targets(struct rf_model *m, const double *y);
+
 /* The number of draws per tree for n rows. */
 size_t rf_draws(const struct rf_params *prm, size_t n);
 

@@ -243,24 +243,17 @@ put_penalty(struct csv_writer *w, const char *key, double x)
 		rf_put_kv(w, key, NULL, x);
 }
 
-/* Grow the forest, then make it smooth when asked (rf_smooth_choose):
- * fit's OOB and training predictions become the smooth forest's (unless
- * the plain forest won). */
+/* Grow the forest, smooth when asked (rf_smooth_train): fit's OOB and
+ * training predictions are then the smooth forest's (unless the plain
+ * forest won). */
 static struct rf_model *
 train(const struct rf_train_opts *o, const struct rf_data *d,
     const struct rf_params *prm, struct rf_fit *fit)
 {
-	struct rf_model *m = rf_train(d, prm, fit);
-
 	if (o->smooth == 0)
-		return m;
-	if (rf_smooth_choose(m, o->smooth, o->penalty, o->penalty2,
-	    prm->nthreads, fit != NULL ? fit->oob_pred : NULL) && fit != NULL) {
-		fit->oob_mse = rf_oob_mse(m);
-		rf_predict_rows_mt(m, d->x, d->n, fit->train_pred,
-		    prm->nthreads);
-	}
-	return m;
+		return rf_train(d, prm, fit);
+	return rf_smooth_train(d, prm, o->smooth, o->penalty, o->penalty2,
+	    fit);
 }
 
 static double
@@ -284,6 +277,8 @@ report(const struct rf_train_opts *o, const struct tab *t,
 	csv_writer_init(&w, out, o->delim, o->digits);
 	rf_put_kv(&w, "key", "value", 0);
 	put_params(&w, t, rf_model_params(m), o->smooth != 0);
+	if (o->smooth != 0)
+		rf_put_kv(&w, "trend", fit->trend ? "quadratic" : "none", 0);
 	rf_put_kv(&w, "rows", NULL, (double)t->n);
 	rf_put_kv(&w, "train_rows", NULL, (double)t->ntrain);
 	rf_put_kv(&w, "test_rows", NULL, (double)t->ntest);

@@ -956,6 +956,23 @@ reduce(struct ctx *c, size_t t)
 	progress_show(&c->pg, "tree", t + 1, c->prm->ntrees);
 }
 
+void
+rf_model_targets(struct rf_model *m, const double *y)
+{
+	size_t i;
+
+	if (m->y == NULL)
+		m->y = ereallocarray(NULL, m->nrows, sizeof(*m->y));
+	memcpy(m->y, y, m->nrows * sizeof(*m->y));
+	m->ymin = m->ymax = y[0];
+	for (i = 1; i < m->nrows; i++) {
+		if (y[i] < m->ymin)
+			m->ymin = y[i];
+		if (y[i] > m->ymax)
+			m->ymax = y[i];
+	}
+}
+
 static struct rf_model *
 model_new(const struct rf_data *d, const struct rf_params *prm)
 {
@@ -970,15 +987,7 @@ model_new(const struct rf_data *d, const struct rf_params *prm)
 	m->prm = *prm;
 	m->prm.mtry = rf_mtry(prm, d->p);
 	m->nrows = d->n;
-	m->y = ereallocarray(NULL, d->n, sizeof(*m->y));
-	memcpy(m->y, d->y, d->n * sizeof(*m->y));
-	m->ymin = m->ymax = d->y[0];
-	for (i = 1; i < d->n; i++) {
-		if (d->y[i] < m->ymin)
-			m->ymin = d->y[i];
-		if (d->y[i] > m->ymax)
-			m->ymax = d->y[i];
-	}
+	rf_model_targets(m, d->y);
 	m->ntrees = prm->ntrees;
 	m->tree = ecalloc(prm->ntrees, sizeof(*m->tree));
 	m->nvals = ecalloc(d->p, sizeof(*m->nvals));

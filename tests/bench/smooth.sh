@@ -8,9 +8,10 @@
 # 0 skip the paper-engine truth and the large surface.  Installs nothing:
 # see the message printed when a reference is missing.
 # Methods: the paper's forest (plain), rf-train --smooth (the library
-# calls rf-train makes: rf_train of the mixed forest, then
-# rf_smooth_choose), smooth:b the same on the best-split forest (what
-# --smooth was before the mixed forest, and --smooth --split best is),
+# call rf-train makes: rf_smooth_train of the mixed forest), smooth:t
+# the same without the forest of the trend's residuals (what --smooth
+# was before it), smooth:b on the best-split forest (what --smooth was
+# before the mixed forest, and --smooth --split best is),
 # smooth:r and smooth:h on random-split and on honest trees, the single
 # variants, scikit-learn's GaussianProcessRegressor (constant x
 # anisotropic Matern 5/2 + white noise, 5 restarts) and R mgcv's
@@ -55,7 +56,7 @@ files() {
 	esac
 }
 
-METHODS="plain smooth:b smooth smooth:r smooth:h local-linear local-quadratic leaf-linear:l=5"
+METHODS="plain smooth:b smooth:t smooth smooth:r smooth:h local-linear local-quadratic leaf-linear:l=5"
 printf '%-30s %6s %-22s %8s %7s %7s\n' map points method mean_pct p95_pct max_pct
 for map in $MAPS; do
 	files "$map"
@@ -70,7 +71,7 @@ for map in $MAPS; do
 	awk -f "$D/agg.awk" "$work/$map.txt" "$work/$map.pred" > "$work/$map.agg"
 	awk -v map="$map" -v n="$npts" '{ printf "%-30s %6s %-22s %8s %7s %7s\n", map, n, $1, $2, $3, $4 }' "$work/$map.agg"
 	# where the errors sit: by load and speed, held-out mean in %
-	awk -v methods=plain,smooth:b,smooth,gp,gam -f "$D/where.awk" "$work/$map.txt" "$work/$map.pred"
+	awk -v methods=plain,smooth:b,smooth:t,smooth,gp,gam -f "$D/where.awk" "$work/$map.txt" "$work/$map.pred"
 	# the target: rf-train --smooth no worse than the better smoother
 	awk -v map="$map" '
 	    { mean[$1] = $2; p95[$1] = $3 }

@@ -1,4 +1,5 @@
-/* test-rfsmooth: the smooth forests' invariants (lib/forest/rfsmooth.c). */
+/* test-rfsmooth: the smooth forests' invariants (lib/forest/rfsmooth.c,
+ * rftrend.c). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -14,8 +15,9 @@
 #define ALL (1u << RF_SMOOTH_LINEAR | 1u << RF_SMOOTH_QUADRATIC | \
 	1u << RF_SMOOTH_LEAF)
 
-/* n rows of two inputs on a map-like box; y linear in them, or curved
- * with noise. */
+/* n rows of two inputs on a map-like box; y linear in them (shape 1),
+ * curved with noise (0), or a steep quadratic with a ripple and noise
+ * (2). */
 struct map {
 	size_t n;
 	double *x, *y;
@@ -24,7 +26,7 @@ struct map {
 };
 
 static void
-make_map(struct map *s, size_t n, int linear, uint64_t seed)
+make_map(struct map *s, size_t n, int shape, uint64_t seed)
 {
 	static char a[] = "n_rpm", b[] = "pe_kw";
 	struct rng r;
@@ -40,9 +42,13 @@ make_map(struct map *s, size_t n, int linear, uint64_t seed)
 
 		s->x[2 * i] = u;
 		s->x[2 * i + 1] = v;
-		s->y[i] = linear ? 0.3 + 2e-5 * u - 1e-4 * v :
-		    0.45 + 0.05 * sin(u / 400) * cos(v / 150) +
-		    0.002 * rng_normal(&r);
+		double zu = (u - 600) / 1400, zv = (v - 10) / 300;
+
+		s->y[i] = shape == 1 ? 0.3 + 2e-5 * u - 1e-4 * v :
+		    shape == 0 ? 0.45 + 0.05 * sin(u / 400) * cos(v / 150) +
+		    0.002 * rng_normal(&r) :
+		    0.2 + 0.3 * zv - 0.2 * zv * zv - 0.1 * (zu - 0.6) *
+		    (zu - 0.6) + 0.004 * sin(9 * zu) + 0.002 * rng_normal(&r);
 	}
 	s->names[0] = a;
 	s->names[1] = b;
@@ -374,6 +380,91 @@ test_kernel_limit(void)
 	free_map(&s);
 }
 
+/* rf_smooth_train of every kind on s, at nthreads, into f (or NULL). */
+static struct rf_model *
+smooth_train(const struct map *s, int nthreads, double penalty,
+    struct rf_fit *f)
+{
+	struct rf_params prm;
+
+	rf_params_default(&prm);
+	prm.importance = 0;
+	prm.nthreads = nthreads;
+	return rf_smooth_train(&s->d, &prm, ALL, penalty, penalty, f);
+}
+
+/* On this steep quadratic (rows of seed 1; on others the targets'
+ * forest wins as often, for a local quadratic fit takes the curve
+ * too) the trees of the residuals win, the same for 1 and 3 threads and
+ * with no fit; their leaves hold the targets (the
+ * training predictions are the model's, near the targets); the model
+ * survives its file. */
+static void
+test_trend(void)
+{
+	struct map s;
+	struct rf_model *a, *b, *c, *l;
+	struct rf_fit fa, fb;
+	char path[] = "/tmp/test-rftrend.rf";
+	size_t i, bad = 0;
+	double e = 0;
+
+	make_map(&s, 150, 2, 1);
+	a = smooth_train(&s, 1, NUM_NAN, &fa);
+	b = smooth_train(&s, 3, NUM_NAN, &fb);
+	c = smooth_train(&s, 2, NUM_NAN, NULL);
+	CHECK(fa.trend == 1 && rf_model_params(a)->smooth != RF_SMOOTH_NONE,
+	    "the forest of the residuals wins on a steep quadratic");
+	CHECK(fb.trend == fa.trend && fb.oob_mse == fa.oob_mse &&
+	    memcmp(fa.oob_pred, fb.oob_pred, s.n * sizeof(double)) == 0 &&
+	    worst(a, b, s.x, s.n) == 0 && worst(a, c, s.x, s.n) == 0,
+	    "the residuals' choice identical for -j 1, -j 3 and no fit");
+	for (i = 0; i < s.n; i++) {
+		double d = fabs(fa.train_pred[i] - s.y[i]) / s.y[i];
+
+		bad += fa.train_pred[i] != rf_predict(a, s.x + 2 * i);
+		e = d > e ? d : e;
+	}
+	CHECK(bad == 0 && e < 0.05 && fa.oob_mse == rf_oob_mse(a),
+	    "the residuals' forest predicts the targets");
+	rf_save(a, path);
+	l = rf_load(path);
+	CHECK(worst(l, a, s.x, s.n) == 0, "the residuals' forest survives "
+	    "its file");
+	remove(path);
+	rf_free(a);
+	rf_free(b);
+	rf_free(c);
+	rf_free(l);
+	rf_fit_free(&fa);
+	rf_fit_free(&fb);
+	free_map(&s);
+}
+
+/* No residuals' forest with a penalty given or past
+ * RF_SMOOTH_TREND_ROWS rows. */
+static void
+test_trend_limits(void)
+{
+	struct map s;
+	struct rf_model *m;
+	struct rf_fit f;
+
+	make_map(&s, 150, 2, 5);
+	m = smooth_train(&s, 2, 0.01, &f);
+	CHECK(f.trend == 0, "no residuals' forest with a penalty given");
+	rf_free(m);
+	rf_fit_free(&f);
+	free_map(&s);
+	make_map(&s, RF_SMOOTH_TREND_ROWS + 1, 2, 5);
+	m = smooth_train(&s, 2, NUM_NAN, &f);
+	CHECK(f.trend == 0, "no residuals' forest past "
+	    "RF_SMOOTH_TREND_ROWS rows");
+	rf_free(m);
+	rf_fit_free(&f);
+	free_map(&s);
+}
+
 static void
 test_names(void)
 {
@@ -397,6 +488,8 @@ main(void)
 	test_kernel_stump();
 	test_kernel_file();
 	test_kernel_limit();
+	test_trend();
+	test_trend_limits();
 	test_names();
 	return unit_done();
 }

@@ -3,12 +3,14 @@
  * usage: smoothcv data folds-out spec...
  * data: lines "x1 x2 y"; folds-out: gets "row rep fold" lines, the folds
  * every method shares; writes "spec,rep,row,pred" lines to stdout.
- * spec: plain | smooth (as rf-train --smooth, on the mixed forest) |
+ * spec: plain | smooth (as rf-train --smooth: rf_smooth_train on the
+ * mixed forest) |
  * local-linear | local-quadratic | leaf-linear,
  * then optional ":l=N" (min leaf), ":f=F" (sample fraction without
  * replacement), ":n=N" (trees), ":m=N" (mtry), ":L" (min leaf chosen on
  * OOB from 1, 3, 5, 10), ":b", ":r", ":x" (best, random or mixed split
- * points: rf-train --split), ":h" (honest trees), ":R=K" (the best and
+ * points: rf-train --split), ":h" (honest trees), ":t" (no forest of
+ * the trend's residuals: rf_train, then rf_smooth_choose), ":R=K" (the best and
  * the random forest, the random one kept when its OOB MSE is lower by K
  * standard errors).  SMOOTHCV_SEED (1000) is the first forest's seed. */
 #include <math.h>
@@ -26,6 +28,7 @@
 struct spec {
 	unsigned kinds;
 	int autoleaf;
+	int targets;		/* ":t": no residuals' forest */
 	double rule_se;		/* ":R=K": random cuts too, kept when
 				   their OOB MSE is lower by K standard
 				   errors; NaN: not tried */
@@ -42,6 +45,7 @@ parse_spec(const char *s, struct spec *sp)
 	sp->prm.importance = 0;
 	sp->kinds = 0;
 	sp->autoleaf = 0;
+	sp->targets = 0;
 	sp->rule_se = NAN;
 	snprintf(buf, sizeof(buf), "%s", s);
 	tok = strtok(save, ":");
@@ -74,6 +78,8 @@ parse_spec(const char *s, struct spec *sp)
 			split = RF_SPLIT_RANDOM;
 		else if (strcmp(tok, "b") == 0)
 			split = RF_SPLIT_BEST;
+		else if (strcmp(tok, "t") == 0)
+			sp->targets = 1;
 		else if (strcmp(tok, "h") == 0)
 			sp->prm.honest = 1;
 		else
@@ -128,10 +134,11 @@ fit(const struct rf_data *d, const struct spec *sp)
 			prm.minleaf = leaves[i % nl];
 		if (i >= nl)
 			prm.split_rule = RF_SPLIT_RANDOM;
-		m = rf_train(d, &prm, &ft);
+		m = sp->kinds != 0 && !sp->targets ? rf_smooth_train(d, &prm,
+		    sp->kinds, NAN, NAN, &ft) : rf_train(d, &prm, &ft);
 		memcpy(oob, ft.oob_pred, d->n * sizeof(double));
 		rf_fit_free(&ft);
-		if (sp->kinds != 0)
+		if (sp->kinds != 0 && sp->targets)
 			rf_smooth_choose(m, sp->kinds, NAN, NAN, 1, oob);
 		/* a random forest against a best-split one: by rule_se */
 		vs = i >= nl && rf_model_params(best)->split_rule ==
