@@ -352,6 +352,16 @@ struct rf_model *rf_smooth_train(const struct rf_data *d,
     const struct rf_params *prm, unsigned kinds, double penalty,
     double penalty2, struct rf_fit *fit);
 
+/*
+ * The residuals' forest of rf_smooth_train alone, made smooth: grown on d
+ * with prm (its importance, OOB curve and progress off), f (not NULL)
+ * its fit with the OOB predictions of the smooth forest and trend 1, for
+ * the caller to free; NULL (f empty) when the quadratic's terms are
+ * dependent or the plain forest won the choice.
+ */
+struct rf_model *rf_smooth_trend(const struct rf_data *d,
+    const struct rf_params *prm, unsigned kinds, struct rf_fit *f);
+
 /* Most training rows on which rf_smooth_train grows the residuals'
  * forest (as the kernels: the choice is then cheap beside the forest;
  * large sets keep the training time of one forest and its choice). */

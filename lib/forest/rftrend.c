@@ -80,10 +80,8 @@ trend_tried(const struct rf_data *d, unsigned kinds, double penalty)
 	    d->n <= RF_SMOOTH_TREND_ROWS && d->p <= RF_SMOOTH_KERNEL_MAXP;
 }
 
-/* The residuals' forest, smooth, with its fit in f (rf_fit_free'd by the
- * caller); NULL when it cannot be grown or the plain forest won. */
-static struct rf_model *
-trend_forest(const struct rf_data *d, const struct rf_params *prm,
+struct rf_model *
+rf_smooth_trend(const struct rf_data *d, const struct rf_params *prm,
     unsigned kinds, struct rf_fit *f)
 {
 	struct rf_data dr = *d;
@@ -106,9 +104,11 @@ trend_forest(const struct rf_data *d, const struct rf_params *prm,
 	if (!rf_smooth_choose(m, kinds, NUM_NAN, NUM_NAN, prm->nthreads,
 	    f->oob_pred)) {
 		rf_free(m);
+		rf_fit_free(f);
 		return NULL;
 	}
 	f->oob_mse = rf_oob_mse(m);
+	f->trend = 1;
 	return m;
 }
 
@@ -137,7 +137,7 @@ rf_smooth_train(const struct rf_data *d, const struct rf_params *prm,
 		fit->trend = 0;
 	}
 	if (!trend_tried(d, kinds, penalty) ||
-	    (mr = trend_forest(d, prm, kinds, &fr)) == NULL)
+	    (mr = rf_smooth_trend(d, prm, kinds, &fr)) == NULL)
 		return predict_train(d, m, fit);
 	/* ties to the targets' forest */
 	if (!(rf_oob_mse(mr) < rf_oob_mse(m))) {
@@ -152,7 +152,6 @@ rf_smooth_train(const struct rf_data *d, const struct rf_params *prm,
 		fr.importance = fit->importance;
 		fr.oob_mse_plain = fit->oob_mse_plain;
 		fit->importance = NULL;
-		fr.trend = 1;
 		rf_fit_free(fit);
 		*fit = fr;
 	} else

@@ -10,8 +10,10 @@
 # Methods: the paper's forest (plain), rf-train --smooth (the library
 # call rf-train makes: rf_smooth_train of the mixed forest), smooth:t
 # the same without the forest of the trend's residuals (what --smooth
-# was before it), smooth:b on the best-split forest (what --smooth was
-# before the mixed forest, and --smooth --split best is),
+# was before it), smooth:V the mean of the two forests --smooth chooses
+# between (not in rf-train: a model of one forest), smooth:b on the
+# best-split forest (what --smooth was before the mixed forest, and
+# --smooth --split best is),
 # smooth:r and smooth:h on random-split and on honest trees, the single
 # variants, scikit-learn's GaussianProcessRegressor (constant x
 # anisotropic Matern 5/2 + white noise, 5 restarts) and R mgcv's
@@ -56,7 +58,7 @@ files() {
 	esac
 }
 
-METHODS="plain smooth:b smooth:t smooth smooth:r smooth:h local-linear local-quadratic leaf-linear:l=5"
+METHODS="plain smooth:b smooth:t smooth smooth:V smooth:r smooth:h local-linear local-quadratic leaf-linear:l=5"
 printf '%-30s %6s %-22s %8s %7s %7s\n' map points method mean_pct p95_pct max_pct
 for map in $MAPS; do
 	files "$map"

@@ -10,7 +10,9 @@
  * replacement), ":n=N" (trees), ":m=N" (mtry), ":L" (min leaf chosen on
  * OOB from 1, 3, 5, 10), ":b", ":r", ":x" (best, random or mixed split
  * points: rf-train --split), ":h" (honest trees), ":t" (no forest of
- * the trend's residuals: rf_train, then rf_smooth_choose), ":R=K" (the best and
+ * the trend's residuals: rf_train, then rf_smooth_choose), ":V" (the
+ * mean of the two smooth forests rf_smooth_train chooses between,
+ * bagging the choice; the targets' one alone when the other is plain), ":R=K" (the best and
  * the random forest, the random one kept when its OOB MSE is lower by K
  * standard errors).  SMOOTHCV_SEED (1000) is the first forest's seed. */
 #include <math.h>
@@ -29,6 +31,7 @@ struct spec {
 	unsigned kinds;
 	int autoleaf;
 	int targets;		/* ":t": no residuals' forest */
+	int pair;		/* ":V": both forests, their mean */
 	double rule_se;		/* ":R=K": random cuts too, kept when
 				   their OOB MSE is lower by K standard
 				   errors; NaN: not tried */
@@ -46,6 +49,7 @@ parse_spec(const char *s, struct spec *sp)
 	sp->kinds = 0;
 	sp->autoleaf = 0;
 	sp->targets = 0;
+	sp->pair = 0;
 	sp->rule_se = NAN;
 	snprintf(buf, sizeof(buf), "%s", s);
 	tok = strtok(save, ":");
@@ -80,6 +84,8 @@ parse_spec(const char *s, struct spec *sp)
 			split = RF_SPLIT_BEST;
 		else if (strcmp(tok, "t") == 0)
 			sp->targets = 1;
+		else if (strcmp(tok, "V") == 0)
+			sp->pair = sp->targets = 1;
 		else if (strcmp(tok, "h") == 0)
 			sp->prm.honest = 1;
 		else
@@ -113,6 +119,21 @@ beats(const double *b, const double *a, const double *y, size_t n, double k)
 	s /= (double)c;
 	s2 = (s2 / (double)c - s * s) / (double)(c - 1);
 	return s < 0 && s * s >= k * k * s2;
+}
+
+/* The residuals' forest of ":V" (NULL: none, or not asked for). */
+static struct rf_model *
+second(const struct rf_data *d, const struct spec *sp)
+{
+	struct rf_params prm = sp->prm;
+	struct rf_model *m;
+	struct rf_fit ft;
+
+	if (!sp->pair)
+		return NULL;
+	m = rf_smooth_trend(d, &prm, sp->kinds, &ft);
+	rf_fit_free(&ft);
+	return m;
 }
 
 static struct rf_model *
@@ -219,7 +240,7 @@ main(int argc, char **argv)
 		for (r = 0; r < REPS; r++)
 			for (f = 0; f < FOLDS; f++) {
 				struct rf_data d;
-				struct rf_model *m;
+				struct rf_model *m, *m2;
 				size_t k = 0;
 
 				for (i = 0; i < n; i++)
@@ -236,12 +257,17 @@ main(int argc, char **argv)
 				d.target = "eta_i";
 				sp.prm.seed = seed0 + r * FOLDS + f;
 				m = fit(&d, &sp);
+				m2 = second(&d, &sp);
 				for (i = 0; i < n; i++)
 					if (fold[r * n + i] == f)
 						printf("%s,%zu,%zu,%.17g\n",
-						    argv[s], r, i,
-						    rf_predict(m, x + 2 * i));
+						    argv[s], r, i, m2 == NULL ?
+						    rf_predict(m, x + 2 * i) :
+						    0.5 * (rf_predict(m, x +
+						    2 * i) + rf_predict(m2, x +
+						    2 * i)));
 				rf_free(m);
+				rf_free(m2);
 			}
 	}
 	free(x);
