@@ -58,7 +58,7 @@ $(B)/bin/%: cmd/%.c $(LIB) $(HDR)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -o $@ $< $(LIB) $(LDFLAGS) $(LDLIBS)
 
-$(B)/tests/%: tests/unit/%.c tests/unit/unit.h $(LIB) $(HDR)
+$(B)/tests/%: tests/unit/%.c $(wildcard tests/unit/*.h) $(LIB) $(HDR)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -Itests/unit $(ALLCFLAGS) -o $@ $< $(LIB) $(LDFLAGS) $(LDLIBS)
 

@@ -11,6 +11,7 @@
 #include "rfcli.h"
 #include "rfint.h"
 #include "rng.h"
+#include "rfoob.h"
 #include "unit.h"
 
 /* A small data set with distinct inputs. */
@@ -212,15 +213,10 @@ test_oob(void)
 	prm.oob_curve = 1;
 	m = rf_train(&s.d, &prm, &fit);
 	for (i = 0; i < n; i++) {
-		double mean = 0;
-		uint32_t c = 0;
+		uint32_t c;
+		double mean = oob_mean(m, fit.inbag, prm.ntrees, n, i,
+		    s.x + i * 2, &c);
 
-		for (t = 0; t < prm.ntrees; t++)
-			if (fit.inbag[t * n + i] == 0) {
-				c++;
-				mean += (rf_tree_predict(m, t, s.x + i * 2) -
-				    mean) / (double)c;
-			}
 		badpred += c == 0 ? !isnan(fit.oob_pred[i]) :
 		    mean != fit.oob_pred[i];
 	}

@@ -9,6 +9,7 @@
 #include "rf.h"
 #include "rfint.h"
 #include "rng.h"
+#include "rfoob.h"
 #include "unit.h"
 
 /* A small data set of two inputs: y = sin(a) + b^2 / 50 + noise. */
@@ -376,15 +377,10 @@ test_honest_oob(void)
 	}
 	CHECK(badleaf == 0, "honest leaves list the estimation half only");
 	for (i = 0; i < n; i++) {
-		double mean = 0;
-		uint32_t c = 0;
+		uint32_t c;
+		double mean = oob_mean(m, fit.inbag, prm.ntrees, n, i,
+		    s.x + i * 2, &c);
 
-		for (t = 0; t < prm.ntrees; t++)
-			if (fit.inbag[t * n + i] == 0) {
-				c++;
-				mean += (rf_tree_predict(m, t, s.x + i * 2) -
-				    mean) / (double)c;
-			}
 		oob += c > 0;
 		badpred += c == 0 ? !isnan(fit.oob_pred[i]) :
 		    mean != fit.oob_pred[i];
