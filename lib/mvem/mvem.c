@@ -114,8 +114,9 @@ static void exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
     struct mvem_out *o);
 static double fuel_actuator(const struct mvem_par *p,
     const struct mvem_in *in, const double *x, struct mvem_out *o);
-static void turbine_state(const struct mvem_par *p, double p_im,
-    double p_em, struct mvem_out *o);
+static double wastegate_fall(const struct mvem_par *p, double n);
+static void turbine_state(const struct mvem_par *p, double n_rpm,
+    double p_im, double p_em, struct mvem_out *o);
 static void turbine(const struct mvem_par *p, double w_tc, double t_t,
     struct mvem_out *o);
 static double load_torque(const struct mvem_par *p, const struct mvem_in *in,
@@ -213,6 +214,8 @@ mvem_par_init(struct mvem_par *p, const struct eng *e)
 	if (p->wg_area > 0 && !(p->wg_p_full > p->wg_p_open))
 		die_at(e->path, e->line[ENG_K_wg_p_full_kpa], "wg_p_full_kpa "
 		    "must be above wg_p_open_kpa");
+	p->wg_n_fall = eng_get_or(e, ENG_K_wg_fall_rpm, p->n_r_rpm);
+	p->wg_fall = eng_get_or(e, ENG_K_wg_fall_kpa, 0) * 10;
 	p->qmax = &e->curve[ENG_K_q_max_curve];
 	p->lambda_min = v[ENG_K_lambda_min];
 	p->kp = v[ENG_K_gov_kp];
@@ -592,12 +595,28 @@ mvem_turb_flow(const struct mvem_par *p, double pi)
 	return sqrt(1 - pow(pi, p->t_kexp));
 }
 
+/* (E11) How far the wastegate's pressures have moved down at crank
+ * speed n [Pa]: 0 up to wg_n_fall, then wg_fall per r/min, entered over
+ * WG_FALL_BLEND r/min by a parabola so that the opening stays smooth in
+ * the speed. */
+#define WG_FALL_BLEND 100.0
+static double
+wastegate_fall(const struct mvem_par *p, double n)
+{
+	double x = n - p->wg_n_fall;
+
+	if (p->wg_fall == 0 || x <= 0)
+		return 0;
+	return p->wg_fall * (x < WG_FALL_BLEND ? x * x /
+	    (2 * WG_FALL_BLEND) : x - WG_FALL_BLEND / 2);
+}
+
 /* (E11), what the state alone sets: the turbine's pressure ratio and
  * flow law (ellipse, linear near Pi = 1), its isentropic drop and the
  * wastegate's opening. */
 static void
-turbine_state(const struct mvem_par *p, double p_im, double p_em,
-    struct mvem_out *o)
+turbine_state(const struct mvem_par *p, double n_rpm, double p_im,
+    double p_em, struct mvem_out *o)
 {
 	double pi = p->p_es / p_em, f, uwg;
 
@@ -608,8 +627,9 @@ turbine_state(const struct mvem_par *p, double p_im, double p_em,
 	o->pi_t = pi;
 	o->pf_t = p_em * f;
 	/* the wastegate opens smoothly over its band (a cubic, continuous
-	 * in slope at both ends: a kink would cost RK4 its order) */
-	uwg = clampd((p_im - p->wg_p_open) /
+	 * in slope at both ends: a kink would cost RK4 its order), and the
+	 * band moves down above wg_n_fall */
+	uwg = clampd((p_im - p->wg_p_open + wastegate_fall(p, n_rpm)) /
 	    (p->wg_p_full - p->wg_p_open), 0, 1);
 	o->u_wg = uwg * uwg * (3 - 2 * uwg);
 	o->dh_t = pi < 1 ? 1 - pow(pi, p->ke) : 0;
@@ -679,7 +699,7 @@ air_path(const struct mvem_par *p, const struct mvem_in *in,
 	else
 		compressor(p, p_im, x[MVEM_WTC], o);
 	cylinder_air(p, p_im, p_em, o);
-	turbine_state(p, p_im, p_em, o);
+	turbine_state(p, o->n_rpm, p_im, p_em, o);
 	dx[MVEM_PIM] = p->r_a * o->t_im * (o->w_c - o->w_e) / p->v_im; /* E5 */
 	dx[MVEM_WCS] = dwcs;
 }

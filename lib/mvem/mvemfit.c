@@ -18,8 +18,9 @@
 #include "table.h"
 
 #define MIN_POINTS 8		/* points a sub-model needs */
-#define LAMBDA_FLOOR 1.3	/* fuel-map regime: the leanest full load */
-#define FLOOR_WEIGHT 5		/* its residual's weight in the fit */
+#define LAMBDA_FLOOR 1.3	/* fuel-map regime: the richest full load */
+#define LAMBDA_CEIL 2.2		/* and the leanest above the rated speed */
+#define FLOOR_WEIGHT 5		/* their residuals' weight in the fit */
 
 /* A line on standard error per stage, with --progress. */
 #define PROGRESS(f, ...) do { \
@@ -83,6 +84,7 @@ static int gf_resid(void *ctx, const double *p, double *r, size_t slot);
 static void gf_accept(void *ctx, size_t slot);
 static size_t gf_nresid(const struct fit *f);
 static int lambda_floored(const struct fit *f, size_t i);
+static double lambda_outside(const struct fit *f, size_t i, double lambda);
 static int in_fit(const struct fit *f, size_t i);
 static void finish(struct fit *f);
 static void second_states(struct fit *f);
@@ -421,6 +423,9 @@ rules(struct fit *f)
 	    "start");
 	set_default(f, ENG_K_wg_p_open_kpa, 235, HOW_DEFAULT, "start");
 	set_default(f, ENG_K_wg_p_full_kpa, 300, HOW_DEFAULT, "start");
+	set_default(f, ENG_K_wg_fall_rpm, nr, HOW_SCALED, "the rated speed");
+	set_default(f, ENG_K_wg_fall_kpa, 0, HOW_DEFAULT, "start: the "
+	    "pressures do not fall");
 	set_default(f, ENG_K_wall_loss_frac, 0.18, HOW_DEFAULT, "start");
 	set_default(f, ENG_K_wall_loss_load, 0, HOW_DEFAULT, "default: a "
 	    "wall loss that does not change with load");
@@ -1302,11 +1307,14 @@ choose_free(struct fit *f)
 	if (f->regime == 2) {
 		for (k = 0; k < FP_N; k++)
 			f->free_[k] = k == FP_AT || k == FP_WGA ||
-			    k == FP_WGO || k == FP_WGF;
+			    k == FP_WGO || k == FP_WGF || k == FP_WGFALL;
 		for (k = 0; k < FP_N; k++)
 			if (!f->free_[k])
 				f->why_fixed[k] = "fuel-map regime: scaled";
 	} else {
+		f->free_[FP_WGFALL] = 0;
+		f->why_fixed[FP_WGFALL] = "set by the fuel-map regime's "
+		    "lambda ceiling; measured boost needs none";
 		if (!f->have[FO_PEM]) {
 			/* the whole efficiency curve, not only its peak:
 			 * moved, its shape soaks up the compressor's
@@ -1368,15 +1376,29 @@ max_target(const struct fit *f, int k)
  * LAMBDA_FLOOR, held out or not (a design rule, not a measurement): a
  * one-sided residual, 0 above it.  Without it the fit trades the lowest
  * speed's boost (where the exhaust has the least energy) for the
- * others', and the engine smokes there. */
+ * others', and the engine smokes there.  Above the rated speed, where
+ * the governor takes the fuel off, lambda may not rise above LAMBDA_CEIL
+ * either: without it the boost plateau holds while the fuel falls, and
+ * the 40 t engine ran at lambda 2.9 at 2100 r/min (wg_fall_kpa lowers
+ * the plateau there). */
 static int
 lambda_floored(const struct fit *f, size_t i)
 {
 	return f->regime == 2 && is_full_load(f, i);
 }
 
+/* How far lambda lies outside the band of point i, relative: below the
+ * floor, or above the ceiling above the rated speed; 0 inside. */
+static double
+lambda_outside(const struct fit *f, size_t i, double lambda)
+{
+	if (f->pt[i].n_rpm > 1.02 * f->par.n_r_rpm && lambda > LAMBDA_CEIL)
+		return (lambda - LAMBDA_CEIL) / LAMBDA_CEIL;
+	return fmax(LAMBDA_FLOOR - lambda, 0) / LAMBDA_FLOOR;
+}
+
 /* The number of residuals: one per fitted point and target, and the
- * lambda floors. */
+ * lambda floors (and ceilings). */
 static size_t
 gf_nresid(const struct fit *f)
 {
@@ -1433,8 +1455,7 @@ gf_resid(void *ctx, const double *pv, double *r, size_t slot)
 				    t;
 		}
 		if (lambda_floored(f, i))
-			r[n++] = FLOOR_WEIGHT * fmax(LAMBDA_FLOOR - o.lambda, 0) /
-			    LAMBDA_FLOOR;
+			r[n++] = FLOOR_WEIGHT * lambda_outside(f, i, o.lambda);
 	}
 	return 0;
 }

@@ -33,7 +33,7 @@ enum fit_par {
 	FP_MUS0, FP_MUS1, FP_CL,	/* the speed lines' left branch */
 	FP_MUOPT, FP_NOPT, FP_QMU, FP_QN,	/* compressor efficiency */
 	FP_AT, FP_TK, FP_ETAT, FP_BSR, FP_CM,	/* turbine */
-	FP_WGA, FP_WGO, FP_WGF,		/* wastegate */
+	FP_WGA, FP_WGO, FP_WGF, FP_WGFALL,	/* wastegate */
 	FP_N
 };
 

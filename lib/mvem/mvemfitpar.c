@@ -48,6 +48,7 @@ const struct fit_par_info fit_par_info[FP_N] = {
 	[FP_WGA] = { ENG_K_wg_area_m2, 0, 1 },
 	[FP_WGO] = { ENG_K_wg_p_open_kpa, 50, 2000 },
 	[FP_WGF] = { ENG_K_wg_p_full_kpa, 50, 2000 },
+	[FP_WGFALL] = { ENG_K_wg_fall_kpa, 0, 100 },
 };
 
 enum eng_key
@@ -87,6 +88,7 @@ fit_set_par(struct mvem_par *p, const double *v)
 	p->wg_area = v[FP_WGA];
 	p->wg_p_open = v[FP_WGO] * 1e3;
 	p->wg_p_full = v[FP_WGF] * 1e3;
+	p->wg_fall = v[FP_WGFALL] * 10;
 	mvem_par_derive(p);
 }
 

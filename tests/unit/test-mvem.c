@@ -355,6 +355,67 @@ test_deriv_inputs(void)
 	    "is another air path");
 }
 
+/* The wastegate's opening u_wg at boost p_im and imposed speed n. */
+static double
+wastegate_at(const struct mvem_par *q, const double *x0, double p_im,
+    double n)
+{
+	struct mvem_in in;
+	struct mvem_out o;
+	double x[MVEM_NX], dx[MVEM_NX];
+
+	memset(&in, 0, sizeof(in));
+	in.mode = MVEM_SPEED;
+	in.n_set_rpm = n;
+	in.p_dem_kw = 600;
+	in.src = &cs;
+	memcpy(x, x0, sizeof(x));
+	x[MVEM_PIM] = p_im;
+	mvem_deriv(q, &in, x, dx, &o);
+	return o.u_wg;
+}
+
+/* wg_fall_kpa (E11): the band does not move up to wg_fall_rpm, moves
+ * down by the fall above it, and the opening stays C1 in the speed at
+ * both ends of the parabola that brings the fall in. */
+static void
+test_wastegate_fall(void)
+{
+	struct mvem_sim s;
+	struct mvem_par q = par;
+	double p0, nf = 1000, d = 1e-3, u0, ua, ub, sa, sb;
+	int same = 1, i;
+
+	CHECK(steady_point(1200, 600, MVEM_H_STEADY, &s), "wastegate fall: "
+	    "1200 r/min, 600 kW steady");
+	p0 = par.wg_p_open + 0.3 * (par.wg_p_full - par.wg_p_open);
+	u0 = wastegate_at(&par, s.x, p0, 1200);
+	CHECK(u0 > 0.05 && u0 < 0.95, "wastegate fall: p0 inside the band");
+	q.wg_n_fall = nf;
+	q.wg_fall = 100;	/* Pa per r/min: 10 kPa per 100 r/min */
+	for (i = 0; i <= 10; i++)
+		same &= wastegate_at(&q, s.x, p0, 500 + 50 * i) ==
+		    wastegate_at(&par, s.x, p0, 500 + 50 * i);
+	CHECK(same, "wastegate fall: no change up to wg_fall_rpm");
+	CHECK(wastegate_at(&par, s.x, p0, 1800) == u0, "wastegate fall: "
+	    "without it, no change with speed");
+	/* 250 r/min above: 100 Pa/(r/min) x (250 - 50) = 20 kPa lower */
+	CHECK_NEAR(wastegate_at(&q, s.x, p0, nf + 250),
+	    wastegate_at(&par, s.x, p0 + 20e3, nf + 250), 1e-12,
+	    "wastegate fall: the band 20 kPa lower 250 r/min above");
+	ua = wastegate_at(&q, s.x, p0, nf + 100 - d);
+	ub = wastegate_at(&q, s.x, p0, nf + 100 + d);
+	sa = (ua - wastegate_at(&q, s.x, p0, nf + 100 - 3 * d)) / (2 * d);
+	sb = (wastegate_at(&q, s.x, p0, nf + 100 + 3 * d) - ub) / (2 * d);
+	CHECK(fabs(ub - ua) < 4 * d * fabs(sa) && sa > 0 &&
+	    fabs(sa - sb) < 1e-2 * sa, "wastegate fall: C1 where the "
+	    "parabola ends");
+	sb = (wastegate_at(&q, s.x, p0, nf + 2 * d) -
+	    wastegate_at(&q, s.x, p0, nf)) / (2 * d);
+	CHECK(sb >= 0 && sb < 1e-2 * sa, "wastegate fall: no kink where it "
+	    "begins");
+}
+
 int
 main(void)
 {
@@ -370,6 +431,7 @@ main(void)
 	test_speed_line();
 	test_left_branch();
 	test_deriv_inputs();
+	test_wastegate_fall();
 	mvem_par_free(&par);
 	eng_free(eng);
 	return unit_done();
