@@ -803,7 +803,7 @@ static const enum fit_par cp_key[] = { FP_PSI, FP_PSI1, FP_PSI2, FP_A0,
 #define CP_NP (sizeof(cp_key) / sizeof(cp_key[0]))
 #define CP_NRIGHT 6		/* the first six: the right branch alone */
 #define LEFT_F 10		/* F statistic a left branch must beat */
-#define NPEAK 4			/* the peaks its fit starts from */
+#define NPEAK 10			/* the peaks its fit starts from */
 
 /* The refinement's residuals: the relative error of the speed line's
  * pressure ratio at each point's corrected flow and speed (E1, E2) at
@@ -910,7 +910,7 @@ left_start(struct fit *f, const struct cp_point *c, size_t m, double *w,
 static void
 refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 {
-	static const double peak[NPEAK] = { 0.2, 0.35, 0.5, 0.65 };
+	static const double peak[NPEAK] = { 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65 };
 	struct cp_fit cf = { &f->par, c, m };
 	double v[CP_NP], w[CP_NP], vl[CP_NP], best = HUGE_VAL, bl = HUGE_VAL;
 	double cost, fstat = 0;
@@ -1289,7 +1289,8 @@ choose_free(struct fit *f)
 		f->free_[k] = 1;
 	/* the compressor's efficiency island is not separable from the
 	 * turbine's efficiency without the temperature after the
-	 * compressor: its shape stays the default's */
+	 * compressor: its shape stays the default's (its fall-off in flow
+	 * is freed below where the turbine's curve is held) */
 	for (k = FP_QMU; k <= FP_QN; k++) {
 		f->free_[k] = 0;
 		f->why_fixed[k] = "the efficiency island's shape needs the "
@@ -1325,6 +1326,14 @@ choose_free(struct fit *f)
 			    f->why_fixed[FP_CM] = "without p_em the turbine's "
 			    "efficiency and area are confounded: efficiency "
 			    "fixed";
+			/* with the turbine's curve held, how the
+			 * compressor's efficiency falls off its best flow
+			 * is what the turbocharger's power balance over
+			 * the load shows (n_tc below): on the paper
+			 * engine, held at 1, the 800 r/min line ran 4 %
+			 * slow at part load and 5 % fast at full load */
+			f->free_[FP_QMU] = 1;
+			f->why_fixed[FP_QMU] = NULL;
 		}
 		if (!air || !f->have[FO_PIM]) {
 			f->free_[FP_VE0] = f->free_[FP_VE1] =
