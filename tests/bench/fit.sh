@@ -9,7 +9,8 @@
 # map point converges; at full load lambda 1.3-2.4, boost below 4 bar,
 # exhaust below 750 C, the compressor inside its map; Method 2 BSFC error
 # at most 5 % at every point), with the paper's forest and with
-# rf-train --smooth, both on the same seeded 80 % of the points.
+# rf-train --smooth, both on the same seeded 80 % of the points, and
+# (max all) both on all of them, as a shipped forest is.
 set -u
 PATH=$B/bin:$PATH
 D=$TOP/data/paper-engine
@@ -39,8 +40,8 @@ echo "load characteristic of $n points: $t s wall"
 
 echo
 echo "fuel-map regime: Method 2 (forest in the loop, speed imposed) on every map point"
-printf '%-34s %-6s %5s %5s %9s %9s %5s %11s %6s %6s %6s %9s\n' engine forest pts conv \
-    "max fit" "max held" ">5%" "lambda fl" "l >n_r" "p_im" "t_em" "mu fl"
+printf '%-34s %-6s %5s %5s %9s %9s %5s %9s %11s %6s %6s %6s %9s\n' engine forest pts conv \
+    "max fit" "max held" ">5%" "max all" "lambda fl" "l >n_r" "p_im" "t_em" "mu fl"
 grep -v '^#' "$TOP/data/engines.list" | grep -v '^paper-engine/' |
 while read -r base pts out; do
 	e=$TOP/data/$out u=$TOP/data/$pts
@@ -57,7 +58,15 @@ while read -r base pts out; do
 		    --split-out "$work/split.csv" "$work/eta.csv" > /dev/null || exit 1
 		mvem-sim --load-char -e "$e" --eta "rf:$work/f.rf" --speeds "$sp" \
 		    --speed-tol 0.5 "$work/split.csv" > "$work/lc.csv" 2> /dev/null
-		awk -F, -v name="${out%.conf}" -v kind=$kind -v fl="$fl" -v nr="$nr" '
+		# the forest of all the points: its largest error
+		rf-train -x n_rpm,pe_kw -y eta_i $opt -o "$work/fa.rf" \
+		    "$work/eta.csv" > /dev/null || exit 1
+		mall=$(mvem-sim --load-char -e "$e" --eta "rf:$work/fa.rf" \
+		    --speeds "$sp" --speed-tol 0.5 "$work/eta.csv" 2> /dev/null |
+		    awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+		    { a = $c["err_pct"]; if (a < 0) a = -a; if (a > m) m = a }
+		    END { printf "%.2f", m }')
+		awk -F, -v name="${out%.conf}" -v kind=$kind -v fl="$fl" -v nr="$nr" -v mall="$mall" '
 		# the full-load curve pe_max(n): a point within 10 % of it is
 		# at full load (as mvem-fit takes it)
 		function pmax(n,   j) { if (n <= cx[1]) return cy[1]
@@ -86,10 +95,11 @@ while read -r base pts out; do
 			if ($c["mu"] < mmin || nfl == 1) mmin = $c["mu"]
 			if ($c["mu"] > mmax) mmax = $c["mu"] } }
 		END {
-		  printf "%-34s %-6s %5d %5d %8.2f%% %8.2f%% %5d %5.2f-%-5.2f %6.2f %6.2f %6.0f %4.2f-%-4.2f\n",
-		      name, kind, n, nc, mf, mt, over, lmin, lmax, lgov, pim, tem, mmin, mmax }' "$work/lc.csv"
+		  printf "%-34s %-6s %5d %5d %8.2f%% %8.2f%% %5d %8s%% %5.2f-%-5.2f %6.2f %6.2f %6.0f %4.2f-%-4.2f\n",
+		      name, kind, n, nc, mf, mt, over, mall, lmin, lmax, lgov, pim, tem, mmin, mmax }' "$work/lc.csv"
 	done
 done
 echo "# lambda and mu over the full-load points (within 10 % of the curve) up to"
 echo "# the rated speed; l >n_r the largest lambda at full load above it;"
-echo "# p_im [bar] and t_em [C] the largest over the map; errors relative, in %"
+echo "# p_im [bar] and t_em [C] the largest over the map; errors relative, in %;"
+echo "# max all: the largest error with the forest grown on every map point"
