@@ -1151,6 +1151,10 @@ start_turbine(struct fit *f)
 	stage_set(f, FP_WGA, (f->regime == 2 ? 3 : 1) * f->v[FP_AT]);
 	stage_set(f, FP_WGO, (f->regime == 2 ? 0.95 : 0.96) * pmax / 1e3);
 	stage_set(f, FP_WGF, (f->regime == 2 ? 1.05 : 1.06) * pmax / 1e3);
+	/* regime 2: the band falls above rated speed only where the
+	 * lambda ceiling needs it (the whole-model fit) */
+	if (f->regime == 2)
+		stage_set(f, FP_WGFALL, 0);
 	PROGRESS(f, "stage 5: turbine area %g m2 from the power balance at "
 	    "%g r/min", f->v[FP_AT], f->pt[b].n_rpm);
 }
