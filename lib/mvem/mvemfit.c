@@ -803,7 +803,7 @@ static const enum fit_par cp_key[] = { FP_PSI, FP_PSI1, FP_PSI2, FP_A0,
 #define CP_NP (sizeof(cp_key) / sizeof(cp_key[0]))
 #define CP_NRIGHT 6		/* the first six: the right branch alone */
 #define LEFT_F 10		/* F statistic a left branch must beat */
-#define NPEAK 10			/* the peaks its fit starts from */
+#define NPEAK 10		/* the peaks its fit starts from */
 
 /* The refinement's residuals: the relative error of the speed line's
  * pressure ratio at each point's corrected flow and speed (E1, E2) at
@@ -910,7 +910,8 @@ left_start(struct fit *f, const struct cp_point *c, size_t m, double *w,
 static void
 refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 {
-	static const double peak[NPEAK] = { 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65 };
+	static const double peak[NPEAK] = { 0.2, 0.25, 0.3, 0.35, 0.4, 0.45,
+	    0.5, 0.55, 0.6, 0.65 };
 	struct cp_fit cf = { &f->par, c, m };
 	double v[CP_NP], w[CP_NP], vl[CP_NP], best = HUGE_VAL, bl = HUGE_VAL;
 	double cost, fstat = 0;
