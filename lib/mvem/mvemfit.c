@@ -76,6 +76,7 @@ static void stage_compressor(struct fit *f);
 static void start_turbine(struct fit *f);
 static void pseudo_targets(struct fit *f);
 static void size_compressor(struct fit *f);
+static size_t boost_above(const struct fit *f, double n);
 static void choose_free(struct fit *f);
 static void whole_fit(struct fit *f);
 static void wastegate_start(struct gf_ctx *c, double *p, const double *lo,
@@ -1282,6 +1283,18 @@ size_compressor(struct fit *f)
 	    "at %g kg/s)", k * k, wmax);
 }
 
+/* The fitted points with a boost target above speed n [r/min]. */
+static size_t
+boost_above(const struct fit *f, double n)
+{
+	size_t i, k = 0;
+
+	for (i = 0; i < f->npt; i++)
+		k += f->pt[i].train && f->pt[i].n_rpm > n &&
+		    !isnan(target(f, i, FO_PIM));
+	return k;
+}
+
 /* Which parameters the whole-model fit moves: identifiability rules. */
 static void
 choose_free(struct fit *f)
@@ -1318,9 +1331,13 @@ choose_free(struct fit *f)
 			if (!f->free_[k])
 				f->why_fixed[k] = "fuel-map regime: scaled";
 	} else {
-		f->free_[FP_WGFALL] = 0;
-		f->why_fixed[FP_WGFALL] = "set by the fuel-map regime's "
-		    "lambda ceiling; measured boost needs none";
+		/* the band's fall above the rated speed, where the
+		 * measured boost shows it */
+		if (boost_above(f, 1.02 * f->par.wg_n_fall) < 3) {
+			f->free_[FP_WGFALL] = 0;
+			f->why_fixed[FP_WGFALL] = "needs boost measured at 3 "
+			    "points above 1.02 x wg_fall_rpm";
+		}
 		if (!f->have[FO_PEM]) {
 			/* the whole efficiency curve, not only its peak:
 			 * moved, its shape soaks up the compressor's
