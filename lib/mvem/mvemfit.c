@@ -834,9 +834,10 @@ comp_resid(void *ctx, const double *v, double *r, size_t slot)
 
 /*
  * Levenberg-Marquardt on comp_resid from w (updated): the right branch
- * alone (left 0: the peak at zero flow) or with the left branch; keys
- * --fix holds stay at w.  Returns the sum of squares, HUGE_VAL when the
- * fit fails.
+ * alone (left 0: the peak at zero flow) or with the left branch (1), or
+ * the right branch with a head that does not change with speed (-1:
+ * k1, k2 stay at w); keys --fix holds stay at w.  Returns the sum of
+ * squares, HUGE_VAL when the fit fails.
  */
 static double
 comp_lm(struct fit *f, struct cp_fit *cf, double *w, int left)
@@ -852,7 +853,8 @@ comp_lm(struct fit *f, struct cp_fit *cf, double *w, int left)
 		typ[j] = j < 3 || j >= CP_NRIGHT ? 0.1 : fmax(fabs(f->v[FP_A0]),
 		    fabs(f->v[FP_A1]));
 		if ((f->o->fixed != NULL && f->o->fixed[cp_key[j]]) ||
-		    (!left && j >= CP_NRIGHT))
+		    (left <= 0 && j >= CP_NRIGHT) || (left < 0 && (j == 1 ||
+		    j == 2)))
 			lo[j] = hi[j] = w[j];
 	}
 	pr = (struct lsq_problem){ .np = CP_NP, .nr = cf->m,
@@ -915,13 +917,14 @@ refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 	    0.5, 0.55, 0.6, 0.65 };
 	struct cp_fit cf = { &f->par, c, m };
 	double v[CP_NP], w[CP_NP], vl[CP_NP], best = HUGE_VAL, bl = HUGE_VAL;
-	double cost, fstat = 0;
+	double cost, fstat = 0, bc = HUGE_VAL, vc[CP_NP];
 	size_t j, start;
 	int left = 0, held;
 
 	/* two starts: stage 4a's speed lines, and a choke flow that does
-	 * not change with speed (its value at N = 1); the better wins */
-	for (start = 0; start < 2; start++) {
+	 * not change with speed (its value at N = 1); the better wins;
+	 * starts 2 and 3 the same with the head held constant */
+	for (start = 0; start < 4; start++) {
 		for (j = 0; j < CP_NP; j++)
 			w[j] = f->v[cp_key[j]];
 		/* the right branch alone: the peak at zero flow, unless
@@ -929,15 +932,29 @@ refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 		for (j = CP_NRIGHT; j < CP_NRIGHT + 2; j++)
 			if (!(f->o->fixed != NULL && f->o->fixed[cp_key[j]]))
 				w[j] = 0;
-		if (start == 1 && !(f->o->fixed != NULL && (f->o->fixed[FP_A0] ||
-		    f->o->fixed[FP_A1] || f->o->fixed[FP_A2]))) {
+		if (start % 2 == 1 && !(f->o->fixed != NULL &&
+		    (f->o->fixed[FP_A0] || f->o->fixed[FP_A1] ||
+		    f->o->fixed[FP_A2]))) {
 			w[3] = mvem_comp_mmax(&f->par, 1);
 			w[4] = w[5] = 0;
 		}
-		if ((cost = comp_lm(f, &cf, w, 0)) < best) {
+		if (start < 2 && (cost = comp_lm(f, &cf, w, 0)) < best) {
 			best = cost;
 			memcpy(v, w, sizeof(v));
+		} else if (start >= 2 && (cost = comp_lm(f, &cf, w, -1)) < bc) {
+			bc = cost;
+			memcpy(vc, w, sizeof(vc));
 		}
+	}
+	/* the head's change with speed is kept where it lowers the squares
+	 * by more than chance would (F above LEFT_F for k1, k2): fitted to
+	 * scatter alone it bends the head at the ends of the speed range,
+	 * and a demo 12 t engine made by the model found no steady state */
+	if (bc < HUGE_VAL && !(f->o->fixed != NULL && (f->o->fixed[FP_PSI1] ||
+	    f->o->fixed[FP_PSI2])) && !(best < HUGE_VAL && best > 0 &&
+	    (bc - best) / 2 / (best / (double)(m - CP_NRIGHT)) > LEFT_F)) {
+		best = bc;
+		memcpy(v, vc, sizeof(v));
 	}
 	if (best == HUGE_VAL)
 		return;
