@@ -78,6 +78,7 @@ static void pseudo_targets(struct fit *f);
 static void size_compressor(struct fit *f);
 static size_t boost_above(const struct fit *f, double n);
 static void choose_free(struct fit *f);
+static size_t turbine_fallback(struct fit *f);
 static void whole_fit(struct fit *f);
 static void wastegate_start(struct gf_ctx *c, double *p, const double *lo,
     const double *hi, size_t nr);
@@ -1179,6 +1180,39 @@ start_turbine(struct fit *f)
 }
 
 /*
+ * The sub-model fits' model, solved at every point it fits; where some
+ * point finds no steady state, the turbine and wastegate areas of stage
+ * 5 scaled by a few factors in turn, the first that solves every point
+ * kept (stage 5 takes the wastegate as closed at one point, which a
+ * wastegate already open there breaks: a model-made demo 12 t engine
+ * came out with 3.3 times its turbine and one point unsolved).  Returns
+ * the points still unsolved.
+ */
+static size_t
+turbine_fallback(struct fit *f)
+{
+	static const double k[] = { 1, 0.7, 0.5, 0.35, 1.4, 2 };
+	double at = f->v[FP_AT], wga = f->v[FP_WGA];
+	const unsigned char *fx = f->o->fixed;
+	size_t j, bad = 0;
+
+	for (j = 0; j < sizeof(k) / sizeof(k[0]); j++) {
+		if (j > 0 && (fx == NULL || !fx[FP_AT]))
+			f->v[FP_AT] = k[j] * at;
+		if (j > 0 && (fx == NULL || !fx[FP_WGA]))
+			f->v[FP_WGA] = k[j] * wga;
+		fit_set_par(&f->par, f->v);
+		if ((bad = (size_t)solve_chain(f, &f->par, 0)) == 0)
+			break;
+	}
+	if (j > 0 && bad == 0)
+		PROGRESS(f, "stage 5: turbine area %g m2 (%g x the power "
+		    "balance's): every fitted point has a steady state",
+		    f->v[FP_AT], k[j]);
+	return bad;
+}
+
+/*
  * The fuel-map regime's targets at full load (calibration-notes.md):
  * the air of a target lambda, 1.45 up to the peak-torque speed rising to
  * 1.7 at rated speed, and the boost that puts that air through the
@@ -1907,8 +1941,7 @@ mvem_fit_run(const struct mvem_fit_opts *o, FILE *out)
 		solve_chain(&f, &f.par, 0);
 	}
 	start_turbine(&f);
-	fit_set_par(&f.par, f.v);
-	bad = (size_t)solve_chain(&f, &f.par, 0);
+	bad = turbine_fallback(&f);
 	if (bad > 0)
 		die("%zu fitted point%s reached no steady state from the "
 		    "sub-model fits", bad, bad == 1 ? "" : "s");
