@@ -41,8 +41,8 @@ static const char *const fp_data[FP_N] = {
 	[FP_WGA] = "stage 5 (the boost plateau)",
 	[FP_WGO] = "stage 5 (the boost plateau)",
 	[FP_WGF] = "stage 5 (the boost plateau)",
-	[FP_WGFALL] = "the boost above the rated speed; fuel-map regime: "
-	    "the lambda ceiling of 2.2 at full load there",
+	[FP_WGFALL] = ("the boost above the rated speed; fuel-map regime: "
+	    "the lambda ceiling of 2.2 at full load there"),
 };
 
 static int left_key(enum eng_key k);
