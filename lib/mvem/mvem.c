@@ -760,6 +760,25 @@ mvem_deriv_inputs(const struct mvem_par *p, const struct mvem_in *in,
 	brake_out(o);
 }
 
+int
+mvem_same_but_load(const struct mvem_in *a, const struct mvem_in *b)
+{
+	return a->mode == MVEM_FREE && b->mode == MVEM_FREE &&
+	    a->n_set_rpm == b->n_set_rpm && a->load == b->load &&
+	    a->p_dem_kw == b->p_dem_kw && a->q_fix_pu == b->q_fix_pu &&
+	    a->src == b->src && a->eta_hold == b->eta_hold &&
+	    a->fuel_cut == b->fuel_cut;
+}
+
+void
+mvem_deriv_load(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o)
+{
+	/* (E14) and the crank's balance, as fuel_to_crank has them */
+	o->t_load_nm = load_torque(p, in, crank_speed(in, x));
+	dx[MVEM_WE] = (o->t_e_nm - o->t_load_nm) / p->j_e;
+}
+
 const char *
 mvem_limiter_name(int limiter)
 {

@@ -301,6 +301,20 @@ int mvem_same_air(const struct mvem_in *a, const struct mvem_in *b);
 void mvem_deriv_inputs(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o);
 
+/* 1 when a and b both leave the crank free and differ at most in the
+ * load's value (a ramp of the load between two steps): only the load
+ * torque (E14) and the crank's derivative differ between them. */
+int mvem_same_but_load(const struct mvem_in *a, const struct mvem_in *b);
+
+/*
+ * mvem_deriv at the same x under inputs in, where dx and o hold
+ * mvem_deriv's results at x under inputs that mvem_same_but_load calls
+ * equal to in: only o's load torque and dx of omega_e are recomputed;
+ * the results are those of mvem_deriv(p, in, x, dx, o), bit for bit.
+ */
+void mvem_deriv_load(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o);
+
 /* The turbine's flow function sqrt(1 - Pi^K) (E11) at the pressure ratio
  * pi = p_es / p_em <= turb_pi_lin, K = turb_flow_exp (2 by default). */
 double mvem_turb_flow(const struct mvem_par *p, double pi);

@@ -107,9 +107,12 @@ mvem_step(struct mvem_sim *s)
 	hold_eta(s);
 	memcpy(k[0], s->dx, sizeof(k[0]));
 	/* new inputs (a ramp changes them every step): the air path of x
-	 * under the old ones still holds when the crank speed is the same */
+	 * under the old ones still holds when the crank speed is the same,
+	 * and all but the crank's balance when only the load moved */
 	if (!same_in(&s->in, &s->in_dx)) {
-		if (mvem_same_air(&s->in, &s->in_dx))
+		if (mvem_same_but_load(&s->in, &s->in_dx))
+			mvem_deriv_load(s->p, &s->in, s->x, k[0], &s->out);
+		else if (mvem_same_air(&s->in, &s->in_dx))
 			mvem_deriv_inputs(s->p, &s->in, s->x, k[0], &s->out);
 		else
 			mvem_deriv(s->p, &s->in, s->x, k[0], NULL);

@@ -44,7 +44,8 @@ void mvem_sim_init(struct mvem_sim *s, const struct mvem_par *p,
  * is evaluated at the new state.  Returns NULL while the state is in the
  * physical domain, else a static message saying what left it.  The step
  * starts from out and dx of the last one (all of them when the inputs
- * are the same, the air path when the crank speed is, mvem_same_air):
+ * are the same, the air path when the crank speed is, mvem_same_air, all
+ * but the crank's balance when only the load moved, mvem_same_but_load):
  * change s->x between steps only through mvem_sim_init.
  */
 const char *mvem_step(struct mvem_sim *s);

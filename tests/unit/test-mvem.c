@@ -317,7 +317,8 @@ test_left_branch(void)
 
 /* mvem_deriv_inputs after new inputs at the same crank speed gives what
  * mvem_deriv gives, bit for bit: with the crank free (a new load and set
- * point) and with the speed imposed (a new demanded power). */
+ * point) and with the speed imposed (a new demanded power); so does
+ * mvem_deriv_load after a new load alone. */
 static void
 test_deriv_inputs(void)
 {
@@ -353,6 +354,24 @@ test_deriv_inputs(void)
 	a.n_set_rpm = 1300;
 	CHECK(!mvem_same_air(&a, &b), "deriv_inputs: another imposed speed "
 	    "is another air path");
+	/* a new load alone: only the crank's balance is redone */
+	a = b = s.in;
+	a.mode = b.mode = MVEM_FREE;
+	a.load = b.load = MVEM_LOAD_GENERATOR;
+	a.load_val = 400;
+	b.load_val = 437.5;
+	memset(&oa, 0, sizeof(oa));	/* the padding too, for memcmp */
+	memset(&ob, 0, sizeof(ob));
+	CHECK(mvem_same_but_load(&a, &b), "deriv_load: only the load moved");
+	mvem_deriv(&par, &a, s.x, dxa, &oa);
+	mvem_deriv_load(&par, &b, s.x, dxa, &oa);
+	mvem_deriv(&par, &b, s.x, dxb, &ob);
+	CHECK(memcmp(dxa, dxb, sizeof(dxa)) == 0 &&
+	    memcmp(&oa, &ob, sizeof(oa)) == 0, "deriv_load: bit for bit "
+	    "mvem_deriv under the new load");
+	b.eta_hold += 0.01;
+	CHECK(!mvem_same_but_load(&a, &b), "deriv_load: a new eta_i is more "
+	    "than the load");
 }
 
 int
