@@ -1,6 +1,12 @@
-/* stats: small numerical helpers: sums, error metrics, interpolation. */
+/* stats: small numerical helpers: sums, error metrics, interpolation,
+ * sorting. */
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "err.h"
 
 #include "num.h"
 #include "stats.h"
@@ -132,4 +138,77 @@ double
 stats_clamp(double x, double lo, double hi)
 {
 	return x < lo ? lo : x > hi ? hi : x;
+}
+
+/* Digits of stats_sort: 11 bits, 6 passes over 64-bit keys. */
+#define SORT_BITS 11
+#define SORT_MASK (((uint64_t)1 << SORT_BITS) - 1)
+/* Below this many values insertion sort is faster than the passes. */
+#define SORT_SMALL 64
+
+static uint64_t sort_key(double x);
+static void insertion_sort(double *x, size_t n);
+
+/* The bits of x as an unsigned key in the order of the doubles: the
+ * sign bit flipped for positives, all bits for negatives; -0 as +0. */
+static uint64_t
+sort_key(double x)
+{
+	uint64_t u;
+
+	if (x == 0)
+		x = 0;	/* -0 sorts as +0 */
+	memcpy(&u, &x, sizeof(u));
+	return u >> 63 ? ~u : u | (uint64_t)1 << 63;
+}
+
+static void
+insertion_sort(double *x, size_t n)
+{
+	size_t i, j;
+
+	for (i = 1; i < n; i++) {
+		double v = x[i];
+
+		for (j = i; j > 0 && x[j - 1] > v; j--)
+			x[j] = x[j - 1];
+		x[j] = v;
+	}
+}
+
+void
+stats_sort(double *x, size_t n)
+{
+	size_t cnt[(size_t)1 << SORT_BITS], i, d, sh;
+	double *tmp, *src = x, *dst;
+
+	if (n < SORT_SMALL) {
+		insertion_sort(x, n);
+		return;
+	}
+	tmp = ereallocarray(NULL, n, sizeof(*tmp));
+	dst = tmp;
+	for (sh = 0; sh < 64; sh += SORT_BITS) {
+		size_t sum = 0;
+
+		memset(cnt, 0, sizeof(cnt));
+		for (i = 0; i < n; i++)
+			cnt[(sort_key(src[i]) >> sh) & SORT_MASK]++;
+		if (cnt[(sort_key(src[0]) >> sh) & SORT_MASK] == n)
+			continue;	/* a digit all share */
+		for (d = 0; d <= SORT_MASK; d++) {
+			size_t c = cnt[d];
+
+			cnt[d] = sum;
+			sum += c;
+		}
+		for (i = 0; i < n; i++)
+			dst[cnt[(sort_key(src[i]) >> sh) & SORT_MASK]++] =
+			    src[i];
+		dst = src;
+		src = dst == x ? tmp : x;
+	}
+	if (src != x)
+		memcpy(x, src, n * sizeof(*x));
+	free(tmp);
 }

@@ -6,6 +6,7 @@
 #include "err.h"
 #include "rf.h"
 #include "rfint.h"
+#include "stats.h"
 
 /* Nodes of a forest from which a refusal is first judged from one tree
  * (bound_refuses): below, sorting all thresholds takes a few ms. */
@@ -20,7 +21,6 @@ struct box {
 	size_t lo[RF_COMPILE_MAXDIM], hi[RF_COMPILE_MAXDIM];
 };
 
-static int dbl_cmp(const void *a, const void *b);
 static void cuts_of(const struct rf_model *m, size_t t0, size_t t1,
     double **t, size_t *n);
 static int table_size(const size_t *nt, size_t p, size_t *stride,
@@ -33,14 +33,6 @@ static void fill_leaf(struct rf_table *tb, const struct box *b, double v,
     double inv);
 static void fill_tree(struct rf_table *tb, const struct rf_tree *tree,
     double inv, struct box *stack, size_t lo0, size_t hi0);
-
-static int
-dbl_cmp(const void *a, const void *b)
-{
-	double u = *(const double *)a, v = *(const double *)b;
-
-	return (u > v) - (u < v);
-}
 
 /* rf_collect_cuts over the trees [t0, t1) only. */
 static void
@@ -67,7 +59,7 @@ cuts_of(const struct rf_model *m, size_t t0, size_t t1, double **t,
 	for (f = 0; f < m->p; f++) {
 		size_t u = 0;
 
-		qsort(t[f], n[f], sizeof(double), dbl_cmp);
+		stats_sort(t[f], n[f]);
 		for (i = 0; i < n[f]; i++)
 			if (u == 0 || t[f][i] != t[f][u - 1])
 				t[f][u++] = t[f][i];
