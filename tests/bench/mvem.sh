@@ -2,7 +2,8 @@
 # Benchmark of mvem-sim: real-time factor (simulated s per wall s) at the
 # default step with the map and with the forest, a 600 s scenario from
 # the command line, the whole load-characteristic sweep of both methods,
-# and a profile when perf exists.
+# the model's cost per evaluation and per step (derivbench), and a
+# profile when perf exists.
 # usage: sh tests/bench/mvem.sh (from tests/bench/run: $B, $TOP set)
 set -u
 : "${B:=build}" "${TOP:=$(cd "$(dirname "$0")/../.." && pwd)}"
@@ -88,6 +89,28 @@ for s in $srcs; do
 	b=$(wall mvem-sim --load-char -j 2 -e "$E" --eta "$s" "$w/split.csv")
 	echo "${s%%:*} $a $b" | awk '{ printf "%-6s %9s %9s %9s %9s\n", $1, $2, $3, $4, $5 }'
 done
+
+# The model's own cost: CPU ns per evaluation (mvem_deriv) and per step
+# (mvem_step, the load moving every step) at 1500 r/min and 450 kW,
+# beside what 600 s at 10,000x real time leaves: 60 ms for 120,000
+# steps of four evaluations, were nothing else (start-up, output) to
+# take any of it.
+echo
+echo "the model alone, CPU ns per call (medians of 5 rounds), and the"
+echo "budget of 600 s at 10,000x real time"
+if cc -O2 -std=c11 -ffp-contract=off $(for p in base forest engine mvem plot; do
+    printf -- "-I%s/lib/%s " "$TOP" $p; done) -I"$TOP/tests/bench" \
+    -o "$w/derivbench" "$TOP/tests/bench/mvem/derivbench.c" "$B/libmvem.a" \
+    -lm -lpthread; then
+	printf '%-8s %12s %12s %12s %12s\n' source deriv_ns step_ns \
+	    step_budget eval_budget
+	for s in $srcs const:0.45; do
+		"$w/derivbench" "$E" "$s" | awk -v n="${s%%:*}" '{
+		    printf "%-8s %12s %12s %12s %12s\n", n, $2, $3, $4, $5 }'
+	done
+else
+	echo "# skipped: derivbench does not build"
+fi
 
 if command -v perf > /dev/null 2>&1; then
 	for s in $srcs; do

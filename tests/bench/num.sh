@@ -16,8 +16,9 @@ w=$(mktemp -d "${TMPDIR:-/tmp}/num-bench.XXXXXX") || exit 1
 trap 'rm -rf "$w"' EXIT INT TERM
 status=0
 
-cc -O2 -std=c11 -I"$TOP/lib/base" -I"$TOP/tests/unit" -o "$w/numbench" \
-    "$TOP/tests/bench/num/numbench.c" "$B/libmvem.a" -lm -lpthread || exit 1
+cc -O2 -std=c11 -I"$TOP/lib/base" -I"$TOP/tests/unit" -I"$TOP/tests/bench" \
+    -o "$w/numbench" "$TOP/tests/bench/num/numbench.c" "$B/libmvem.a" \
+    -lm -lpthread || exit 1
 "$w/numbench" "$N" || status=1
 
 echo

@@ -5,6 +5,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "median.h"
 #include "num.h"
 #include "numref.h"
 #include "rng.h"
@@ -24,25 +25,8 @@
 
 static volatile unsigned sink;	/* keeps the printing loops alive */
 
-static double middle(double *v);
 static double time_one(const double *x, size_t n, int old);
 static void report(const char *name, const double *x, size_t n);
-
-/* The median of v[0..ROUNDS), by insertion (v is reordered). */
-static double
-middle(double *v)
-{
-	int i, j;
-
-	for (i = 1; i < ROUNDS; i++)
-		for (j = i; j > 0 && v[j - 1] > v[j]; j--) {
-			double t = v[j];
-
-			v[j] = v[j - 1];
-			v[j - 1] = t;
-		}
-	return v[ROUNDS / 2];
-}
 
 /* CPU seconds to print x[0..n) with the old printer or num_format. */
 static double
@@ -70,8 +54,8 @@ report(const char *name, const double *x, size_t n)
 		to[k] = time_one(x, n, 1);
 		tn[k] = time_one(x, n, 0);
 	}
-	mo = middle(to) / (double)n * 1e9;
-	mn = middle(tn) / (double)n * 1e9;
+	mo = bench_median(to, ROUNDS) / (double)n * 1e9;
+	mn = bench_median(tn, ROUNDS) / (double)n * 1e9;
 	printf("%-30s %10.1f %10.1f %8.2f\n", name, mo, mn, mo / mn);
 }
 
