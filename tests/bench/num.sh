@@ -31,11 +31,16 @@ mkdir "$w/ref"
 git -C "$TOP" archive "$REF" | tar -x -C "$w/ref" &&
     make -s -C "$w/ref" -j2 > /dev/null 2>&1 ||
     { echo "eta-calc against $REF: the reference does not build" >&2; exit 1; }
-# a million rows of the paper's characteristic, speeds jittered
-awk -F, '/^#/ { next } !h { print; h = 1; next } { a[n++] = $0 }
+# a million rows of the paper's characteristic (its first four columns:
+# speed, torque, power, BSFC), speeds jittered
+awk -F, '/^#/ { next } !h { print $1 "," $2 "," $3 "," $4; h = 1; next }
+    { a[n++] = $0 }
     END { srand(1); for (i = 0; i < 1000000; i++) { split(a[i % n], f, ",")
 	printf "%.1f,%s,%s,%s\n", f[1] + rand() - 0.5, f[2], f[3], f[4] } }' \
     "$TOP/data/paper-engine/universal.csv" > "$w/in.csv"
+# the reference's own engine definition for both: newer keys (the air
+# path's) would be unknown to the old build
+E=$w/ref/data/paper-engine/engine.conf
 echo "eta-calc, 1,000,000 rows, medians of 3 runs, old ($REF) and new in turn"
 for k in 1 2 3; do
 	for v in old new; do
