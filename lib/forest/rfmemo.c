@@ -179,9 +179,11 @@ rf_predict_memo(const struct rf_model *m, const double *x, double *lo,
 	    !cell_box(m, x, lo, hi, k, memo->near))
 		return rf_predict_box(m, x, lo, hi);
 	memcpy(memo->near, k, sizeof(k));
+	/* neighbours along the last input share a run of slots: a sweep
+	 * along it (a load ramp) reads few cache lines */
 	for (f = 0; f < m->p; f++)
-		h = (h ^ k[f]) * 0x9e3779b97f4a7c15u;
-	slot = (size_t)(h >> 51) & (RF_MEMO_SIZE - 1);
+		h = h * 0x9e3779b97f4a7c15u + k[f];
+	slot = (size_t)h & (RF_MEMO_SIZE - 1);
 	if (!isnan(memo->val[slot]) &&
 	    memcmp(memo->key[slot], k, sizeof(k)) == 0)
 		return memo->val[slot];
