@@ -761,13 +761,22 @@ mvem_deriv_inputs(const struct mvem_par *p, const struct mvem_in *in,
 }
 
 int
-mvem_same_but_load(const struct mvem_in *a, const struct mvem_in *b)
+mvem_same_in(const struct mvem_in *a, const struct mvem_in *b)
 {
-	return a->mode == MVEM_FREE && b->mode == MVEM_FREE &&
-	    a->n_set_rpm == b->n_set_rpm && a->load == b->load &&
+	return a->mode == b->mode && a->n_set_rpm == b->n_set_rpm &&
+	    a->load == b->load && a->load_val == b->load_val &&
 	    a->p_dem_kw == b->p_dem_kw && a->q_fix_pu == b->q_fix_pu &&
 	    a->src == b->src && a->eta_hold == b->eta_hold &&
 	    a->fuel_cut == b->fuel_cut;
+}
+
+int
+mvem_same_but_load(const struct mvem_in *a, const struct mvem_in *b)
+{
+	struct mvem_in c = *b;
+
+	c.load_val = a->load_val;
+	return a->mode == MVEM_FREE && mvem_same_in(a, &c);
 }
 
 void

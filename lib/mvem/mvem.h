@@ -244,7 +244,8 @@ void mvem_par_free(struct mvem_par *p);
  * its parameters (mvem-fit sets them one by one). */
 void mvem_par_derive(struct mvem_par *p);
 
-/* Inputs held constant over one integration step. */
+/* Inputs held constant over one integration step (a new field enters
+ * mvem_same_in too). */
 struct mvem_in {
 	enum mvem_mode mode;
 	double n_set_rpm;	/* governor set point, or the imposed speed */
@@ -300,6 +301,10 @@ int mvem_same_air(const struct mvem_in *a, const struct mvem_in *b);
  */
 void mvem_deriv_inputs(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o);
+
+/* 1 when inputs a and b are equal in every field (the derivative at a
+ * state is then the same under both). */
+int mvem_same_in(const struct mvem_in *a, const struct mvem_in *b);
 
 /* 1 when a and b both leave the crank free and differ at most in the
  * load's value (a ramp of the load between two steps): only the load

@@ -15,7 +15,6 @@ static int is_steady(const struct mvem_sim *s, const double *x_old,
     const struct mvem_steady *c);
 static void hold_eta(struct mvem_sim *s);
 static const char *domain(const struct mvem_sim *s);
-static int same_in(const struct mvem_in *a, const struct mvem_in *b);
 static int run_steady(struct mvem_sim *s, const struct mvem_steady *c);
 
 /* Evaluate the forest once for the coming step (mvem(7), E8). */
@@ -41,17 +40,6 @@ hold_eta(struct mvem_sim *s)
 		return;
 	s->in.eta_hold = mvem_src_eta_box(s->in.src, n_rpm, pe_kw, s->eta_lo,
 	    s->eta_hi, &s->memo);
-}
-
-/* Equal inputs: the derivative at the end of a step serves the next. */
-static int
-same_in(const struct mvem_in *a, const struct mvem_in *b)
-{
-	return a->mode == b->mode && a->n_set_rpm == b->n_set_rpm &&
-	    a->load == b->load && a->load_val == b->load_val &&
-	    a->p_dem_kw == b->p_dem_kw && a->q_fix_pu == b->q_fix_pu &&
-	    a->src == b->src && a->eta_hold == b->eta_hold &&
-	    a->fuel_cut == b->fuel_cut;
 }
 
 void
@@ -109,7 +97,7 @@ mvem_step(struct mvem_sim *s)
 	/* new inputs (a ramp changes them every step): the air path of x
 	 * under the old ones still holds when the crank speed is the same,
 	 * and all but the crank's balance when only the load moved */
-	if (!same_in(&s->in, &s->in_dx)) {
+	if (!mvem_same_in(&s->in, &s->in_dx)) {
 		if (mvem_same_but_load(&s->in, &s->in_dx))
 			mvem_deriv_load(s->p, &s->in, s->x, k[0], &s->out);
 		else if (mvem_same_air(&s->in, &s->in_dx))
