@@ -115,7 +115,8 @@ static const char help[] =
 "samples and report OOB, training and test errors (Eq. 6-8) as key,value CSV.\n\n"
 "  -x, --inputs COLS       input columns (comma list, names or numbers)\n"
 "  -y, --target COL        target column\n"
-"  -n, --trees N           number of trees (100)\n"
+"  -n, --trees N           number of trees (100; --smooth: 300 on up to\n"
+"                          1000 rows)\n"
 "  -l, --min-leaf N        minimum leaf size (1), see --leaf-rule\n"
 "      --mtry N            features tried per split (max(1, floor(p/3)))\n"
 "  -s, --seed N            random seed (20240101)\n"
@@ -179,7 +180,7 @@ main(int argc, char **argv)
 	struct rf_train_opts o;
 	const char *sweep = NULL;
 	unsigned local = 0, leaf = 0;
-	int c, smooth = 0, split = 0;
+	int c, smooth = 0, split = 0, trees = 0;
 
 	opt_start(&st, &com, "rf-train", synopsis, help);
 	memset(&o, 0, sizeof(o));
@@ -192,7 +193,7 @@ main(int argc, char **argv)
 			break;
 		case 'y': o.ycol = st.arg; break;
 		case 'n': o.prm.ntrees = (size_t)opt_long_arg(st.name, st.arg,
-			    1, 1000000); break;
+			    1, 1000000); trees = 1; break;
 		case 'l': o.prm.minleaf = (size_t)opt_long_arg(st.name, st.arg,
 			    1, 0x7fffffff); break;
 		case 'o': o.model_out = st.arg; break;
@@ -250,6 +251,7 @@ main(int argc, char **argv)
 		o.smooth = 1u << RF_SMOOTH_LINEAR | 1u << RF_SMOOTH_QUADRATIC;
 		if (!split)
 			o.prm.split_rule = RF_SPLIT_MIXED;
+		o.smooth_trees = !trees;
 	}
 	if (o.smooth == 0 && !isnan(o.penalty))
 		opt_fail("--penalty needs a smooth forest (--smooth, --local, "

@@ -358,7 +358,9 @@ void rf_fit_free(struct rf_fit *fit);
  * their least-squares quadratic in the inputs (each scaled to [0, 1];
  * the full-data regression that grf's local linear splits fall back to,
  * Friedberg et al. 2020), its leaves holding the targets themselves, and
- * is made smooth the same way; it is kept when its OOB MSE is lower.
+ * is made smooth the same way; it is kept unless the forest on the
+ * targets has OOB squared errors smaller by more than two standard errors
+ * of their paired differences.
  * Sets fit (NULL or as rf_train's) to the model returned: OOB and
  * training predictions, oob_mse, nodes, trend; importance and
  * oob_mse_plain stay those of the forest on the targets.  The same for
@@ -382,6 +384,13 @@ struct rf_model *rf_smooth_trend(const struct rf_data *d,
  * forest (as the kernels: the choice is then cheap beside the forest;
  * large sets keep the training time of one forest and its choice). */
 #define RF_SMOOTH_TREND_ROWS 1000
+
+/* The trees rf-train --smooth grows, unless told, on at most
+ * RF_SMOOTH_TREND_ROWS training rows (where they are cheap; on larger
+ * sets it grows rf_params_default's): a smooth forest's weights average
+ * over the trees, and on maps of 80 to 200 points 100 trees leave their
+ * noise in the held-out error (make bench BENCH=smooth). */
+#define RF_SMOOTH_TREES 300
 
 /* Metadata of a model (as trained or loaded). */
 const struct rf_params *rf_model_params(const struct rf_model *m);

@@ -56,6 +56,10 @@ struct rf_train_opts {
 	unsigned smooth;	/* kinds for rf_smooth_choose, 0: plain */
 	double penalty;		/* smoothing penalty, NaN: chosen on OOB */
 	double penalty2;	/* quadratic terms' (with penalty) */
+	int smooth_trees;	/* 1: RF_SMOOTH_TREES trees instead of
+				   prm's on training sets of at most
+				   RF_SMOOTH_TREND_ROWS rows (--smooth
+				   without -n) */
 };
 
 /* Stream numbers of lib/base/rng.h for the hold-out and fold draws; trees use

@@ -104,6 +104,16 @@ struct rf_model {
 /* A smooth forest's prediction at x (rfsmooth.c); needs zs. */
 double rf_smooth_predict(const struct rf_model *m, const double *x);
 
+/*
+ * Whether predictions b beat predictions a of the targets y (n rows; b's
+ * row i at b[i * stride], a's at a[i]) by more than k standard errors of
+ * the paired differences of their squared errors (after the one-SE rule
+ * of Breiman et al. 1984), rows where either is NaN left out; 0 with
+ * fewer than 2 rows (rfsmooth.c).
+ */
+int rf_clear_gain(const double *b, size_t stride, const double *a,
+    const double *y, size_t n, double k);
+
 /* Fill m->zs from the training values and ranks. */
 void rf_smooth_prepare(struct rf_model *m);
 

@@ -243,16 +243,21 @@ put_penalty(struct csv_writer *w, const char *key, double x)
 		rf_put_kv(w, key, NULL, x);
 }
 
-/* Grow the forest, smooth when asked (rf_smooth_train): fit's OOB and
+/* Grow the forest, smooth when asked (rf_smooth_train, with
+ * RF_SMOOTH_TREES trees on a small set when o says so): fit's OOB and
  * training predictions are then the smooth forest's (unless the plain
  * forest won). */
 static struct rf_model *
 train(const struct rf_train_opts *o, const struct rf_data *d,
     const struct rf_params *prm, struct rf_fit *fit)
 {
+	struct rf_params ps = *prm;
+
 	if (o->smooth == 0)
 		return rf_train(d, prm, fit);
-	return rf_smooth_train(d, prm, o->smooth, o->penalty, o->penalty2,
+	if (o->smooth_trees && d->n <= RF_SMOOTH_TREND_ROWS)
+		ps.ntrees = RF_SMOOTH_TREES;
+	return rf_smooth_train(d, &ps, o->smooth, o->penalty, o->penalty2,
 	    fit);
 }
 

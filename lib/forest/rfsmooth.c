@@ -599,20 +599,16 @@ struct best {
 	double *pred;			/* nrows: its OOB predictions */
 };
 
-/* Whether candidate k's OOB squared errors are below b's by more than
- * SE_RULE standard errors of their paired differences (after the one-SE
- * rule of Breiman et al. 1984: a kernel must earn its place, for the OOB
- * rows of a small map choose among many candidates by chance). */
-static int
-clear_gain(const struct choice *c, size_t k, const struct best *b)
+int
+rf_clear_gain(const double *b, size_t stride, const double *a,
+    const double *y, size_t n, double k)
 {
-	const struct rf_model *m = c->m;
 	double s = 0, s2 = 0;
 	size_t i, cnt = 0;
 
-	for (i = 0; i < m->nrows; i++) {
-		double e = c->pred[i * c->ncand + k] - m->y[i];
-		double o = b->pred[i] - m->y[i], d = e * e - o * o;
+	for (i = 0; i < n; i++) {
+		double e = b[i * stride] - y[i], o = a[i] - y[i];
+		double d = e * e - o * o;
 
 		if (!isnan(d)) {
 			s += d;
@@ -624,7 +620,18 @@ clear_gain(const struct choice *c, size_t k, const struct best *b)
 		return 0;
 	s /= (double)cnt;
 	s2 = (s2 / (double)cnt - s * s) / (double)(cnt - 1);
-	return s < 0 && s * s > s2 * SE_RULE * SE_RULE;
+	return s < 0 && s * s > s2 * k * k;
+}
+
+/* Whether candidate k's OOB squared errors are below b's by more than
+ * SE_RULE standard errors of their paired differences (after the one-SE
+ * rule of Breiman et al. 1984: a kernel must earn its place, for the OOB
+ * rows of a small map choose among many candidates by chance). */
+static int
+clear_gain(const struct choice *c, size_t k, const struct best *b)
+{
+	return rf_clear_gain(c->pred + k, c->ncand, b->pred, c->m->y,
+	    c->m->nrows, SE_RULE);
 }
 
 /* Every candidate's OOB predictions with the kernel bw (NULL: none);

@@ -70,6 +70,18 @@ trend_residuals(const struct rf_data *d, double *res)
 	return ok ? 0 : -1;
 }
 
+/* The forest on the targets is kept instead of the residuals' only when
+ * its OOB squared errors are smaller by this many standard errors of the
+ * paired differences.  Measured in 5 x 5-fold CV on the four shipped maps
+ * with three seeds of the forests (make bench BENCH=smooth), 300 trees:
+ * keeping the one of lower OOB error picked the targets' forest on the
+ * demo map often enough that its held-out error was 1.428 and 1.423 %
+ * with two seeds (1.417 and 1.420 by this rule; the GP's 1.423), and TNO's
+ * p95 3.06 % with one (2.71); by one standard error TNO's p95 rose to
+ * 2.96 % with one seed of 500 trees; by two every map met its target
+ * with each seed. */
+#define TREND_SE 2.0
+
 /* Whether rf_smooth_train tries the residuals' forest. */
 static int
 trend_tried(const struct rf_data *d, unsigned kinds, double penalty)
@@ -127,34 +139,41 @@ struct rf_model *
 rf_smooth_train(const struct rf_data *d, const struct rf_params *prm,
     unsigned kinds, double penalty, double penalty2, struct rf_fit *fit)
 {
-	struct rf_model *m = rf_train(d, prm, fit), *mr;
-	struct rf_fit fr;
+	struct rf_params pt = *prm;
+	struct rf_fit own, *ft = fit != NULL ? fit : &own, fr;
+	struct rf_model *m, *mr;
+	int targets;
 
+	if (fit == NULL)
+		pt.importance = 0;
+	m = rf_train(d, &pt, ft);
 	rf_smooth_choose(m, kinds, penalty, penalty2, prm->nthreads,
-	    fit != NULL ? fit->oob_pred : NULL);
-	if (fit != NULL) {
-		fit->oob_mse = rf_oob_mse(m);
-		fit->trend = 0;
-	}
+	    ft->oob_pred);
+	ft->oob_mse = rf_oob_mse(m);
+	ft->trend = 0;
 	if (!trend_tried(d, kinds, penalty) ||
-	    (mr = rf_smooth_trend(d, prm, kinds, &fr)) == NULL)
+	    (mr = rf_smooth_trend(d, prm, kinds, &fr)) == NULL) {
+		if (fit == NULL)
+			rf_fit_free(&own);
 		return predict_train(d, m, fit);
-	/* ties to the targets' forest */
-	if (!(rf_oob_mse(mr) < rf_oob_mse(m))) {
-		rf_free(mr);
+	}
+	/* the targets' forest only when it is clearly the better */
+	targets = rf_clear_gain(ft->oob_pred, 1, fr.oob_pred, d->y, d->n,
+	    TREND_SE);
+	if (targets || fit == NULL) {
+		rf_free(targets ? mr : m);
 		rf_fit_free(&fr);
-		return predict_train(d, m, fit);
+		if (fit == NULL)
+			rf_fit_free(&own);
+		return predict_train(d, targets ? m : mr, fit);
 	}
 	rf_free(m);
-	if (fit != NULL) {
-		/* the importance and the plain forest's OOB error stay the
-		 * targets' forest's */
-		fr.importance = fit->importance;
-		fr.oob_mse_plain = fit->oob_mse_plain;
-		fit->importance = NULL;
-		rf_fit_free(fit);
-		*fit = fr;
-	} else
-		rf_fit_free(&fr);
+	/* the importance and the plain forest's OOB error stay the
+	 * targets' forest's */
+	fr.importance = fit->importance;
+	fr.oob_mse_plain = fit->oob_mse_plain;
+	fit->importance = NULL;
+	rf_fit_free(fit);
+	*fit = fr;
 	return predict_train(d, mr, fit);
 }

@@ -8,7 +8,9 @@
 # 0 skip the paper-engine truth and the large surface.  Installs nothing:
 # see the message printed when a reference is missing.
 # Methods: the paper's forest (plain), rf-train --smooth (the library
-# call rf-train makes: rf_smooth_train of the mixed forest), smooth:t
+# call rf-train makes: rf_smooth_train of the mixed forest, 300 trees),
+# smooth:P:n=100 (what --smooth was before: 100 trees, the forest of lower
+# OOB MSE of the two below), smooth:t
 # the same without the forest of the trend's residuals (what --smooth
 # was before it), smooth:V the mean of the two forests --smooth chooses
 # between (not in rf-train: a model of one forest), smooth:b on the
@@ -58,7 +60,7 @@ files() {
 	esac
 }
 
-METHODS="plain smooth:b smooth:t smooth smooth:V smooth:r smooth:h local-linear local-quadratic leaf-linear:l=5"
+METHODS="plain smooth:P:n=100 smooth:b smooth:t smooth smooth:V smooth:r smooth:h local-linear local-quadratic leaf-linear:l=5"
 printf '%-30s %6s %-22s %8s %7s %7s\n' map points method mean_pct p95_pct max_pct
 for map in $MAPS; do
 	files "$map"
@@ -73,7 +75,7 @@ for map in $MAPS; do
 	awk -f "$D/agg.awk" "$work/$map.txt" "$work/$map.pred" > "$work/$map.agg"
 	awk -v map="$map" -v n="$npts" '{ printf "%-30s %6s %-22s %8s %7s %7s\n", map, n, $1, $2, $3, $4 }' "$work/$map.agg"
 	# where the errors sit: by load and speed, held-out mean in %
-	awk -v methods=plain,smooth:b,smooth:t,smooth,gp,gam -f "$D/where.awk" "$work/$map.txt" "$work/$map.pred"
+	awk -v methods=plain,smooth:P:n=100,smooth:t,smooth,gp,gam -f "$D/where.awk" "$work/$map.txt" "$work/$map.pred"
 	# the target: rf-train --smooth no worse than the better smoother
 	awk -v map="$map" '
 	    { mean[$1] = $2; p95[$1] = $3 }

@@ -8,6 +8,7 @@
 
 #include "err.h"
 #include "rf.h"
+#include "rfint.h"
 #include "rng.h"
 #include "num.h"
 #include "unit.h"
@@ -465,6 +466,37 @@ test_trend_limits(void)
 	free_map(&s);
 }
 
+/* The two-standard-error rule on paired squared errors: b beats a when
+ * its errors are smaller throughout (by more than their spread), not when
+ * they are equal, larger or mixed; b's rows at a stride; NaN rows left
+ * out; fewer than two rows never win. */
+static void
+test_clear_gain(void)
+{
+	static const double y[6] = { 1, 2, 3, 4, 5, 6 };
+	double a[6], b[12], c[6], mixed[6];
+	size_t i;
+
+	for (i = 0; i < 6; i++) {
+		a[i] = y[i] + 0.5;
+		c[i] = b[2 * i] = y[i] + (i % 2 ? 0.1 : -0.1);
+		b[2 * i + 1] = a[i];
+		mixed[i] = y[i] + (i < 4 ? 0 : 0.6);
+	}
+	CHECK(rf_clear_gain(b, 2, a, y, 6, 2) == 1 &&
+	    rf_clear_gain(a, 1, c, y, 6, 2) == 0,
+	    "smaller errors throughout win, larger ones do not");
+	CHECK(rf_clear_gain(b + 1, 2, a, y, 6, 0) == 0,
+	    "equal errors never win");
+	CHECK(rf_clear_gain(mixed, 1, a, y, 6, 2) == 0 &&
+	    rf_clear_gain(mixed, 1, a, y, 6, 0) == 1,
+	    "mixed errors win on the mean, not by two standard errors");
+	a[0] = a[1] = a[2] = a[3] = NUM_NAN;
+	CHECK(rf_clear_gain(b, 2, a, y, 6, 2) == 1 &&
+	    rf_clear_gain(b, 2, a, y, 5, 2) == 0,
+	    "NaN rows left out; one row left never wins");
+}
+
 static void
 test_names(void)
 {
@@ -490,6 +522,7 @@ main(void)
 	test_kernel_limit();
 	test_trend();
 	test_trend_limits();
+	test_clear_gain();
 	test_names();
 	return unit_done();
 }

@@ -4,7 +4,7 @@
  * data: lines "x1 x2 y"; folds-out: gets "row rep fold" lines, the folds
  * every method shares; writes "spec,rep,row,pred" lines to stdout.
  * spec: plain | smooth (as rf-train --smooth: rf_smooth_train on the
- * mixed forest) |
+ * mixed forest, RF_SMOOTH_TREES trees) |
  * local-linear | local-quadratic | leaf-linear,
  * then optional ":l=N" (min leaf), ":f=F" (sample fraction without
  * replacement), ":n=N" (trees), ":m=N" (mtry), ":L" (min leaf chosen on
@@ -12,7 +12,9 @@
  * points: rf-train --split), ":h" (honest trees), ":t" (no forest of
  * the trend's residuals: rf_train, then rf_smooth_choose), ":V" (the
  * mean of the two smooth forests rf_smooth_train chooses between,
- * bagging the choice; the targets' one alone when the other is plain), ":R=K" (the best and
+ * bagging the choice; the targets' one alone when the other is plain),
+ * ":P" (the one of the two of lower OOB MSE: --smooth's choice before
+ * the two-standard-error rule), ":R=K" (the best and
  * the random forest, the random one kept when its OOB MSE is lower by K
  * standard errors).  SMOOTHCV_SEED (1000) is the first forest's seed. */
 #include <math.h>
@@ -32,6 +34,7 @@ struct spec {
 	int autoleaf;
 	int targets;		/* ":t": no residuals' forest */
 	int pair;		/* ":V": both forests, their mean */
+	int lower;		/* ":P": both forests, the lower OOB MSE */
 	double rule_se;		/* ":R=K": random cuts too, kept when
 				   their OOB MSE is lower by K standard
 				   errors; NaN: not tried */
@@ -50,14 +53,17 @@ parse_spec(const char *s, struct spec *sp)
 	sp->autoleaf = 0;
 	sp->targets = 0;
 	sp->pair = 0;
+	sp->lower = 0;
 	sp->rule_se = NAN;
 	snprintf(buf, sizeof(buf), "%s", s);
 	tok = strtok(save, ":");
 	smooth = strcmp(tok, "smooth") == 0;
 	if (strcmp(tok, "plain") == 0)
 		sp->kinds = 0;
-	else if (smooth)
+	else if (smooth) {
 		sp->kinds = 1u << RF_SMOOTH_LINEAR | 1u << RF_SMOOTH_QUADRATIC;
+		sp->prm.ntrees = RF_SMOOTH_TREES;	/* the maps are small */
+	}
 	else if ((k = rf_smooth_kind(tok)) > 0)
 		sp->kinds = 1u << k;
 	else
@@ -86,6 +92,8 @@ parse_spec(const char *s, struct spec *sp)
 			sp->targets = 1;
 		else if (strcmp(tok, "V") == 0)
 			sp->pair = sp->targets = 1;
+		else if (strcmp(tok, "P") == 0)
+			sp->lower = sp->pair = sp->targets = 1;
 		else if (strcmp(tok, "h") == 0)
 			sp->prm.honest = 1;
 		else
@@ -258,6 +266,15 @@ main(int argc, char **argv)
 				sp.prm.seed = seed0 + r * FOLDS + f;
 				m = fit(&d, &sp);
 				m2 = second(&d, &sp);
+				if (sp.lower && m2 != NULL) {
+					/* ties to the targets' forest */
+					if (rf_oob_mse(m2) < rf_oob_mse(m)) {
+						rf_free(m);
+						m = m2;
+					} else
+						rf_free(m2);
+					m2 = NULL;
+				}
 				for (i = 0; i < n; i++)
 					if (fold[r * n + i] == f)
 						printf("%s,%zu,%zu,%.17g\n",
