@@ -5,7 +5,9 @@
 # usage: make bench BENCH=smooth   (or sh tests/bench/smooth.sh, B and TOP set)
 # Environment: SMOOTH_BENCH_MAPS (all four) map names; SMOOTH_BENCH_REFS
 # (1) 0 skips the references; SMOOTH_BENCH_TRUTH and SMOOTH_BENCH_BIG (1)
-# 0 skip the paper-engine truth and the large surface.  Installs nothing:
+# 0 skip the paper-engine truth and the large surface; SMOOTHCV_SEED
+# (1000) the first forest's seed of the cross-validation (the folds stay).
+# Installs nothing:
 # see the message printed when a reference is missing.
 # Methods: the paper's forest (plain), rf-train --smooth (the library
 # call rf-train makes: rf_smooth_train of the mixed forest, 300 trees),
