@@ -162,10 +162,12 @@ if [ -f "$s" ]; then
 
 ## The smooth forest beside the paper's forest, paper engine
 
-The same rows and split, \`rf-train --smooth\`: the forest's trees as
-above, what the forest returns at a point chosen on OOB error among local
-linear and local quadratic fits on the forest's weights, with and without
-a Gaussian kernel over the trees (see rf-train(1)).  Chosen:
+The same rows and split, \`rf-train --smooth\`: 300 trees, best cuts in
+the even ones and random cuts in the odd ones, grown on the residuals of a
+quadratic trend unless the forest of the targets is clearly better on OOB
+error, and what the forest returns at a point chosen on OOB error among
+local linear and local quadratic fits on the forest's weights, with and
+without a Gaussian kernel over the trees (see rf-train(1)).  Chosen:
 $(value "$s" smooth), slope penalty $(value "$s" penalty), quadratic
 penalty $(value "$s" penalty2), $(kernel "$s").  The paper's numbers above stay the paper's
 forest's; Fig. 9 with the smooth forest is out/fig9-smooth.svg, and
