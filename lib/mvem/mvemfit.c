@@ -1217,8 +1217,10 @@ turbine_fallback(struct fit *f)
  * the air of a target lambda, 1.45 up to the peak-torque speed rising to
  * 1.7 at rated speed, and the boost that puts that air through the
  * cylinders (E4) with the start's volumetric efficiency and cooler.  The
- * wall loss is set so that the hottest full-load point reaches 700 C
- * before the turbine.
+ * wall loss is set so that the hottest full-load point reaches 690 C
+ * before the turbine (60 C under the 750 C a turbine takes: in use the
+ * efficiency and lambda differ from these targets, and with 700 C the
+ * smooth forest ran the demo 12 t engine at 751 C at 800 r/min).
  */
 static void
 pseudo_targets(struct fit *f)
@@ -1259,15 +1261,15 @@ pseudo_targets(struct fit *f)
 			f->size_air = w;
 			f->size_pim = pim;
 		}
-		/* the wall loss that keeps this point at 700 C (E10) */
+		/* the wall loss that keeps this point at 690 C (E10) */
 		k = p->hu_cpe * f->pt[i].mf_kg_s / (w + f->pt[i].mf_kg_s);
-		xi = fmax(xi, 1 - f->pt[i].eta_i - (700 + T0 - tim) / k);
+		xi = fmax(xi, 1 - f->pt[i].eta_i - (690 + T0 - tim) / k);
 	}
 	if (stage_set(f, FP_XIW, fmin(fmax(xi, 0.05), 0.35)))
 		f->how[ENG_K_wall_loss_frac] = HOW_SCALED;
 	free(f->note[ENG_K_wall_loss_frac]);
 	f->note[ENG_K_wall_loss_frac] = estrdup("the hottest full-load point "
-	    "at 700 C before the turbine with the lambda rule (bounded to "
+	    "at 690 C before the turbine with the lambda rule (bounded to "
 	    "0.05-0.35)");
 	fit_set_par(&f->par, f->v);
 }
