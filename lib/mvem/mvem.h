@@ -156,7 +156,7 @@ struct mvem_par {
 	double wg_n_fall;	/* [r/min] speed above which both fall,
 				   wg_fall_rpm (E11) */
 	double wg_fall;		/* [Pa/(r/min)] how fast they fall,
-				   wg_fall_kpa / 100 (0: not at all) */
+				   10 x wg_fall_kpa (0: not at all) */
 	/* fuel: governor, fuel controller, limiters (E6) */
 	const struct eng_curve *qmax;	/* [p.u.] over [r/min]: full-load
 					   fuel q_max(n), q_max_curve; owned

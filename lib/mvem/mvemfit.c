@@ -346,6 +346,7 @@ rules(struct fit *f)
 	for (k = 0; k < ENG_NKEYS; k++)
 		if (e->set[k])
 			f->how[k] = HOW_BASE;
+	f->base_fall = e->set[ENG_K_wg_fall_kpa] || e->set[ENG_K_wg_fall_rpm];
 	/* ambient, gases: documented defaults (ISO 3046-1-like conditions) */
 	set_default(f, ENG_K_p_amb_kpa, 100, HOW_DEFAULT, "default");
 	set_default(f, ENG_K_t_amb_k, 298, HOW_DEFAULT, "default");
@@ -835,10 +836,10 @@ comp_resid(void *ctx, const double *v, double *r, size_t slot)
 
 /*
  * Levenberg-Marquardt on comp_resid from w (updated): the right branch
- * alone (left 0: the peak at zero flow) or with the left branch (1), or
- * the right branch with a head that does not change with speed (-1:
- * k1, k2 stay at w); keys --fix holds stay at w.  Returns the sum of
- * squares, HUGE_VAL when the fit fails.
+ * alone (left 0: the peak at zero flow) or with the left branch (1); with
+ * a head that does not change with speed, k1 and k2 held at w, the right
+ * branch alone (-1) or with the left branch (2); keys --fix holds stay at
+ * w.  Returns the sum of squares, HUGE_VAL when the fit fails.
  */
 static double
 comp_lm(struct fit *f, struct cp_fit *cf, double *w, int left)
@@ -854,8 +855,8 @@ comp_lm(struct fit *f, struct cp_fit *cf, double *w, int left)
 		typ[j] = j < 3 || j >= CP_NRIGHT ? 0.1 : fmax(fabs(f->v[FP_A0]),
 		    fabs(f->v[FP_A1]));
 		if ((f->o->fixed != NULL && f->o->fixed[cp_key[j]]) ||
-		    (left <= 0 && j >= CP_NRIGHT) || (left < 0 && (j == 1 ||
-		    j == 2)))
+		    (left <= 0 && j >= CP_NRIGHT) || ((left < 0 || left == 2) &&
+		    (j == 1 || j == 2)))
 			lo[j] = hi[j] = w[j];
 	}
 	pr = (struct lsq_problem){ .np = CP_NP, .nr = cf->m,
@@ -920,7 +921,7 @@ refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 	double v[CP_NP], w[CP_NP], vl[CP_NP], best = HUGE_VAL, bl = HUGE_VAL;
 	double cost, fstat = 0, bc = HUGE_VAL, vc[CP_NP];
 	size_t j, start;
-	int left = 0, held;
+	int left = 0, held, constant = 0;
 
 	/* two starts: stage 4a's speed lines, and a choke flow that does
 	 * not change with speed (its value at N = 1); the better wins;
@@ -939,6 +940,10 @@ refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 			w[3] = mvem_comp_mmax(&f->par, 1);
 			w[4] = w[5] = 0;
 		}
+		/* the constant head: k1 = k2 = 0 unless --fix holds them */
+		for (j = 1; start >= 2 && j <= 2; j++)
+			if (!(f->o->fixed != NULL && f->o->fixed[cp_key[j]]))
+				w[j] = 0;
 		if (start < 2 && (cost = comp_lm(f, &cf, w, 0)) < best) {
 			best = cost;
 			memcpy(v, w, sizeof(v));
@@ -952,10 +957,12 @@ refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 	 * scatter alone it bends the head at the ends of the speed range,
 	 * and a demo 12 t engine made by the model found no steady state */
 	if (bc < HUGE_VAL && !(f->o->fixed != NULL && (f->o->fixed[FP_PSI1] ||
-	    f->o->fixed[FP_PSI2])) && !(best < HUGE_VAL && best > 0 &&
-	    (bc - best) / 2 / (best / (double)(m - CP_NRIGHT)) > LEFT_F)) {
+	    f->o->fixed[FP_PSI2])) && !(m > 2 * CP_NP && best < HUGE_VAL &&
+	    best > 0 && (bc - best) / 2 / (best / (double)(m - CP_NRIGHT)) >
+	    LEFT_F)) {
 		best = bc;
 		memcpy(v, vc, sizeof(v));
+		constant = 1;
 	}
 	if (best == HUGE_VAL)
 		return;
@@ -967,7 +974,7 @@ refine_compressor(struct fit *f, const struct cp_point *c, size_t m)
 		if (!(f->o->fixed != NULL && f->o->fixed[FP_MUS0]))
 			w[CP_NRIGHT] = peak[start / 2];
 		left_start(f, c, m, w, start % 2);
-		if ((cost = comp_lm(f, &cf, w, 1)) < bl) {
+		if ((cost = comp_lm(f, &cf, w, constant ? 2 : 1)) < bl) {
 			bl = cost;
 			memcpy(vl, w, sizeof(vl));
 		}
@@ -1173,7 +1180,7 @@ start_turbine(struct fit *f)
 	stage_set(f, FP_WGF, (f->regime == 2 ? 1.05 : 1.06) * pmax / 1e3);
 	/* regime 2: the band falls above rated speed only where the
 	 * lambda ceiling needs it (the whole-model fit) */
-	if (f->regime == 2)
+	if (f->regime == 2 && f->how[ENG_K_wg_fall_kpa] != HOW_BASE)
 		stage_set(f, FP_WGFALL, 0);
 	PROGRESS(f, "stage 5: turbine area %g m2 from the power balance at "
 	    "%g r/min", f->v[FP_AT], f->pt[b].n_rpm);
@@ -1197,6 +1204,8 @@ turbine_fallback(struct fit *f)
 	size_t j, bad = 0;
 
 	for (j = 0; j < sizeof(k) / sizeof(k[0]); j++) {
+		if (j > 0 && fx != NULL && fx[FP_AT] && fx[FP_WGA])
+			break;		/* nothing to scale */
 		if (j > 0 && (fx == NULL || !fx[FP_AT]))
 			f->v[FP_AT] = k[j] * at;
 		if (j > 0 && (fx == NULL || !fx[FP_WGA]))

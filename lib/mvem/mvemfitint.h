@@ -29,6 +29,7 @@ struct fit {
 	size_t npt, ntrain;
 	int have[FO_NMEAS];		/* points carrying each measurement */
 	int regime;			/* 1 air-path data, 2 fuel map only */
+	int base_fall;			/* the base file sets wg_fall_* */
 	double v0[FP_N], v[FP_N];	/* parameters: start and final */
 	int free_[FP_N];		/* moved by the whole-model fit */
 	const char *why_fixed[FP_N];	/* the rule that fixed it, or NULL */

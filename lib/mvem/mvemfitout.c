@@ -41,8 +41,8 @@ static const char *const fp_data[FP_N] = {
 	[FP_WGA] = "stage 5 (the boost plateau)",
 	[FP_WGO] = "stage 5 (the boost plateau)",
 	[FP_WGF] = "stage 5 (the boost plateau)",
-	[FP_WGFALL] = ("the boost above the rated speed; fuel-map regime: "
-	    "the lambda ceiling of 2.2 at full load there"),
+	[FP_WGFALL] = ("the boost above wg_fall_rpm; fuel-map regime: the "
+	    "lambda ceiling of 2.2 at full load above the rated speed"),
 };
 
 static int left_key(enum eng_key k);
@@ -71,7 +71,7 @@ written(const struct fit *f, enum eng_key k)
 	if (left_key(k))
 		return f->par.c_state;
 	if (k == ENG_K_wg_fall_rpm || k == ENG_K_wg_fall_kpa)
-		return f->v[FP_WGFALL] > 0;
+		return f->v[FP_WGFALL] > 0 || f->base_fall;
 	return eng_keys[k].group == ENG_MVEM || k == ENG_K_wg_area_m2 ||
 	    k == ENG_K_wg_p_open_kpa || k == ENG_K_wg_p_full_kpa ||
 	    k == ENG_K_wall_loss_load || k == ENG_K_turb_flow_exp ||

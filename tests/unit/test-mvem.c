@@ -411,17 +411,19 @@ test_wastegate_fall(void)
 	u0 = wastegate_at(&par, s.x, p0, 1200);
 	CHECK(u0 > 0.05 && u0 < 0.95, "wastegate fall: p0 inside the band");
 	q.wg_n_fall = nf;
-	q.wg_fall = 100;	/* Pa per r/min: 10 kPa per 100 r/min */
+	q.wg_fall = 20;		/* Pa per r/min: 2 kPa per 100 r/min */
 	for (i = 0; i <= 10; i++)
 		same &= wastegate_at(&q, s.x, p0, 500 + 50 * i) ==
 		    wastegate_at(&par, s.x, p0, 500 + 50 * i);
 	CHECK(same, "wastegate fall: no change up to wg_fall_rpm");
 	CHECK(wastegate_at(&par, s.x, p0, 1800) == u0, "wastegate fall: "
 	    "without it, no change with speed");
-	/* 250 r/min above: 100 Pa/(r/min) x (250 - 50) = 20 kPa lower */
-	CHECK_NEAR(wastegate_at(&q, s.x, p0, nf + 250),
-	    wastegate_at(&par, s.x, p0 + 20e3, nf + 250), 1e-12,
-	    "wastegate fall: the band 20 kPa lower 250 r/min above");
+	/* 250 r/min above: 20 Pa/(r/min) x (250 - 50) = 4 kPa lower, inside
+	 * the band (the opening not clamped at 1) */
+	ua = wastegate_at(&q, s.x, p0, nf + 250);
+	CHECK(ua < 0.99 && ua > u0, "wastegate fall: inside the band");
+	CHECK_NEAR(ua, wastegate_at(&par, s.x, p0 + 4e3, nf + 250), 1e-12,
+	    "wastegate fall: the band 4 kPa lower 250 r/min above");
 	ua = wastegate_at(&q, s.x, p0, nf + 100 - d);
 	ub = wastegate_at(&q, s.x, p0, nf + 100 + d);
 	sa = (ua - wastegate_at(&q, s.x, p0, nf + 100 - 3 * d)) / (2 * d);
