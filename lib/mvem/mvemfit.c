@@ -79,6 +79,7 @@ static void size_compressor(struct fit *f);
 static size_t boost_above(const struct fit *f, double n);
 static void choose_free(struct fit *f);
 static size_t turbine_fallback(struct fit *f);
+static void whole_fit_fall(struct fit *f);
 static void whole_fit(struct fit *f);
 static void wastegate_start(struct gf_ctx *c, double *p, const double *lo,
     const double *hi, size_t nr);
@@ -1187,6 +1188,63 @@ start_turbine(struct fit *f)
 }
 
 /*
+ * The whole-model fit, where the measured regime frees wg_fall_kpa, done
+ * twice: with the fall held at its start and with it free; the fall is
+ * kept where it lowers the squares by more than chance would (F above
+ * LEFT_F for one parameter).  Free from the start alone, it went to its
+ * bound on the TNO engine's model-made data with p_em (which have no
+ * fall), with the turbine's efficiency at its bound too: held-out boost
+ * 1.9 % off on average, 12.7 % at worst, against 0.4 % and 0.7 % held.
+ */
+static void
+whole_fit_fall(struct fit *f)
+{
+	double v[FP_N], vh[FP_N], cost0, cost;
+	enum fit_how how[ENG_NKEYS], hh[ENG_NKEYS];
+	size_t nr = gf_nresid(f), np = 0;
+	int k, iters;
+
+	if (f->regime == 2 || !f->free_[FP_WGFALL]) {
+		whole_fit(f);
+		return;
+	}
+	for (k = 0; k < FP_N; k++)
+		np += (size_t)f->free_[k];
+	memcpy(v, f->v, sizeof(v));
+	memcpy(how, f->how, sizeof(how));
+	f->free_[FP_WGFALL] = 0;
+	whole_fit(f);
+	/* the held fit's result aside, the free one from the same start */
+	memcpy(vh, f->v, sizeof(vh));
+	memcpy(hh, f->how, sizeof(hh));
+	cost0 = f->cost0;
+	cost = f->cost;
+	iters = f->iters;
+	memcpy(f->v, v, sizeof(v));
+	memcpy(f->how, how, sizeof(how));
+	fit_set_par(&f->par, f->v);
+	f->free_[FP_WGFALL] = 1;
+	whole_fit(f);
+	if (nr > np && f->cost > 0 && (cost - f->cost) / (f->cost /
+	    (double)(nr - np)) > LEFT_F) {
+		PROGRESS(f, "whole-model fit: wg_fall_kpa %g kept",
+		    f->v[FP_WGFALL]);
+		return;
+	}
+	memcpy(f->v, vh, sizeof(vh));
+	memcpy(f->how, hh, sizeof(hh));
+	f->cost0 = cost0;
+	f->cost = cost;
+	f->iters = iters;
+	f->free_[FP_WGFALL] = 0;
+	f->why_fixed[FP_WGFALL] = "the fall does not lower the squares by "
+	    "more than chance would (F below 10)";
+	fit_set_par(&f->par, f->v);
+	PROGRESS(f, "whole-model fit: wg_fall_kpa held (F below %g)",
+	    (double)LEFT_F);
+}
+
+/*
  * The sub-model fits' model, solved at every point it fits; where some
  * point finds no steady state, the turbine and wastegate areas of stage
  * 5 scaled by a few factors in turn, the first that solves every point
@@ -1957,7 +2015,7 @@ mvem_fit_run(const struct mvem_fit_opts *o, FILE *out)
 		die("%zu fitted point%s reached no steady state from the "
 		    "sub-model fits", bad, bad == 1 ? "" : "s");
 	choose_free(&f);
-	whole_fit(&f);
+	whole_fit_fall(&f);
 	finish(&f);
 	/* the report to its temporary name first: a failure there leaves
 	 * standard output empty */
