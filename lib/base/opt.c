@@ -385,3 +385,14 @@ opt_increasing(const char *name, const char *what, const double *v,
 		if (!(v[i] > v[i - 1]))
 			opt_fail("%s: %s must increase", name, what);
 }
+
+int
+opt_name_index(const char *s, const char *const *names, int n)
+{
+	int k;
+
+	for (k = 0; k < n; k++)
+		if (strcmp(s, names[k]) == 0)
+			return k;
+	return -1;
+}

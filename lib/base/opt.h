@@ -157,6 +157,10 @@ double *opt_list_arg(const char *name, const char *arg, double min,
  */
 size_t opt_names_arg(const char *name, const char *arg);
 
+/* The index of s in names[0..n), or -1: a word of a fixed set (a kind,
+ * a rule) back to its number. */
+int opt_name_index(const char *s, const char *const *names, int n);
+
 /* opt_fail "NAME: WHAT must increase" unless v[0] < v[1] < ... v[n-1]. */
 void opt_increasing(const char *name, const char *what, const double *v,
     size_t n);

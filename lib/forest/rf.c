@@ -6,6 +6,7 @@
 
 #include "err.h"
 #include "num.h"
+#include "opt.h"
 #include "rf.h"
 #include "rfint.h"
 #include "rng.h"
@@ -53,23 +54,19 @@ rf_mtry(const struct rf_params *prm, size_t p)
 	return p / 3 > 1 ? p / 3 : 1;
 }
 
+static const char *const split_name[RF_SPLIT_MIXED + 1] = { "best",
+    "random", "mixed" };
+
 const char *
 rf_split_name(int rule)
 {
-	static const char *const name[] = { "best", "random", "mixed" };
-
-	return rule >= 0 && rule <= RF_SPLIT_MIXED ? name[rule] : "?";
+	return rule >= 0 && rule <= RF_SPLIT_MIXED ? split_name[rule] : "?";
 }
 
 int
 rf_split_rule(const char *s)
 {
-	int k;
-
-	for (k = 0; k <= RF_SPLIT_MIXED; k++)
-		if (strcmp(s, rf_split_name(k)) == 0)
-			return k;
-	return -1;
+	return opt_name_index(s, split_name, RF_SPLIT_MIXED + 1);
 }
 
 const char *

@@ -8,6 +8,7 @@
 
 #include "err.h"
 #include "num.h"
+#include "opt.h"
 #include "rf.h"
 #include "rfint.h"
 
@@ -63,24 +64,19 @@ static void normalise(const struct rf_model *m, const double *x,
 static double clamp_leaf(const struct rf_model *m, double v,
     const struct rf_leafrow *e, size_t k);
 
+static const char *const smooth_name[RF_SMOOTH_LEAF + 1] = { "none",
+    "local-linear", "local-quadratic", "leaf-linear" };
+
 const char *
 rf_smooth_name(int kind)
 {
-	static const char *const name[] = { "none", "local-linear",
-	    "local-quadratic", "leaf-linear" };
-
-	return kind >= 0 && kind <= RF_SMOOTH_LEAF ? name[kind] : "?";
+	return kind >= 0 && kind <= RF_SMOOTH_LEAF ? smooth_name[kind] : "?";
 }
 
 int
 rf_smooth_kind(const char *s)
 {
-	int k;
-
-	for (k = 0; k <= RF_SMOOTH_LEAF; k++)
-		if (strcmp(s, rf_smooth_name(k)) == 0)
-			return k;
-	return -1;
+	return opt_name_index(s, smooth_name, RF_SMOOTH_LEAF + 1);
 }
 
 static size_t
