@@ -1,4 +1,4 @@
-/* rf: the forest's queries: prediction, spread, quantiles, metadata. */
+/* rf: the forest's queries: prediction, spread, metadata. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,13 +17,6 @@
 /* Trees of one rf_predict walked together. */
 #define TGROUP 8
 
-struct qent {
-	double y, w;
-	uint32_t row;
-};
-
-static int any_nan(const struct rf_model *m, const double *x);
-static int qent_cmp(const void *a, const void *b);
 static void predict_block(const struct rf_model *m, const double *x,
     const struct rf_rowkey *idx, size_t n, double *xb, double *out);
 static int share_run(void *arg);
@@ -106,8 +99,8 @@ rf_finish(struct rf_model *m)
 	}
 }
 
-static int
-any_nan(const struct rf_model *m, const double *x)
+int
+rf_any_nan(const struct rf_model *m, const double *x)
 {
 	size_t i;
 
@@ -123,7 +116,7 @@ rf_predict(const struct rf_model *m, const double *x)
 	double mean = 0;
 	size_t t;
 
-	if (any_nan(m, x))
+	if (rf_any_nan(m, x))
 		return NUM_NAN;
 	if (m->table != NULL)
 		return rf_table_lookup(m->table, x);
@@ -175,7 +168,7 @@ predict_block(const struct rf_model *m, const double *x,
 			mean[i] += (v[i] - mean[i]) * inv;
 	}
 	for (i = 0; i < n; i++)
-		out[idx[i].row] = any_nan(m, xb + i * p) ? (double)NAN :
+		out[idx[i].row] = rf_any_nan(m, xb + i * p) ? (double)NAN :
 		    mean[i];
 }
 
@@ -265,7 +258,7 @@ rf_spread(const struct rf_model *m, const double *x, double *sd)
 	double mean = 0, m2 = 0;
 	size_t t;
 
-	if (any_nan(m, x)) {
+	if (rf_any_nan(m, x)) {
 		*sd = NUM_NAN;
 		return NUM_NAN;
 	}
@@ -278,63 +271,6 @@ rf_spread(const struct rf_model *m, const double *x, double *sd)
 	}
 	*sd = sqrt(m2 / (double)m->ntrees);
 	return mean;
-}
-
-size_t
-rf_quantile_scratch(const struct rf_model *m)
-{
-	return (m->maxleaf_sum + 1) * sizeof(struct qent);
-}
-
-static int
-qent_cmp(const void *a, const void *b)
-{
-	const struct qent *u = a, *v = b;
-
-	if (u->y != v->y)
-		return u->y < v->y ? -1 : 1;
-	return (u->row > v->row) - (u->row < v->row);
-}
-
-void
-rf_quantiles(const struct rf_model *m, const double *x, const double *q,
-    size_t nq, double *out, void *scratch)
-{
-	struct qent *e = scratch;
-	double cum = 0;
-	size_t t, i, k, n = 0;
-
-	if (any_nan(m, x)) {
-		for (k = 0; k < nq; k++)
-			out[k] = NUM_NAN;
-		return;
-	}
-	for (t = 0; t < m->ntrees; t++) {
-		const struct rf_node *nd = rf_walk(m->tree[t].node,
-		    x);
-		const struct rf_leafrow *lr = m->tree[t].leaf + nd->right;
-		size_t len = (size_t)-nd->feat;
-		double sw = 0;
-
-		for (i = 0; i < len; i++)
-			sw += lr[i].count;
-		for (i = 0; i < len; i++, n++) {
-			e[n].y = m->y[lr[i].row];
-			e[n].w = lr[i].count / sw / (double)m->ntrees;
-			e[n].row = lr[i].row;
-		}
-	}
-	qsort(e, n, sizeof(*e), qent_cmp);
-	/* Levels in any order: scan once per level (nq is small). */
-	for (k = 0; k < nq; k++) {
-		cum = 0;
-		for (i = 0; i + 1 < n; i++) {
-			cum += e[i].w;
-			if (cum >= q[k] * (1 - 1e-12))
-				break;
-		}
-		out[k] = n > 0 ? e[i].y : (double)NAN;
-	}
 }
 
 void
@@ -351,14 +287,17 @@ rf_free(struct rf_model *m)
 	free(m->hull);
 	free(m->names);
 	free(m->target);
+	free(m->source);
 	free(m->xmin);
 	free(m->xmax);
 	free(m->y);
 	for (i = 0; m->tree != NULL && i < m->ntrees; i++) {
 		free(m->tree[i].node);
 		free(m->tree[i].leaf);
-		if (m->file == NULL)
+		if (m->file == NULL) {
 			free(m->tree[i].enc);
+			free(m->tree[i].venc);
+		}
 	}
 	for (i = 0; m->vals != NULL && i < m->p; i++)
 		free(m->vals[i]);

@@ -17,8 +17,10 @@ struct rf_model;
 
 /*
  * Load and validate a model file (man/rf-model.5): magic, version,
- * counts, names, finite numbers, feature and child indices, leaf rows,
- * the byte count and the checksum.  Any damage, truncation or foreign
+ * counts, names, finite numbers, feature and child indices, leaf rows
+ * (in a version 6 file the leaf values: its rows are rebuilt when
+ * quantiles need them, rf_quantile_scratch), the byte count and the
+ * checksum.  Any damage, truncation or foreign
  * file ends the program with "PATH: message" (exit 1), and so does a
  * file larger than RF_MAX_MODEL_BYTES, refused before it is read whole.
  * The counts of the header must fit the data that follows (a row's
@@ -87,8 +89,11 @@ double rf_spread(const struct rf_model *m, const double *x, double *sd);
  * the nq levels q[k] in [0, 1], out[k] = the smallest training target y
  * whose cumulative weight reaches q[k].  scratch must hold
  * rf_quantile_scratch(m) bytes (one per thread); allocates nothing.
+ * rf_quantile_scratch also rebuilds the leaves' training rows where the
+ * model file did not store them (rf_leaf_rows in rfint.h), so call it
+ * before predictions run on other threads.
  */
-size_t rf_quantile_scratch(const struct rf_model *m);
+size_t rf_quantile_scratch(struct rf_model *m);
 void rf_quantiles(const struct rf_model *m, const double *x,
     const double *q, size_t nq, double *out, void *scratch);
 

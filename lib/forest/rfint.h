@@ -40,6 +40,10 @@ struct rf_tree {
 	unsigned char *enc;	/* the tree as stored in the file (owned,
 				   or in the model's file) */
 	size_t nenc;
+	unsigned char *venc;	/* its leaf values as a version 6 file
+				   stores them (in the model's file), or
+				   NULL: made from the leaves when written */
+	size_t nvenc;
 };
 
 /* The convex hull of the training rows on the inputs (i, j), in
@@ -99,7 +103,16 @@ struct rf_model {
 				   point into, or NULL: each owns its own */
 	double *zs;		/* smooth forests: nrows * p training inputs
 				   in Eq. 5's units, else NULL */
+	long version;		/* the file's format version, 0 when trained */
+	int rows_pending;	/* loaded from a version 6 file and the
+				   leaves' rows not yet rebuilt (rf_leaf_rows):
+				   leaf nodes have feat -1, right 0 */
+	size_t nleafrows;	/* the file's count of leaf rows */
+	char *source;		/* the file's name, for messages */
 };
+
+/* Whether any of x's m->p inputs is NaN (rf.c). */
+int rf_any_nan(const struct rf_model *m, const double *x);
 
 /* A smooth forest's prediction at x (rfsmooth.c); needs zs. */
 double rf_smooth_predict(const struct rf_model *m, const double *x);
@@ -122,16 +135,17 @@ void rf_smooth_prepare(struct rf_model *m);
 
 /* Format identification (man/rf-model.5). */
 #define RF_MAGIC "mvem-rf-model"
-/* 3: a smooth forest (smooth, penalty); plain forests are written as 2,
- * kernel-smoothed ones (bandwidth) as 4, forests of random or honest
- * trees (split_rule, honest, random thresholds as doubles) as 5 */
+/* 2: a plain forest; 3: a smooth forest (smooth, penalty); 4: a
+ * kernel-smoothed one (bandwidth); 5: forests of random or honest trees
+ * (split_rule, honest, random thresholds as doubles); 6, in which every
+ * forest is written: version 5's header, and each tree's leaf values
+ * stored after it, so that loading need not rebuild the leaves' rows.
+ * Versions 2 to 5 still load. */
 #define RF_VERSION 3
 #define RF_VERSION_PLAIN 2
 #define RF_VERSION_KERNEL 4
 #define RF_VERSION_SPLIT 5
-
-/* The version m is written in: the oldest that holds it. */
-int rf_version(const struct rf_params *p, size_t np);
+#define RF_VERSION_VALUES 6
 
 
 /* The tree's sample as counts over the n rows: draws with replacement
@@ -157,6 +171,17 @@ void rf_honest_split(uint32_t *cnt, uint32_t *est, uint32_t *perm, size_t n,
  * est untouched otherwise); perm: n scratch entries. */
 void rf_tree_draw(const struct rf_params *prm, size_t n, uint32_t *cnt,
     uint32_t *est, uint32_t *perm, struct rng *r);
+
+/*
+ * Rebuild the training rows of m's leaves where its file did not store
+ * them (version 6 stores the leaf values only, which is all a plain
+ * forest's predictions and spread need; quantiles and smooth predictions
+ * need the rows).  Checks each rebuilt leaf against the stored value, so
+ * a file whose leaves do not come from its training rows ends the
+ * program as rf_load does.  A no-op when the rows are there.  Not safe
+ * beside predictions on other threads (rfio.c).
+ */
+void rf_leaf_rows(struct rf_model *m);
 
 /* Make y (m->nrows) m's training targets, those its leaves average
  * (rftrain.c): a forest grown on other targets then predicts these. */

@@ -39,8 +39,11 @@ static void w_varint(struct wout *w, uint64_t v);
 static void w_penalty(struct wout *w, const char *key, double x);
 static double r_penalty(struct rin *r, const char *key);
 static void w_double(struct wout *w, double x);
+static long w_version(const struct rf_model *m);
 static void w_header(struct wout *w, const struct rf_model *m,
     size_t nbin);
+static unsigned char *leaf_values(const struct rf_model *m,
+    const struct rf_tree *t, size_t *len);
 static void w_binary(struct wout *w, const struct rf_model *m);
 static void w_name(struct wout *w, const char *key, double min,
     double max, const char *name);
@@ -55,6 +58,7 @@ static char *r_name_line(struct rin *r, const char *key, double *min,
     double *max);
 static uint64_t r_varint(struct rin *r, uint64_t max, const char *what);
 static double r_double(struct rin *r);
+static unsigned char *r_keep(const struct rin *r, size_t start, size_t n);
 static void r_header(struct rin *r, struct rf_model *m, long ver, size_t *nodes,
     size_t *leaves, size_t *nbin);
 static void r_smooth(struct rin *r, struct rf_params *p, long ver);
@@ -65,11 +69,12 @@ static void r_hulls(struct rin *r, struct rf_model *m);
 struct regrow;
 static void r_tree(struct rin *r, struct rf_model *m, struct rf_tree *t,
     int32_t *pending);
-static void r_leaves(struct rin *r, struct rf_model *m, size_t t,
-    struct regrow *g);
+static void r_values(struct rin *r, struct rf_model *m, struct rf_tree *t);
+static void r_leaves(struct rf_model *m, size_t t, struct regrow *g);
 static void r_data(struct rin *r, struct rf_model *m);
 static uint32_t *order0(const struct rf_model *m);
 static void r_trees(struct rin *r, struct rf_model *m);
+static void regrow(struct rf_model *m);
 static struct rf_model *parse(unsigned char *buf, size_t len,
     const char *name, int share);
 static _Noreturn void too_large(const char *path);
@@ -194,15 +199,12 @@ w_name(struct wout *w, const char *key, double min, double max,
 	w_text(w, "\n");
 }
 
-/* A plain forest keeps version 2, which older tools read, and so on. */
-int
-rf_version(const struct rf_params *p, size_t np)
+/* A trained forest is written as version 6; a loaded one as its file
+ * was (its trees' encodings are that version's). */
+static long
+w_version(const struct rf_model *m)
 {
-	if (p->split_rule != RF_SPLIT_BEST || p->honest)
-		return RF_VERSION_SPLIT;
-	if (p->smooth == RF_SMOOTH_NONE)
-		return RF_VERSION_PLAIN;
-	return rf_kernel(p, np) ? RF_VERSION_KERNEL : RF_VERSION;
+	return m->version != 0 ? m->version : RF_VERSION_VALUES;
 }
 
 static void
@@ -211,10 +213,9 @@ w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 	const struct rf_params *p = &m->prm;
 	char buf[64];
 	size_t i, k, leaves = 0;
+	long ver = w_version(m);
 
-	int ver = rf_version(p, m->p);
-
-	snprintf(buf, sizeof(buf), "%s %d\n", RF_MAGIC, ver);
+	snprintf(buf, sizeof(buf), "%s %ld\n", RF_MAGIC, ver);
 	w_text(w, buf);
 	w_key(w, "inputs", (double)m->p);
 	for (i = 0; i < m->p; i++)
@@ -259,7 +260,8 @@ w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 	w_key(w, "nodes", (double)rf_nnodes(m));
 	for (i = 0; i < m->ntrees; i++)
 		leaves += m->tree[i].nleaf;
-	w_key(w, "leaf_rows", (double)leaves);
+	w_key(w, "leaf_rows", (double)(m->rows_pending ? m->nleafrows :
+	    leaves));
 	w_key(w, "hulls", (double)m->nhull);
 	for (i = 0; i < m->nhull; i++) {
 		const struct rf_hull *h = m->hull + i;
@@ -277,8 +279,46 @@ w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 	w_key(w, "data", (double)nbin);
 }
 
+/*
+ * Version 6: tree t's leaf values in node order, each a varint k: k >= 1
+ * for the target of training row k - 1, which a leaf whose rows share
+ * one target holds exactly (rf_leaf_value), 0 for a mean, whose 8 bytes
+ * follow.  Allocated, *len bytes.
+ */
+static unsigned char *
+leaf_values(const struct rf_model *m, const struct rf_tree *t, size_t *len)
+{
+	unsigned char *b = ereallocarray(NULL, t->nnodes, 10), *e = b;
+	size_t i;
+
+	for (i = 0; i < t->nnodes; i++) {
+		const struct rf_node *nd = t->node + i;
+		uint64_t u, row;
+		int k, mean;
+
+		if (nd->feat >= 0)
+			continue;
+		row = t->leaf[nd->right].row;
+		mean = memcmp(&nd->v, m->y + row, sizeof(nd->v)) != 0;
+		u = mean ? 0 : row + 1;
+		do {
+			*e = (unsigned char)(u & 0x7f);
+			u >>= 7;
+			*e++ |= u != 0 ? 0x80 : 0;
+		} while (u != 0);
+		if (!mean)
+			continue;
+		memcpy(&u, &nd->v, sizeof(u));
+		for (k = 0; k < 8; k++)
+			*e++ = (unsigned char)(u >> (8 * k));
+	}
+	*len = (size_t)(e - b);
+	return b;
+}
+
 /* The binary part: the inputs' distinct values and each row's ranks
- * among them, the training targets, then every tree's encoding. */
+ * among them, the training targets, then every tree's encoding (and
+ * from version 6 its leaf values). */
 static void
 w_binary(struct wout *w, const struct rf_model *m)
 {
@@ -294,9 +334,24 @@ w_binary(struct wout *w, const struct rf_model *m)
 	for (i = 0; i < m->nrows; i++)
 		w_double(w, m->y[i]);
 	for (t = 0; t < m->ntrees; t++) {
-		w_varint(w, m->tree[t].nnodes);
-		w_varint(w, m->tree[t].nenc);
-		w_bytes(w, m->tree[t].enc, m->tree[t].nenc);
+		const struct rf_tree *tr = m->tree + t;
+		unsigned char *vb;
+		size_t nv;
+
+		w_varint(w, tr->nnodes);
+		w_varint(w, tr->nenc);
+		w_bytes(w, tr->enc, tr->nenc);
+		if (w_version(m) < RF_VERSION_VALUES)
+			continue;
+		if (tr->venc != NULL) {
+			w_varint(w, tr->nvenc);
+			w_bytes(w, tr->venc, tr->nvenc);
+			continue;
+		}
+		vb = leaf_values(m, tr, &nv);
+		w_varint(w, nv);
+		w_bytes(w, vb, nv);
+		free(vb);
 	}
 }
 
@@ -628,6 +683,20 @@ r_double(struct rin *r)
 	return x;
 }
 
+/* The n bytes of the file at start, for the model to keep: shared with
+ * rf_load's file, else a copy. */
+static unsigned char *
+r_keep(const struct rin *r, size_t start, size_t n)
+{
+	unsigned char *b;
+
+	if (r->share)
+		return r->b + start;
+	b = emalloc(n + 1);
+	memcpy(b, r->b + start, n);
+	return b;
+}
+
 /*
  * One tree's encoding, in pre-order.  A split's left child is the next
  * node; its right child follows the leaf that ends the left subtree, so
@@ -688,12 +757,39 @@ r_tree(struct rin *r, struct rf_model *m, struct rf_tree *t,
 		bad(r, "damaged model file (a tree is incomplete)");
 	if (e.pos != e.end)
 		bad(r, "damaged model file (bad tree data)");
-	if (r->share)
-		t->enc = r->b + start;
-	else {
-		t->enc = emalloc(t->nenc + 1);
-		memcpy(t->enc, r->b + start, t->nenc);
+	t->enc = r_keep(r, start, t->nenc);
+	r->pos = e.end;
+	if (m->version >= RF_VERSION_VALUES)
+		r_values(r, m, t);
+}
+
+/* Version 6: the values of tree t's leaves (leaf_values), which stand in
+ * for their rows until rf_leaf_rows rebuilds them. */
+static void
+r_values(struct rin *r, struct rf_model *m, struct rf_tree *t)
+{
+	size_t i, start;
+	struct rin e;
+
+	t->nvenc = (size_t)r_varint(r, r->end - r->pos, "bad tree size");
+	start = r->pos;
+	e = *r;
+	e.end = start + t->nvenc;
+	for (i = 0; i < t->nnodes; i++) {
+		struct rf_node *nd = t->node + i;
+		size_t k;
+
+		if (nd->feat >= 0)
+			continue;
+		k = (size_t)r_varint(&e, m->nrows, "a leaf's row out of range");
+		nd->v = k > 0 ? m->y[k - 1] : r_double(&e);
+		if (!(nd->v >= m->ymin && nd->v <= m->ymax))
+			bad(r, "damaged model file (a leaf value outside the "
+			    "targets' range)");
 	}
+	if (e.pos != e.end)
+		bad(r, "damaged model file (bad tree data)");
+	t->venc = r_keep(r, start, t->nvenc);
 	r->pos = e.end;
 }
 
@@ -715,7 +811,7 @@ struct regrow {
  * them, so that the leaf values come out bit-identical.
  */
 static void
-r_leaves(struct rin *r, struct rf_model *m, size_t t, struct regrow *g)
+r_leaves(struct rf_model *m, size_t t, struct regrow *g)
 {
 	struct rf_tree *tr = m->tree + t;
 	size_t i, j, n = m->nrows, nb = 0, np = 0, p = m->p;
@@ -744,8 +840,8 @@ r_leaves(struct rin *r, struct rf_model *m, size_t t, struct regrow *g)
 	for (i = 0; i < tr->nnodes; i++)
 		if (tr->node[i].feat < 0) {
 			if (g->k[i] == 0)
-				bad(r, "damaged model file (a leaf holds no "
-				    "training row)");
+				die_at(m->source, 0, "damaged model file (a leaf "
+				    "holds no training row)");
 			tr->node[i].right = (int32_t)np;
 			tr->node[i].feat = -(int32_t)g->k[i];
 			if (g->k[i] > tr->maxleaf)
@@ -765,10 +861,18 @@ r_leaves(struct rin *r, struct rf_model *m, size_t t, struct regrow *g)
 		lr->row = row;
 		lr->count = cnt[row];
 	}
-	for (i = 0; i < tr->nnodes; i++)
-		if (tr->node[i].feat < 0)
-			tr->node[i].v = rf_leaf_value(tr->leaf +
-			    tr->node[i].right, (size_t)-tr->node[i].feat, m->y);
+	for (i = 0; i < tr->nnodes; i++) {
+		struct rf_node *nd = tr->node + i;
+		double v;
+
+		if (nd->feat >= 0)
+			continue;
+		v = rf_leaf_value(tr->leaf + nd->right, (size_t)-nd->feat, m->y);
+		if (tr->venc != NULL && memcmp(&v, &nd->v, sizeof(v)) != 0)
+			die_at(m->source, 0, "damaged model file (a leaf value "
+			    "does not match its training rows)");
+		nd->v = v;
+	}
 }
 
 /* Inputs, ranks and targets of the training rows. */
@@ -820,21 +924,52 @@ order0(const struct rf_model *m)
 	return o;
 }
 
+/* Every tree's nodes, and (before version 6, or for a smooth forest,
+ * whose predictions need them) its leaves' rows. */
 static void
 r_trees(struct rin *r, struct rf_model *m)
 {
-	struct regrow g;
-	size_t i, j, n = m->nrows, p = m->p, big = 0;
-	int32_t *pending = ereallocarray(NULL, 2 * n + 1, sizeof(*pending));
+	size_t i;
+	int32_t *pending = ereallocarray(NULL, 2 * m->nrows + 1,
+	    sizeof(*pending));
 
 	m->tree = ecalloc(m->ntrees, sizeof(*m->tree));
-	for (i = 0; i < m->ntrees; i++) {
+	for (i = 0; i < m->ntrees; i++)
 		r_tree(r, m, m->tree + i, pending);
-		big = big > m->tree[i].nnodes ? big : m->tree[i].nnodes;
-	}
 	free(pending);
 	if (r->pos != r->end)
 		bad(r, "damaged model file (wrong data size)");
+	m->rows_pending = 1;
+	if (m->version < RF_VERSION_VALUES || m->prm.smooth != RF_SMOOTH_NONE)
+		rf_leaf_rows(m);
+}
+
+void
+rf_leaf_rows(struct rf_model *m)
+{
+	size_t i, sl = 0;
+
+	if (!m->rows_pending)
+		return;
+	regrow(m);
+	for (i = 0; i < m->ntrees; i++)
+		sl += m->tree[i].nleaf;
+	if (sl != m->nleafrows)
+		die_at(m->source, 0, "damaged model file (counts do not match "
+		    "the trees)");
+	m->rows_pending = 0;
+	rf_finish(m);
+}
+
+/* Every tree's leaves' rows, drawn again (r_leaves). */
+static void
+regrow(struct rf_model *m)
+{
+	struct regrow g;
+	size_t i, j, n = m->nrows, p = m->p, big = 0;
+
+	for (i = 0; i < m->ntrees; i++)
+		big = big > m->tree[i].nnodes ? big : m->tree[i].nnodes;
 	g.x = ereallocarray(NULL, n, p * sizeof(*g.x));
 	for (i = 0; i < n; i++)
 		for (j = 0; j < p; j++)
@@ -849,7 +984,7 @@ r_trees(struct rin *r, struct rf_model *m)
 	g.k = ereallocarray(NULL, (big > n ? big : n) + 1, sizeof(*g.k));
 	g.xb = ereallocarray(NULL, n, p * sizeof(*g.xb));
 	for (i = 0; i < m->ntrees; i++)
-		r_leaves(r, m, i, &g);
+		r_leaves(m, i, &g);
 	free(g.x);
 	free(g.order);
 	free(g.zorder);
@@ -873,7 +1008,7 @@ parse(unsigned char *buf, size_t len, const char *name, int share)
 {
 	struct rin r = { buf, 0, len, name, share };
 	struct rf_model *m;
-	size_t i, nodes, leaves, nbin, sn = 0, sl = 0;
+	size_t i, nodes, leaves, nbin, sn = 0;
 	unsigned long long sum;
 	char magic[sizeof(RF_MAGIC) + 8], hex[17], *s;
 	long ver;
@@ -892,23 +1027,23 @@ parse(unsigned char *buf, size_t len, const char *name, int share)
 		bad(&r, "damaged model file (checksum mismatch)");
 	r.end = len - ENDLEN;
 	s = r_line(&r) + strlen(magic);
-	if (num_parse_long(s, 0, 1000000, &ver) != 0 || (ver != RF_VERSION && ver !=
-	    RF_VERSION_PLAIN && ver != RF_VERSION_KERNEL &&
-	    ver != RF_VERSION_SPLIT))
+	if (num_parse_long(s, 0, 1000000, &ver) != 0 ||
+	    ver < RF_VERSION_PLAIN || ver > RF_VERSION_VALUES)
 		die_at(name, 0, "unsupported model version '%s'", s);
 	m = ecalloc(1, sizeof(*m));
+	m->version = ver;
+	m->source = estrdup(name);
 	r_header(&r, m, ver, &nodes, &leaves, &nbin);
+	m->nleafrows = leaves;
 	/* refuse counts the data cannot hold before allocating for them: a
 	 * row's target takes 8 bytes, a tree at least 2 */
 	if (m->nrows > nbin / 8 || m->ntrees > nbin / 2)
 		bad(&r, "damaged model file (counts larger than the data)");
 	r_data(&r, m);
 	r_trees(&r, m);
-	for (i = 0; i < m->ntrees; i++) {
+	for (i = 0; i < m->ntrees; i++)
 		sn += m->tree[i].nnodes;
-		sl += m->tree[i].nleaf;
-	}
-	if (sn != nodes || sl != leaves)
+	if (sn != nodes)
 		bad(&r, "damaged model file (counts do not match the trees)");
 	rf_finish(m);
 	if (m->prm.smooth != RF_SMOOTH_NONE)

@@ -732,7 +732,8 @@ grow(struct work *w, struct rf_tree *tree)
 	if (w->c->prm->honest)
 		nn = honest(w, nn, &np);
 	/* a split takes at most 3 varints of 5 bytes (a random one a varint
-	 * and 8 bytes), a leaf 1 byte */
+	 * and 8 bytes), a leaf 1 byte (its value is written with the model,
+	 * rfio.c) */
 	tree->enc = ereallocarray(NULL, nn, 3 * ENC_MAX);
 	tree->nenc = encode(w, w->node, nn, tree->enc);
 	/* Shrinking gives the unused tail back without a copy. */
@@ -959,7 +960,7 @@ reduce(struct ctx *c, size_t t)
 void
 rf_model_targets(struct rf_model *m, const double *y)
 {
-	size_t i;
+	size_t i, t;
 
 	if (m->y == NULL)
 		m->y = ereallocarray(NULL, m->nrows, sizeof(*m->y));
@@ -970,6 +971,16 @@ rf_model_targets(struct rf_model *m, const double *y)
 			m->ymin = y[i];
 		if (y[i] > m->ymax)
 			m->ymax = y[i];
+	}
+	/* the leaves then hold these targets' means, as a loaded copy's */
+	for (t = 0; m->tree != NULL && t < m->ntrees; t++) {
+		struct rf_tree *tr = m->tree + t;
+
+		for (i = 0; i < tr->nnodes; i++)
+			if (tr->node[i].feat < 0)
+				tr->node[i].v = rf_leaf_value(tr->leaf +
+				    tr->node[i].right,
+				    (size_t)-tr->node[i].feat, m->y);
 	}
 }
 

@@ -27,6 +27,16 @@ parse(void *arg)
 	j->m = rf_parse(j->buf, j->len, "fuzz.rf");
 }
 
+/* The leaves' rows, rebuilt where a version 6 file did not store them
+ * (rf_quantile_scratch), which checks them against the leaf values. */
+static void
+leaf_rows(void *arg)
+{
+	struct job *j = arg;
+
+	(void)rf_quantile_scratch(j->m);
+}
+
 /* Write m into a fresh buffer (the caller frees *out). */
 static void
 write_model(const struct rf_model *m, char **out, size_t *len)
@@ -111,9 +121,14 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		    rf_checksum(j.buf, size - ENDLEN));
 		memcpy(j.buf + size - ENDLEN + 4, hex, 16);
 	}
+	/* a die() inside fz_try releases all the library held, the model
+	 * with it */
 	if (!fz_try(parse, &j)) {
 		check(j.m);
-		rf_free(j.m);
+		if (!fz_try(leaf_rows, &j)) {
+			check(j.m);
+			rf_free(j.m);
+		}
 	}
 	free(j.buf);
 	return 0;

@@ -764,6 +764,16 @@ damage(int argc, char **argv)
 		memcpy(&u, &far, sizeof(u));
 		for (i = 0; i < 8; i++)
 			b[pos + 3 + i] = (unsigned char)(u >> (8 * i));
+	} else if (strcmp(argv[2], "leaf-value") == 0) {
+		/* the first leaf of the first tree named by another row */
+		unsigned long nenc;
+
+		pos = skip_varint(b, pos, &v);
+		pos = skip_varint(b, pos, &nenc);
+		pos = skip_varint(b, pos + nenc, &v);
+		if (b[pos] == 0 || b[pos] >= 0x80)
+			return 2;
+		b[pos] = (unsigned char)(b[pos] % rows + 1);
 	} else if (strcmp(argv[2], "resum") != 0)
 		return 2;
 	snprintf(end, sizeof(end), "end %016llx\n", (unsigned long long)

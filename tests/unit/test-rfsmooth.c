@@ -222,8 +222,8 @@ test_file(void)
 	rf_save(m, path);
 	fp = fopen(path, "r");
 	CHECK(fp != NULL && fgets(line, sizeof(line), fp) != NULL &&
-	    strcmp(line, "mvem-rf-model 2\n") == 0, "a plain forest is "
-	    "written as version 2");
+	    strcmp(line, "mvem-rf-model 6\n") == 0, "a plain forest is "
+	    "written as version 6");
 	if (fp != NULL)
 		fclose(fp);
 	rf_smooth_choose(m, 1u << RF_SMOOTH_QUADRATIC, NUM_NAN, NUM_NAN, 1, NULL);
@@ -347,8 +347,8 @@ test_kernel_file(void)
 	rf_save(m, path);
 	fp = fopen(path, "r");
 	CHECK(fp != NULL && fgets(line, sizeof(line), fp) != NULL &&
-	    strcmp(line, "mvem-rf-model 4\n") == 0, "a kernel-smoothed "
-	    "forest is written as version 4");
+	    strcmp(line, "mvem-rf-model 6\n") == 0, "a kernel-smoothed "
+	    "forest is written as version 6");
 	if (fp != NULL)
 		fclose(fp);
 	l = rf_load(path);

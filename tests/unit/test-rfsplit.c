@@ -266,7 +266,7 @@ test_mixed(void)
 	free_ds(&s);
 }
 
-/* Saved and loaded (version 5), the forests predict bit for bit as in
+/* Saved and loaded (version 6), the forests predict bit for bit as in
  * memory, the compiled table too, and say what they are. */
 static void
 test_roundtrip(void)
@@ -293,10 +293,10 @@ test_roundtrip(void)
 			line[0] = '\0';
 		if (fp != NULL)
 			fclose(fp);
-		check_rule(strcmp(line, "mvem-rf-model 5\n") == 0 &&
+		check_rule(strcmp(line, "mvem-rf-model 6\n") == 0 &&
 		    rf_model_params(l)->split_rule == prm.split_rule &&
 		    rf_model_params(l)->honest == prm.honest &&
-		    rf_nnodes(l) == rf_nnodes(m), rules + k, "version 5, the "
+		    rf_nnodes(l) == rf_nnodes(m), rules + k, "version 6, the "
 		    "rule survives the file");
 		check_rule(mismatches(m, l, &s) == 0, rules + k, "load, "
 		    "predict = predict in memory");
