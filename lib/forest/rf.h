@@ -424,7 +424,10 @@ void rf_save(const struct rf_model *m, const char *path);
  * buffer is modified.  Validates as rf_load does, without compiling. */
 struct rf_model *rf_parse(unsigned char *buf, size_t len, const char *name);
 
-/* The 64-bit FNV-1a hash the format's end line carries. */
+/* The checksum the end line of a model file buf[0..len) carries (len:
+ * the bytes before the end line), as the version its magic line names
+ * defines it: the 64-bit FNV-1a hash before version 6, a word-wise
+ * multiply-and-fold hash from version 6 (man/rf-model.5). */
 uint64_t rf_checksum(const unsigned char *buf, size_t len);
 
 #endif

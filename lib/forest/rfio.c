@@ -11,13 +11,27 @@
 
 #define FNV_OFFSET 0xcbf29ce484222325u
 #define FNV_PRIME 0x100000001b3u
+/* Version 6's checksum multiplies by this odd constant (2^64 / golden
+ * ratio) per 8-byte word. */
+#define MIX_K 0x9e3779b97f4a7c15u
 /* "end " + 16 hex digits + "\n" */
 #define ENDLEN 21
+
+/* The checksum of the end line, fed in pieces: before version 6 the
+ * 64-bit FNV-1a hash of the bytes; from version 6, for speed, each
+ * 8-byte little-endian word (the last padded with zero bytes) xored in,
+ * multiplied by MIX_K and folded (h ^= h >> 32), then the byte count
+ * the same way.  Every piece but the last must be a multiple of 8. */
+struct sum {
+	int words;
+	uint64_t h;
+	size_t len;
+};
 
 /* Buffered output that hashes what it writes; fp NULL only counts. */
 struct wout {
 	FILE *fp;
-	uint64_t h;
+	struct sum h;
 	size_t total, n;
 	unsigned char buf[1 << 16];
 };
@@ -31,6 +45,11 @@ struct rin {
 	int share;
 };
 
+static void sum_start(struct sum *h, long version);
+static uint64_t sum_word(uint64_t h, uint64_t w);
+static void sum_add(struct sum *h, const unsigned char *b, size_t n);
+static uint64_t sum_end(const struct sum *h);
+static long file_version(const unsigned char *buf, size_t len);
 static void w_bytes(struct wout *w, const void *p, size_t n);
 static void w_flush(struct wout *w);
 static void w_text(struct wout *w, const char *s);
@@ -79,24 +98,91 @@ static struct rf_model *parse(unsigned char *buf, size_t len,
     const char *name, int share);
 static _Noreturn void too_large(const char *path);
 
+static void
+sum_start(struct sum *h, long version)
+{
+	h->words = version >= RF_VERSION_VALUES;
+	h->h = FNV_OFFSET;
+	h->len = 0;
+}
+
+static uint64_t
+sum_word(uint64_t h, uint64_t w)
+{
+	h = (h ^ w) * MIX_K;
+	return h ^ (h >> 32);
+}
+
+static void
+sum_add(struct sum *h, const unsigned char *b, size_t n)
+{
+	const uint16_t one = 1;
+	const int little = *(const unsigned char *)&one == 1;
+	uint64_t x;
+	size_t i, k;
+
+	h->len += n;
+	if (!h->words) {
+		for (i = 0; i < n; i++)
+			h->h = (h->h ^ b[i]) * FNV_PRIME;
+		return;
+	}
+	/* whole words as one load each where the machine is little-endian */
+	for (i = 0, x = h->h; i + 8 <= n; i += 8) {
+		uint64_t w = 0;
+
+		if (little)
+			memcpy(&w, b + i, 8);
+		else
+			for (k = 0; k < 8; k++)
+				w |= (uint64_t)b[i + k] << (8 * k);
+		x = sum_word(x, w);
+	}
+	if (i < n) {
+		uint64_t w = 0;
+
+		for (k = 0; i + k < n; k++)
+			w |= (uint64_t)b[i + k] << (8 * k);
+		x = sum_word(x, w);
+	}
+	h->h = x;
+}
+
+static uint64_t
+sum_end(const struct sum *h)
+{
+	return h->words ? sum_word(h->h, (uint64_t)h->len) : h->h;
+}
+
+/* The version a model file's magic line names, or 0. */
+static long
+file_version(const unsigned char *buf, size_t len)
+{
+	size_t i, k = strlen(RF_MAGIC);
+	long v = 0;
+
+	if (len <= k || memcmp(buf, RF_MAGIC " ", k + 1) != 0)
+		return 0;
+	for (i = k + 1; i < len && i < k + 8 && buf[i] >= '0' &&
+	    buf[i] <= '9'; i++)
+		v = v * 10 + (buf[i] - '0');
+	return v;
+}
+
 uint64_t
 rf_checksum(const unsigned char *buf, size_t len)
 {
-	uint64_t h = FNV_OFFSET;
-	size_t i;
+	struct sum h;
 
-	for (i = 0; i < len; i++)
-		h = (h ^ buf[i]) * FNV_PRIME;
-	return h;
+	sum_start(&h, file_version(buf, len));
+	sum_add(&h, buf, len);
+	return sum_end(&h);
 }
 
 static void
 w_flush(struct wout *w)
 {
-	size_t i;
-
-	for (i = 0; i < w->n; i++)
-		w->h = (w->h ^ w->buf[i]) * FNV_PRIME;
+	sum_add(&w->h, w->buf, w->n);
 	if (w->fp != NULL && w->n > 0)
 		fwrite(w->buf, 1, w->n, w->fp);
 	w->total += w->n;
@@ -362,17 +448,17 @@ rf_write(const struct rf_model *m, FILE *fp)
 	char end[ENDLEN + 1];
 	size_t nbin;
 
-	w->h = FNV_OFFSET;
 	w_binary(w, m);
 	w_flush(w);
 	nbin = w->total;
 	w->fp = fp;
 	w->total = 0;
-	w->h = FNV_OFFSET;
+	sum_start(&w->h, w_version(m));
 	w_header(w, m, nbin);
 	w_binary(w, m);
 	w_flush(w);
-	snprintf(end, sizeof(end), "end %016llx\n", (unsigned long long)w->h);
+	snprintf(end, sizeof(end), "end %016llx\n", (unsigned long long)
+	    sum_end(&w->h));
 	fwrite(end, 1, ENDLEN, fp);
 	free(w);
 }

@@ -786,6 +786,28 @@ damage(int argc, char **argv)
 	return 0;
 }
 
+/* The end line's hash by version, against values computed apart (a
+ * short Python transcription of man/rf-model.5's definitions). */
+static void
+test_checksum(void)
+{
+	static const struct {
+		const char *s;
+		uint64_t h;
+	} c[] = {
+		{ "mvem-rf-model 5\nabc", 0xcb142388b07f3e62u },
+		{ "mvem-rf-model 6\nabc", 0x57518b559008df84u },
+		{ "mvem-rf-model 6\n12345678", 0x4bde93ea4e5b51e9u },
+	};
+	size_t i, bad = 0;
+
+	for (i = 0; i < sizeof(c) / sizeof(c[0]); i++)
+		bad += rf_checksum((const unsigned char *)c[i].s,
+		    strlen(c[i].s)) != c[i].h;
+	CHECK(bad == 0, "the checksum is FNV-1a before version 6, the "
+	    "word hash from 6");
+}
+
 /* The Z-order of rows (radix-sorted from 4096 rows up, qsort below):
  * on one input it is the order of x, ties in row order, and it holds
  * every row once. */
@@ -849,5 +871,6 @@ main(int argc, char **argv)
 	test_envelope();
 	test_leaf_rules();
 	test_zorder();
+	test_checksum();
 	return unit_done();
 }
