@@ -332,11 +332,14 @@ w_header(struct wout *w, const struct rf_model *m, size_t nbin)
 		w_penalty(w, "penalty2", p->penalty2);
 		if (ver >= RF_VERSION_KERNEL) {
 			w_text(w, "bandwidth");
+			/* one per input; past RF_SMOOTH_MAXP (no smooth
+			 * forest has so many) 0 */
 			for (i = 0; i < m->p; i++) {
 				char num[NUM_BUFSZ];
 
 				w_text(w, " ");
-				w_text(w, num_format(num, p->bandwidth[i], 0));
+				w_text(w, num_format(num, i < RF_SMOOTH_MAXP ?
+				    p->bandwidth[i] : 0, 0));
 			}
 			w_text(w, "\n");
 		}
@@ -590,7 +593,8 @@ r_smooth(struct rin *r, struct rf_params *p, long ver)
 	p->penalty2 = r_penalty(r, "penalty2");
 }
 
-/* Version 4: the kernel's sd per input over its range, in [0, 1]. */
+/* Version 4: the kernel's sd per input over its range, in [0, 1]; 0
+ * past RF_SMOOTH_MAXP inputs, which p->bandwidth does not hold. */
 static void
 r_bandwidth(struct rin *r, struct rf_params *p, size_t np)
 {
@@ -600,11 +604,15 @@ r_bandwidth(struct rin *r, struct rf_params *p, size_t np)
 	if (strcmp(r_field(r, &s), "bandwidth") != 0)
 		bad(r, "damaged model file (expected 'bandwidth')");
 	for (f = 0; f < np; f++) {
+		double h;
+
 		if (s == NULL)
 			bad(r, "damaged model file (too few bandwidths)");
-		p->bandwidth[f] = r_num(r, &s, 0);
-		if (!(p->bandwidth[f] >= 0 && p->bandwidth[f] <= 1))
+		h = r_num(r, &s, 0);
+		if (!(h >= 0 && h <= 1) || (f >= RF_SMOOTH_MAXP && h != 0))
 			bad(r, "damaged model file (a bandwidth is not valid)");
+		if (f < RF_SMOOTH_MAXP)
+			p->bandwidth[f] = h;
 	}
 	if (s != NULL)
 		bad(r, "damaged model file (trailing text in the header)");
