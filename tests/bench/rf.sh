@@ -213,7 +213,8 @@ cli_set() {	# name mtry
 	y=$(head -n 1 "$work/$1.train.csv" | sed 's/.*,//')
 	rf-train -x "$cols" -y "$y" --mtry "$2" -s 1 --no-importance \
 	    -o "$work/cli.rf" "$work/$1.train.csv" >/dev/null || return 1
-	rf-predict -m "$work/cli.rf" "$work/$1.query.csv" 2>/dev/null >"$work/a"
+	rf-predict -m "$work/cli.rf" "$work/$1.query.csv" 2>"$work/e" >"$work/a" ||
+	    { sed "s/^/# $1: /" "$work/e"; return 1; }
 	rf-predict --no-compile -m "$work/cli.rf" "$work/$1.query.csv" 2>/dev/null \
 	    >"$work/b"
 	cmp -s "$work/a" "$work/b" || echo "# $1: --no-compile's output differs"
@@ -222,9 +223,10 @@ cli_set() {	# name mtry
 	r=0
 	while [ $r -lt "$CLI_REPS" ]; do
 		clock "$1" rf-predict rf-predict -m "$work/cli.rf" -j 1 \
-		    "$work/$1.query.csv"
+		    "$work/$1.query.csv" || echo "# $1: rf-predict failed"
 		clock "$1" no-compile rf-predict --no-compile -m "$work/cli.rf" \
-		    -j 1 "$work/$1.query.csv"
+		    -j 1 "$work/$1.query.csv" ||
+		    echo "# $1: rf-predict --no-compile failed"
 		[ $have_sk = 1 ] && $PY "$D/skcli.py" time "$work/cli.pkl" \
 		    "$work/$1.query.csv" "$work/c" | awk -v n="$1" '{
 		    for (i = 1; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] }
