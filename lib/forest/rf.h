@@ -90,8 +90,12 @@ double rf_spread(const struct rf_model *m, const double *x, double *sd);
  * whose cumulative weight reaches q[k].  scratch must hold
  * rf_quantile_scratch(m) bytes (one per thread); allocates nothing.
  * rf_quantile_scratch also rebuilds the leaves' training rows where the
- * model file did not store them (rf_leaf_rows in rfint.h), so call it
- * before predictions run on other threads.
+ * model file did not store them (rf_leaf_rows in rfint.h: a version 6
+ * file), which takes a walk of every training row through every tree and
+ * memory for the rows, and ends the program, as rf_load does, when they
+ * do not give the stored leaf values: call it first, from one thread,
+ * before any prediction runs on another (the scratch buffers may then be
+ * allocated from its result for every thread).
  */
 size_t rf_quantile_scratch(struct rf_model *m);
 void rf_quantiles(const struct rf_model *m, const double *x,
@@ -413,8 +417,10 @@ double rf_tree_predict(const struct rf_model *m, size_t t, const double *x);
 /* The root split of tree t: its feature and threshold; -1 for a leaf. */
 long rf_tree_root(const struct rf_model *m, size_t t, double *threshold);
 
-/* Write m in the model format to fp (named name in messages); atomic
- * saving is the caller's business (rf_save). */
+/* Write m in the model format to fp: a trained model as version 6, a
+ * loaded one in its file's version (its trees are encoded in it), byte
+ * for byte as it was read; atomic saving is the caller's business
+ * (rf_save). */
 void rf_write(const struct rf_model *m, FILE *fp);
 
 /* Write m to path atomically (lib/base/ofile.h). */

@@ -41,8 +41,9 @@ struct rf_tree {
 				   or in the model's file) */
 	size_t nenc;
 	unsigned char *venc;	/* its leaf values as a version 6 file
-				   stores them (in the model's file), or
-				   NULL: made from the leaves when written */
+				   stores them (in rf_load's file, else
+				   owned), or NULL: made from the leaves
+				   when written */
 	size_t nvenc;
 };
 
@@ -139,8 +140,9 @@ void rf_smooth_prepare(struct rf_model *m);
  * kernel-smoothed one (bandwidth); 5: forests of random or honest trees
  * (split_rule, honest, random thresholds as doubles); 6, in which every
  * forest is written: version 5's header, and each tree's leaf values
- * stored after it, so that loading need not rebuild the leaves' rows.
- * Versions 2 to 5 still load. */
+ * stored after it, so that loading need not rebuild the leaves' rows,
+ * and a faster checksum.  Versions 2 to 5 still load, and a loaded model
+ * is written back in its own version. */
 #define RF_VERSION 3
 #define RF_VERSION_PLAIN 2
 #define RF_VERSION_KERNEL 4

@@ -182,9 +182,11 @@ rf_checksum(const unsigned char *buf, size_t len)
 static void
 w_flush(struct wout *w)
 {
-	sum_add(&w->h, w->buf, w->n);
-	if (w->fp != NULL && w->n > 0)
+	/* the first pass only counts */
+	if (w->fp != NULL && w->n > 0) {
+		sum_add(&w->h, w->buf, w->n);
 		fwrite(w->buf, 1, w->n, w->fp);
+	}
 	w->total += w->n;
 	w->n = 0;
 }
@@ -683,7 +685,8 @@ r_params(struct rin *r, struct rf_model *m, long ver)
 		r_bandwidth(r, p, m->p);
 	if (m->ntrees < 1 || p->mtry < 1 || p->minleaf < 1 ||
 	    !(p->sample_fraction > 0 && p->sample_fraction <= 1) ||
-	    !(p->mse_stop >= 0))
+	    !(p->mse_stop >= 0) || (p->smooth != RF_SMOOTH_NONE && m->p >
+	    RF_SMOOTH_MAXP))
 		bad(r, "damaged model file (impossible parameters)");
 }
 
@@ -862,6 +865,8 @@ r_tree(struct rin *r, struct rf_model *m, struct rf_tree *t,
 static void
 r_values(struct rin *r, struct rf_model *m, struct rf_tree *t)
 {
+	/* a mean may round a few units past the values it averages */
+	double slack = 0x1p-48 * fmax(fabs(m->ymin), fabs(m->ymax));
 	size_t i, start;
 	struct rin e;
 
@@ -877,7 +882,7 @@ r_values(struct rin *r, struct rf_model *m, struct rf_tree *t)
 			continue;
 		k = (size_t)r_varint(&e, m->nrows, "a leaf's row out of range");
 		nd->v = k > 0 ? m->y[k - 1] : r_double(&e);
-		if (!(nd->v >= m->ymin && nd->v <= m->ymax))
+		if (!(nd->v >= m->ymin - slack && nd->v <= m->ymax + slack))
 			bad(r, "damaged model file (a leaf value outside the "
 			    "targets' range)");
 	}
@@ -1121,8 +1126,10 @@ parse(unsigned char *buf, size_t len, const char *name, int share)
 		bad(&r, "damaged model file (checksum mismatch)");
 	r.end = len - ENDLEN;
 	s = r_line(&r) + strlen(magic);
+	/* in plain digits, as the checksum read it (file_version) */
 	if (num_parse_long(s, 0, 1000000, &ver) != 0 ||
-	    ver < RF_VERSION_PLAIN || ver > RF_VERSION_VALUES)
+	    ver < RF_VERSION_PLAIN || ver > RF_VERSION_VALUES ||
+	    file_version(buf, len) != ver)
 		die_at(name, 0, "unsupported model version '%s'", s);
 	m = ecalloc(1, sizeof(*m));
 	m->version = ver;

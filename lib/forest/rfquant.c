@@ -2,6 +2,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "err.h"
 #include "num.h"
 #include "rf.h"
 #include "rfint.h"
@@ -38,6 +39,9 @@ rf_quantiles(const struct rf_model *m, const double *x, const double *q,
 	struct qent *e = scratch;
 	double cum = 0;
 	size_t t, i, k, n = 0;
+
+	if (m->rows_pending)	/* no rows: rf_quantile_scratch first */
+		die("rf_quantiles: the leaves' rows are not rebuilt");
 
 	if (rf_any_nan(m, x)) {
 		for (k = 0; k < nq; k++)

@@ -972,9 +972,16 @@ rf_model_targets(struct rf_model *m, const double *y)
 		if (y[i] > m->ymax)
 			m->ymax = y[i];
 	}
-	/* the leaves then hold these targets' means, as a loaded copy's */
+	/* the leaves then hold these targets' means, as a loaded copy's;
+	 * a loaded model's stored values no longer hold */
+	if (m->tree != NULL)
+		rf_leaf_rows(m);
 	for (t = 0; m->tree != NULL && t < m->ntrees; t++) {
 		struct rf_tree *tr = m->tree + t;
+
+		if (m->file == NULL)
+			free(tr->venc);
+		tr->venc = NULL;
 
 		for (i = 0; i < tr->nnodes; i++)
 			if (tr->node[i].feat < 0)

@@ -70,10 +70,11 @@ predict(const struct rf_model *m, double *y, size_t ny)
 /*
  * A loaded model must predict finite values inside its target range,
  * and write back to a file that loads to the same predictions and
- * writes back byte for byte the same.
+ * writes back byte for byte the same; *first (allocated, *nfirst bytes)
+ * gets the first write.
  */
 static void
-check(const struct rf_model *m)
+check(const struct rf_model *m, char **first, size_t *nfirst)
 {
 	struct job j2 = { NULL, 0, NULL };
 	char *w1, *w2;
@@ -82,8 +83,17 @@ check(const struct rf_model *m)
 
 	predict(m, y1, 3);
 	rf_target_range(m, &lo, &hi);
+	/* a mean of leaf values stays in the targets' range (to rounding);
+	 * a smooth forest's local fits may leave it, finite */
+	if (rf_model_params(m)->smooth != RF_SMOOTH_NONE)
+		lo = -HUGE_VAL, hi = HUGE_VAL;
+	else {
+		lo -= 0x1p-48 * fmax(fabs(lo), fabs(hi));
+		hi += 0x1p-48 * fmax(fabs(lo), fabs(hi));
+	}
 	for (k = 0; k < 3; k++)
-		if (rf_ninputs(m) <= 8 && !(y1[k] >= lo && y1[k] <= hi))
+		if (rf_ninputs(m) <= 8 && !(y1[k] >= lo && y1[k] <= hi &&
+		    isfinite(y1[k])))
 			fz_fail("prediction %g outside the target range [%g, %g]",
 			    y1[k], lo, hi);
 	write_model(m, &w1, &n1);
@@ -100,8 +110,9 @@ check(const struct rf_model *m)
 		fz_fail("write, load, write is not byte-identical");
 	rf_free(j2.m);
 	free(j2.buf);
-	free(w1);
 	free(w2);
+	*first = w1;
+	*nfirst = n1;
 }
 
 int
@@ -124,11 +135,19 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	/* a die() inside fz_try releases all the library held, the model
 	 * with it */
 	if (!fz_try(parse, &j)) {
-		check(j.m);
+		char *w1, *w2;
+		size_t n1, n2;
+
+		check(j.m, &w1, &n1);
 		if (!fz_try(leaf_rows, &j)) {
-			check(j.m);
+			check(j.m, &w2, &n2);
+			if (n1 != n2 || memcmp(w1, w2, n1) != 0)
+				fz_fail("the written model changes when the "
+				    "leaves' rows are rebuilt");
+			free(w2);
 			rf_free(j.m);
 		}
+		free(w1);
 	}
 	free(j.buf);
 	return 0;

@@ -765,15 +765,22 @@ damage(int argc, char **argv)
 		for (i = 0; i < 8; i++)
 			b[pos + 3 + i] = (unsigned char)(u >> (8 * i));
 	} else if (strcmp(argv[2], "leaf-value") == 0) {
-		/* the first leaf of the first tree named by another row */
-		unsigned long nenc;
+		/* the first leaf of the first tree named by another row of
+		 * another target, both among the first 127 (one byte) */
+		const unsigned char *y = b + pos - 8 * rows;
+		unsigned long nenc, k;
 
 		pos = skip_varint(b, pos, &v);
 		pos = skip_varint(b, pos, &nenc);
 		pos = skip_varint(b, pos + nenc, &v);
 		if (b[pos] == 0 || b[pos] >= 0x80)
 			return 2;
-		b[pos] = (unsigned char)(b[pos] % rows + 1);
+		for (k = 1; k < 0x80 && k <= rows; k++)
+			if (memcmp(y + 8 * (k - 1), y + 8 * (b[pos] - 1), 8) != 0)
+				break;
+		if (k == 0x80 || k > rows)
+			return 2;
+		b[pos] = (unsigned char)k;
 	} else if (strcmp(argv[2], "resum") != 0)
 		return 2;
 	snprintf(end, sizeof(end), "end %016llx\n", (unsigned long long)
@@ -850,12 +857,31 @@ test_zorder(void)
 	}
 }
 
+/* test-rf rewrite IN OUT [rows]: load IN and write it to OUT, after
+ * rebuilding the leaves' rows with "rows" (rf_quantile_scratch). */
+static int
+rewrite(int argc, char **argv)
+{
+	struct rf_model *m;
+
+	if (argc != 4 && argc != 5)
+		return 2;
+	m = rf_load(argv[2]);
+	if (argc == 5)
+		(void)rf_quantile_scratch(m);
+	rf_save(m, argv[3]);
+	rf_free(m);
+	return 0;
+}
+
 int
 main(int argc, char **argv)
 {
 	err_init("test-rf");
 	if (argc > 1 && strcmp(argv[1], "damage") == 0)
 		return damage(argc, argv);
+	if (argc > 1 && strcmp(argv[1], "rewrite") == 0)
+		return rewrite(argc, argv);
 	test_reproduce();
 	test_root_split();
 	test_constant();
