@@ -91,42 +91,45 @@ clampd(double x, double lo, double hi)
 static char *engine_path(const struct eng *e, const char *v);
 static struct table *load_comp_table(const struct eng *e, enum eng_key k,
     double zmax);
-static double zero_flow_pr(const struct mvem_par *p, double y);
-static double pi_line_at(const struct mvem_par *p, double m, double n,
+static inline double zero_flow_pr(const struct mvem_par *p, double y);
+static inline double pimax_at(const struct mvem_par *p, double wc);
+static inline double mmax_at(const struct mvem_par *p, double n);
+static inline double turb_flow(const struct mvem_par *p, double pi);
+static inline double pi_line_at(const struct mvem_par *p, double m, double n,
     double pimax, double mmax, double *slope);
-static void compressor_out(const struct mvem_par *p, struct mvem_out *o);
-static void ellipse_out(const struct mvem_par *p, struct mvem_out *o);
+static inline void compressor_out(const struct mvem_par *p, struct mvem_out *o);
+static inline void ellipse_out(const struct mvem_par *p, struct mvem_out *o);
 static void tabulated_compressor(const struct mvem_par *p,
     double n_corr_rpm, struct mvem_out *o);
 static void load_comp_maps(struct mvem_par *p, const struct eng *e);
-static void compressor(const struct mvem_par *p, double p_im, double w_tc,
+static inline void compressor(const struct mvem_par *p, double p_im, double w_tc,
     struct mvem_out *o);
-static double compressor_state(const struct mvem_par *p, double p_im,
+static inline double compressor_state(const struct mvem_par *p, double p_im,
     double w_tc, double w_cs, struct mvem_out *o);
-static void cylinder_air(const struct mvem_par *p, double p_im,
+static inline void cylinder_air(const struct mvem_par *p, double p_im,
     double p_em, struct mvem_out *o);
-static double fuel(const struct mvem_par *p, const struct mvem_in *in,
+static inline double fuel(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, struct mvem_out *o, double *dxi);
-static void set_fuel(const struct mvem_par *p, const struct mvem_in *in,
-    double q, struct mvem_out *o);
-static double t_em_of(const struct mvem_par *p, const struct mvem_out *o);
-static void exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
-    struct mvem_out *o);
-static double fuel_actuator(const struct mvem_par *p,
-    const struct mvem_in *in, const double *x, struct mvem_out *o);
-static double wastegate_fall(const struct mvem_par *p, double n);
-static void turbine_state(const struct mvem_par *p, double n_rpm,
+static inline void set_fuel(const struct mvem_par *p, const struct mvem_in *in,
+    double q, struct mvem_out *o, int full);
+static inline double t_em_of(const struct mvem_par *p, const struct mvem_out *o);
+static inline void exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
+    struct mvem_out *o, int full);
+static inline double fuel_actuator(const struct mvem_par *p,
+    const struct mvem_in *in, const double *x, struct mvem_out *o, int full);
+static inline double wastegate_fall(const struct mvem_par *p, double n);
+static inline void turbine_state(const struct mvem_par *p, double n_rpm,
     double p_im, double p_em, struct mvem_out *o);
-static void turbine(const struct mvem_par *p, double w_tc, double t_t,
+static inline void turbine(const struct mvem_par *p, double w_tc, double t_t,
     struct mvem_out *o);
-static double load_torque(const struct mvem_par *p, const struct mvem_in *in,
+static inline double load_torque(const struct mvem_par *p, const struct mvem_in *in,
     double w);
-static double crank_speed(const struct mvem_in *in, const double *x);
-static void air_path(const struct mvem_par *p, const struct mvem_in *in,
+static inline double crank_speed(const struct mvem_in *in, const double *x);
+static inline void air_path(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o);
-static void fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
-    const double *x, double *dx, struct mvem_out *o);
-static void brake_out(struct mvem_out *o);
+static inline void fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o, int full);
+static inline void brake_out(struct mvem_out *o);
 
 /* A path named in the engine file, relative to the file's directory. */
 static char *
@@ -261,6 +264,8 @@ mvem_par_derive(struct mvem_par *p)
 	p->k_smoke = 120 / (p->z * p->lambda_min * p->afs * p->q_r_kg);
 	p->hu_cpe = p->hu_j_kg / p->cp_e;
 	p->t_flin = mvem_turb_flow(p, p->t_pilin);
+	p->kp_ti = p->kp / p->ti_s;
+	p->wg_band = p->wg_p_full - p->wg_p_open;
 }
 
 void
@@ -289,7 +294,7 @@ mvem_cold_state(const struct mvem_par *p, double n_rpm, double q0_pu,
 }
 
 /* y^(gamma/(gamma - 1)): y^3 sqrt(y) for air's 1.4, else pow. */
-static double
+static inline double
 zero_flow_pr(const struct mvem_par *p, double y)
 {
 	if (p->pimax_35)
@@ -297,8 +302,10 @@ zero_flow_pr(const struct mvem_par *p, double y)
 	return pow(y, 1 / p->ka);
 }
 
-double
-mvem_comp_pimax(const struct mvem_par *p, double wc)
+/* mvem_comp_pimax, mvem_comp_mmax and mvem_turb_flow for the hot path,
+ * where they are inlined. */
+static inline double
+pimax_at(const struct mvem_par *p, double wc)
 {
 	double u = p->c_r * wc, dn = wc * p->inv_wn - 1;
 	double psi = p->c_psi + dn * (p->c_psi1 + dn * p->c_psi2);
@@ -307,14 +314,26 @@ mvem_comp_pimax(const struct mvem_par *p, double wc)
 	return zero_flow_pr(p, 1 + psi * p->k_head * u * u);
 }
 
-double
-mvem_comp_mmax(const struct mvem_par *p, double n)
+static inline double
+mmax_at(const struct mvem_par *p, double n)
 {
 	/* above the highest speed fitted (N = 1) a falling parabola is
 	 * held: its extrapolation would choke the compressor */
 	if (n > 1 && p->c_a1 + 2 * p->c_a2 < 0)
 		n = 1;
 	return maxd(p->c_a0 + n * (p->c_a1 + n * p->c_a2), 1e-6);
+}
+
+double
+mvem_comp_pimax(const struct mvem_par *p, double wc)
+{
+	return pimax_at(p, wc);
+}
+
+double
+mvem_comp_mmax(const struct mvem_par *p, double n)
+{
+	return mmax_at(p, n);
 }
 
 /* The end of the ellipse: straight on from here to keep the slope finite. */
@@ -331,7 +350,7 @@ mvem_comp_pi_line(const struct mvem_par *p, double m, double wc,
 
 /* mvem_comp_pi_line at corrected speed n with its Pi_max and m_max known
  * (the model needs them again: computed once per evaluation). */
-static double
+static inline double
 pi_line_at(const struct mvem_par *p, double m, double n, double pimax,
     double mmax, double *slope)
 {
@@ -367,7 +386,7 @@ pi_line_at(const struct mvem_par *p, double m, double n, double pimax,
  * over c_tau_r right of the peak and c_tau_l left of it (where a faster
  * flow and the manifold would feed each other); returns dW_c/dt.
  */
-static double
+static inline double
 compressor_state(const struct mvem_par *p, double p_im, double w_tc,
     double w_cs, struct mvem_out *o)
 {
@@ -376,8 +395,8 @@ compressor_state(const struct mvem_par *p, double p_im, double w_tc,
 
 	o->pi_c = maxd(p_im * p->k_pic, 1);
 	o->n_corr = wc * p->inv_wn;
-	mmax = mvem_comp_mmax(p, o->n_corr);
-	pimax = mvem_comp_pimax(p, wc);
+	mmax = mmax_at(p, o->n_corr);
+	pimax = pimax_at(p, wc);
 	o->pi_gap = pi_line_at(p, m, o->n_corr, pimax, mmax, &slope) -
 	    o->pi_c;
 	o->mu = clampd(m / mmax, 0, 1);
@@ -397,7 +416,7 @@ compressor_state(const struct mvem_par *p, double p_im, double w_tc,
 }
 
 /* (E1)-(E3): filter, compressor (ellipse speed lines), cooler. */
-static void
+static inline void
 compressor(const struct mvem_par *p, double p_im, double w_tc,
     struct mvem_out *o)
 {
@@ -410,8 +429,8 @@ compressor(const struct mvem_par *p, double p_im, double w_tc,
 		tabulated_compressor(p, wc * 30 / NUM_PI, o);
 		return;
 	}
-	pimax = mvem_comp_pimax(p, wc);
-	mmax = mvem_comp_mmax(p, o->n_corr);
+	pimax = pimax_at(p, wc);
+	mmax = mmax_at(p, o->n_corr);
 	r = o->pi_c / pimax;
 	ms = r < 1 ? mmax * sqrt(1 - r * r) : 0;
 	o->mu = ms / mmax;
@@ -420,7 +439,7 @@ compressor(const struct mvem_par *p, double p_im, double w_tc,
 }
 
 /* The efficiency island (E2) at mu and N, then compressor_out. */
-static void
+static inline void
 ellipse_out(const struct mvem_par *p, struct mvem_out *o)
 {
 	double dev = o->n_corr - p->c_nopt;
@@ -431,7 +450,7 @@ ellipse_out(const struct mvem_par *p, struct mvem_out *o)
 }
 
 /* Outlet temperature, power and the cooler (E2, E3) from W_c, eta_c. */
-static void
+static inline void
 compressor_out(const struct mvem_par *p, struct mvem_out *o)
 {
 	double tc = p->t_amb * (1 + (pow(o->pi_c, p->ka) - 1) / o->eta_c);
@@ -461,7 +480,7 @@ tabulated_compressor(const struct mvem_par *p, double n_corr_rpm,
 }
 
 /* (E4): speed-density cylinder air flow with residual-gas factor. */
-static void
+static inline void
 cylinder_air(const struct mvem_par *p, double p_im, double p_em,
     struct mvem_out *o)
 {
@@ -476,7 +495,7 @@ cylinder_air(const struct mvem_par *p, double p_im, double p_em,
  * (E6)-(E8): governor or fuel controller, limiters, fuel flow, lambda and
  * eta_i; returns q [p.u.] and sets the integrator derivative.
  */
-static double
+static inline double
 fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
     struct mvem_out *o, double *dxi)
 {
@@ -491,7 +510,7 @@ fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
 		    o->n_rpm) / p->n_r_rpm;
 		u = p->kp * e + x[MVEM_XI];
 		if (!((u > qlim && e > 0) || (u < 0 && e < 0)))
-			*dxi = p->kp / p->ti_s * e;
+			*dxi = p->kp_ti * e;
 	} else if (in->mode == MVEM_SPEED)
 		u = x[MVEM_XI];
 	else {
@@ -512,29 +531,34 @@ fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
 	return q;
 }
 
-/* Fuel flow (E6), excess-air ratio (E7) and indicated efficiency (E8). */
-static void
+/* Fuel flow (E6), excess-air ratio (E7) and indicated efficiency (E8);
+ * lambda only where it is read: when full (o goes to the caller), or
+ * when the source is a map of it. */
+static inline void
 set_fuel(const struct mvem_par *p, const struct mvem_in *in, double q,
-    struct mvem_out *o)
+    struct mvem_out *o, int full)
 {
 	o->q_pu = q;
 	o->mf_kg_s = q * p->q_r_kg * p->z * o->n_rpm / 120;
-	o->lambda = o->mf_kg_s > 0 ?
-	    mind(o->w_e / (p->afs * o->mf_kg_s), LAMBDA_CAP) : LAMBDA_CAP;
+	if (full || in->src->kind == MVEM_SRC_MAP)
+		o->lambda = o->mf_kg_s > 0 ? mind(o->w_e / (p->afs *
+		    o->mf_kg_s), LAMBDA_CAP) : LAMBDA_CAP;
+	else
+		o->lambda = NUM_NAN;
 	o->eta_i = mvem_src_uses_power(in->src) ? in->eta_hold :
 	    mvem_src_eta(in->src, o->lambda, o->n_rpm, NUM_NAN);
 }
 
 /* The fuel energy fraction that heats the exhaust (E10): 1 - eta_i -
  * xi_w, the wall loss falling (xi_q < 0) or rising with the fuel q. */
-static double
+static inline double
 exhaust_share(const struct mvem_par *p, const struct mvem_out *o)
 {
 	return 1 - o->eta_i - p->xi_w - p->xi_q * (o->q_pu - 1);
 }
 
 /* (E10): exhaust temperature by energy balance at the current fuel. */
-static double
+static inline double
 t_em_of(const struct mvem_par *p, const struct mvem_out *o)
 {
 	double a = exhaust_share(p, o) * p->hu_cpe;
@@ -545,9 +569,9 @@ t_em_of(const struct mvem_par *p, const struct mvem_out *o)
 /* (E10) and the optional exhaust-temperature limiter: the fuel that
  * gives T_em at its limit at this air flow, by bisection (the wall loss
  * depends on the fuel, so T_em is not linear in it). */
-static void
+static inline void
 exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
-    struct mvem_out *o)
+    struct mvem_out *o, int full)
 {
 	double q = o->q_pu, lo = 0, hi = o->q_pu;
 	int it;
@@ -556,13 +580,13 @@ exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
 	if (!(p->t_em_lim > 0 && o->t_em > p->t_em_lim))
 		return;
 	for (it = 0; it < 60; it++) {
-		set_fuel(p, in, (lo + hi) / 2, o);
+		set_fuel(p, in, (lo + hi) / 2, o, 0);
 		if (t_em_of(p, o) > p->t_em_lim)
 			hi = (lo + hi) / 2;
 		else
 			lo = (lo + hi) / 2;
 	}
-	set_fuel(p, in, lo, o);
+	set_fuel(p, in, lo, o, full);
 	o->t_em = t_em_of(p, o);
 	if (lo < q)
 		o->limiter |= MVEM_LIM_TEM;
@@ -573,26 +597,32 @@ exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
  * limiters set the command, the cylinders burn the actuator's output.
  * Returns the actuator's derivative (0 without the lag).
  */
-static double
+static inline double
 fuel_actuator(const struct mvem_par *p, const struct mvem_in *in,
-    const double *x, struct mvem_out *o)
+    const double *x, struct mvem_out *o, int full)
 {
 	double q_act = maxd(x[MVEM_QACT], 0);
 
 	o->q_cmd_pu = o->q_pu;
 	if (p->act_tau_s <= 0)
 		return 0;
-	set_fuel(p, in, in->fuel_cut ? 0 : q_act, o);
+	set_fuel(p, in, in->fuel_cut ? 0 : q_act, o, full);
 	o->t_em = t_em_of(p, o);
 	return (o->q_cmd_pu - x[MVEM_QACT]) / p->act_tau_s;
+}
+
+static inline double
+turb_flow(const struct mvem_par *p, double pi)
+{
+	if (p->t_kexp == 2)
+		return sqrt(1 - pi * pi);
+	return sqrt(1 - pow(pi, p->t_kexp));
 }
 
 double
 mvem_turb_flow(const struct mvem_par *p, double pi)
 {
-	if (p->t_kexp == 2)
-		return sqrt(1 - pi * pi);
-	return sqrt(1 - pow(pi, p->t_kexp));
+	return turb_flow(p, pi);
 }
 
 /* (E11) How far the wastegate's pressures have moved down at crank
@@ -600,7 +630,7 @@ mvem_turb_flow(const struct mvem_par *p, double pi)
  * WG_FALL_BLEND r/min by a parabola so that the opening stays smooth in
  * the speed. */
 #define WG_FALL_BLEND 100.0
-static double
+static inline double
 wastegate_fall(const struct mvem_par *p, double n)
 {
 	double x = n - p->wg_n_fall;
@@ -614,14 +644,14 @@ wastegate_fall(const struct mvem_par *p, double n)
 /* (E11), what the state alone sets: the turbine's pressure ratio and
  * flow law (ellipse, linear near Pi = 1), its isentropic drop and the
  * wastegate's opening. */
-static void
+static inline void
 turbine_state(const struct mvem_par *p, double n_rpm, double p_im,
     double p_em, struct mvem_out *o)
 {
 	double pi = p->p_es / p_em, f, uwg;
 
 	if (pi <= p->t_pilin)
-		f = mvem_turb_flow(p, pi);
+		f = turb_flow(p, pi);
 	else
 		f = pi < 1 ? p->t_flin * (1 - pi) / (1 - p->t_pilin) : 0;
 	o->pi_t = pi;
@@ -630,14 +660,14 @@ turbine_state(const struct mvem_par *p, double n_rpm, double p_im,
 	 * in slope at both ends: a kink would cost RK4 its order), and the
 	 * band moves down above wg_n_fall */
 	uwg = clampd((p_im - p->wg_p_open + wastegate_fall(p, n_rpm)) /
-	    (p->wg_p_full - p->wg_p_open), 0, 1);
+	    p->wg_band, 0, 1);
 	o->u_wg = uwg * uwg * (3 - 2 * uwg);
 	o->dh_t = pi < 1 ? 1 - pow(pi, p->ke) : 0;
 }
 
 /* (E11): turbine and wastegate flows, efficiency and power at the inlet
  * temperature t_t, after turbine_state. */
-static void
+static inline void
 turbine(const struct mvem_par *p, double w_tc, double t_t,
     struct mvem_out *o)
 {
@@ -655,7 +685,7 @@ turbine(const struct mvem_par *p, double w_tc, double t_t,
 }
 
 /* (E14): load torque on the crank [N m]. */
-static double
+static inline double
 load_torque(const struct mvem_par *p, const struct mvem_in *in, double w)
 {
 	double n = RPM(w);
@@ -674,7 +704,7 @@ load_torque(const struct mvem_par *p, const struct mvem_in *in, double w)
 
 /* The crank speed [rad/s] the inputs give at x: the state with the crank
  * free, else the imposed speed. */
-static double
+static inline double
 crank_speed(const struct mvem_in *in, const double *x)
 {
 	return in->mode == MVEM_FREE ? maxd(x[MVEM_WE], 0) :
@@ -685,7 +715,7 @@ crank_speed(const struct mvem_in *in, const double *x)
  * the crank speed enters: compressor, cooler, cylinder air, the
  * turbine's flow law and the wastegate, and the derivatives of p_im and
  * W_c. */
-static void
+static inline void
 air_path(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o)
 {
@@ -705,17 +735,17 @@ air_path(const struct mvem_par *p, const struct mvem_in *in,
 }
 
 /* (E6)-(E14) after air_path: fuel, exhaust, turbine, torques and the
- * other derivatives. */
-static void
+ * other derivatives; full: every field of o, else those dx needs. */
+static inline void
 fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
-    const double *x, double *dx, struct mvem_out *o)
+    const double *x, double *dx, struct mvem_out *o, int full)
 {
 	double w = crank_speed(in, x), q, dxi, dqact, pref;
 
 	q = fuel(p, in, x, o, &dxi);
-	set_fuel(p, in, q, o);
-	exhaust_temp(p, in, o);
-	dqact = fuel_actuator(p, in, x, o);
+	set_fuel(p, in, q, o, full);
+	exhaust_temp(p, in, o, full);
+	dqact = fuel_actuator(p, in, x, o, full);
 	/* the optional thermal lag: the turbine sees the manifold's T_emd */
 	turbine(p, x[MVEM_WTC], p->tem_tau_s > 0 ?
 	    maxd(x[MVEM_TEMD], 200) : o->t_em, o);
@@ -752,13 +782,13 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 	struct mvem_out tmp, *v = o != NULL ? o : &tmp;
 
 	air_path(p, in, x, dx, v);
-	fuel_to_crank(p, in, x, dx, v);
+	fuel_to_crank(p, in, x, dx, v, o != NULL);
 	if (o != NULL)	/* the RK stages read dx alone */
 		brake_out(o);
 }
 
 /* What only the caller reads, no derivative: the BSFC (E9). */
-static void
+static inline void
 brake_out(struct mvem_out *o)
 {
 	o->bsfc_g_kwh = o->pe_w > 0 ? 3.6e9 * o->mf_kg_s / o->pe_w :
@@ -776,7 +806,7 @@ void
 mvem_deriv_inputs(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o)
 {
-	fuel_to_crank(p, in, x, dx, o);
+	fuel_to_crank(p, in, x, dx, o, 1);
 	brake_out(o);
 }
 

@@ -206,6 +206,8 @@ struct mvem_par {
 	double hu_cpe;		/* [K] Hu / cp_e (E10) */
 	double t_flin;		/* [-] the flow function at Pi_lin,
 				   sqrt(1 - Pi_lin^K) (E11) */
+	double kp_ti;		/* [1/s] Kp / Ti: the integrator's rate (E6) */
+	double wg_band;		/* [Pa] p_full - p_open (E11) */
 };
 
 /*
@@ -244,7 +246,7 @@ double mvem_comp_pi_line(const struct mvem_par *p, double m, double wc,
 
 void mvem_par_free(struct mvem_par *p);
 
-/* Recompute the derived constants of p (ka .. t_flin) after a change of
+/* Recompute the derived constants of p (ka .. wg_band) after a change of
  * its parameters (mvem-fit sets them one by one). */
 void mvem_par_derive(struct mvem_par *p);
 

@@ -87,12 +87,6 @@ mvem_src_free(struct mvem_src *s)
 	free(s);
 }
 
-int
-mvem_src_uses_power(const struct mvem_src *s)
-{
-	return s->kind == MVEM_SRC_RF;
-}
-
 double
 mvem_src_eta(const struct mvem_src *s, double lambda, double n_rpm,
     double pe_kw)

@@ -41,7 +41,11 @@ void mvem_src_free(struct mvem_src *s);
 
 /* 1 when the source reads brake power (the forest), so that the caller
  * must hold its value over a step (mvem(7), E8); 0 otherwise. */
-int mvem_src_uses_power(const struct mvem_src *s);
+static inline int
+mvem_src_uses_power(const struct mvem_src *s)
+{
+	return s->kind == MVEM_SRC_RF;
+}
 
 /*
  * Indicated efficiency (E8) at excess-air ratio lambda, speed n_rpm and
