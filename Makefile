@@ -26,6 +26,12 @@ LDLIBS   = -lm -lpthread
 FPFLAGS  = -ffp-contract=off
 ALLCFLAGS = $(WARN) $(WERROR) $(FPFLAGS) $(CFLAGS)
 
+# The engine model's evaluation and its RK4 stages read back at once what
+# was just stored; vector loads over two scalar stores (and paired stores
+# read back one by one) stall store-to-load forwarding: without vectors
+# the 600 s scenario of tests/bench/mvem.sh takes about 4 % less time.
+NOVEC    = -fno-tree-vectorize -fno-tree-slp-vectorize
+
 B        = build
 LIBSRC   = $(sort $(wildcard lib/*/*.c))
 LIBOBJ   = $(LIBSRC:lib/%.c=$(B)/lib/%.o)
@@ -48,6 +54,8 @@ all: $(BIN)
 $(B)/lib/%.o: lib/%.c $(HDR)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c -o $@ $<
+
+$(B)/lib/mvem/mvem.o $(B)/lib/mvem/mvemint.o: ALLCFLAGS += $(NOVEC)
 
 $(LIB): $(LIBOBJ)
 	@mkdir -p $(@D)
