@@ -450,11 +450,29 @@ csv_put_str(struct csv_writer *w, const char *s)
 void
 csv_put_num(struct csv_writer *w, double x)
 {
-	char buf[NUM_BUFSZ];
+	csv_put_nums(w, &x, 1);
+}
 
-	if (w->nfield++ > 0)
-		putc(w->delim, w->fp);
-	fputs(num_format(buf, x, w->digits), w->fp);
+/* Numbers csv_put_nums formats before each write. */
+#define NUMS_CHUNK 32
+
+void
+csv_put_nums(struct csv_writer *w, const double *v, size_t n)
+{
+	/* a field is a delimiter and at most NUM_BUFSZ - 1 characters; the
+	 * last one's NUL makes the one more */
+	char buf[NUMS_CHUNK * NUM_BUFSZ + 1], *o;
+	size_t i, k;
+
+	for (i = 0; i < n; i += k) {
+		o = buf;
+		for (k = 0; k < NUMS_CHUNK && i + k < n; k++) {
+			if (w->nfield++ > 0)
+				*o++ = w->delim;
+			o += strlen(num_format(o, v[i + k], w->digits));
+		}
+		fwrite(buf, 1, (size_t)(o - buf), w->fp);
+	}
 }
 
 void

@@ -93,6 +93,9 @@ struct csv_writer {
 void csv_writer_init(struct csv_writer *w, FILE *fp, char delim, int digits);
 void csv_put_str(struct csv_writer *w, const char *s);
 void csv_put_num(struct csv_writer *w, double x);
+
+/* The n numbers v[0..n) as n fields (csv_put_num each), in one write. */
+void csv_put_nums(struct csv_writer *w, const double *v, size_t n);
 void csv_end_row(struct csv_writer *w);
 
 /* Write every column name of r, then the comment lines of r (before). */

@@ -118,10 +118,8 @@ write_sample(struct csv_writer *w, const struct mvem_sim *s)
 		s->x[MVEM_PEM] / 1e5, o->t_t - 273.15,
 		s->x[MVEM_WTC] * 30 / NUM_PI, o->w_c, o->w_e, o->bsfc_g_kwh
 	};
-	size_t i;
 
-	for (i = 0; i < sizeof(v) / sizeof(v[0]); i++)
-		csv_put_num(w, v[i]);
+	csv_put_nums(w, v, sizeof(v) / sizeof(v[0]));
 	csv_put_str(w, mvem_limiter_name(o->limiter));
 	csv_end_row(w);
 }
