@@ -83,41 +83,6 @@ stats_mse(const double *h, const double *y, size_t n)
 	return k > 0 ? stats_sum_get(&sse) / (double)k : (double)NAN;
 }
 
-size_t
-stats_bracket(const double *x, size_t n, double xq)
-{
-	size_t lo = 0, hi = n - 1;
-
-	if (xq <= x[0])
-		return 0;
-	if (xq >= x[n - 1])
-		return n - 2;
-	while (hi - lo > 1) {
-		size_t mid = lo + (hi - lo) / 2;
-
-		if (x[mid] <= xq)
-			lo = mid;
-		else
-			hi = mid;
-	}
-	return lo;
-}
-
-double
-stats_interp(const double *x, const double *y, size_t n, double xq)
-{
-	size_t i;
-	double t;
-
-	if (n == 1 || xq <= x[0])
-		return y[0];
-	if (xq >= x[n - 1])
-		return y[n - 1];
-	i = stats_bracket(x, n, xq);
-	t = (xq - x[i]) / (x[i + 1] - x[i]);
-	return y[i] + t * (y[i + 1] - y[i]);
-}
-
 void
 stats_minmax(const double *x, size_t n, double *min, double *max)
 {

@@ -39,11 +39,48 @@ double stats_sum_get(const struct stats_sum *s);
  * strictly increasing; x outside [x[0], x[n-1]] takes the end value
  * (clamped).
  */
-double stats_interp(const double *x, const double *y, size_t n, double xq);
+static inline double stats_interp(const double *x, const double *y,
+    size_t n, double xq);
 
 /* Index i of the interval x[i] <= xq < x[i+1] (0 or n-2 at the ends);
- * n >= 2, x strictly increasing; binary search. */
-size_t stats_bracket(const double *x, size_t n, double xq);
+ * n >= 2, x strictly increasing; binary search.  Both inline: the engine
+ * model interpolates its full-load fuel at every evaluation. */
+static inline size_t stats_bracket(const double *x, size_t n, double xq);
+
+static inline size_t
+stats_bracket(const double *x, size_t n, double xq)
+{
+	size_t lo = 0, hi = n - 1;
+
+	if (xq <= x[0])
+		return 0;
+	if (xq >= x[n - 1])
+		return n - 2;
+	while (hi - lo > 1) {
+		size_t mid = lo + (hi - lo) / 2;
+
+		if (x[mid] <= xq)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
+static inline double
+stats_interp(const double *x, const double *y, size_t n, double xq)
+{
+	size_t i;
+	double t;
+
+	if (n == 1 || xq <= x[0])
+		return y[0];
+	if (xq >= x[n - 1])
+		return y[n - 1];
+	i = stats_bracket(x, n, xq);
+	t = (xq - x[i]) / (x[i + 1] - x[i]);
+	return y[i] + t * (y[i + 1] - y[i]);
+}
 
 /* Minimum and maximum of the non-NaN values of x[0..n); both NaN when
  * there is none. */

@@ -339,28 +339,7 @@ eng_get_or(const struct eng *e, enum eng_key k, double def)
 	return e->set[k] ? e->num[k] : def;
 }
 
-/* Revolutions per working cycle: 2 for a four-stroke, 1 for a two-stroke. */
-#define REVS(e) ((e)->strokes / 2.0)
-
-double
-eng_fmep_mpa(const struct eng *e, double n_rpm)
-{
-	if (e->friction == ENG_FRICTION_DRAG)
-		return stats_interp(e->drag.x, e->drag.y, e->drag.n, n_rpm) *
-		    2 * NUM_PI * REVS(e) / e->vd_m3 * 1e-6;
-	/* Eq. 11 */
-	return e->num[ENG_K_fmep_c0_mpa] + e->num[ENG_K_fmep_c1_mpa_rpm] * n_rpm
-	    + e->num[ENG_K_fmep_c2_mpa_rpm2] * n_rpm * n_rpm;
-}
-
-double
-eng_friction_torque_nm(const struct eng *e, double n_rpm)
-{
-	if (e->friction == ENG_FRICTION_DRAG)
-		return stats_interp(e->drag.x, e->drag.y, e->drag.n, n_rpm);
-	return eng_fmep_mpa(e, n_rpm) * 1e6 * e->vd_m3 /
-	    (2 * NUM_PI * REVS(e));
-}
+#define REVS(e) ENG_REVS(e)
 
 double
 eng_friction_kw(const struct eng *e, double n_rpm)

@@ -4,6 +4,9 @@
 
 #include <stddef.h>
 
+#include "num.h"
+#include "stats.h"
+
 /* One enumerator per key of lib/engkeys.def: ENG_K_bore_m, ... */
 enum eng_key {
 #define K(key, type, unit, min, max, group, desc) ENG_K_##key,
@@ -117,11 +120,36 @@ double eng_get_or(const struct eng *e, enum eng_key k, double def);
  * pf = c0 + c1 n + c2 n^2, or from the motoring torque curve,
  * pf = T_drag * 2 pi (strokes/2) / Vd.
  */
-double eng_fmep_mpa(const struct eng *e, double n_rpm);
+static inline double eng_fmep_mpa(const struct eng *e, double n_rpm);
 
 /* Cycle-mean friction torque [N m]: Tf = pf Vd / (2 pi strokes/2),
- * the crank-angle mean of Eq. 12 (pf Vd / 4 pi for a four-stroke). */
-double eng_friction_torque_nm(const struct eng *e, double n_rpm);
+ * the crank-angle mean of Eq. 12 (pf Vd / 4 pi for a four-stroke).
+ * Both inline: the engine model needs it at every evaluation. */
+static inline double eng_friction_torque_nm(const struct eng *e,
+    double n_rpm);
+
+/* Revolutions per working cycle: 2 for a four-stroke, 1 for a two-stroke. */
+#define ENG_REVS(e) ((e)->strokes / 2.0)
+
+static inline double
+eng_fmep_mpa(const struct eng *e, double n_rpm)
+{
+	if (e->friction == ENG_FRICTION_DRAG)
+		return stats_interp(e->drag.x, e->drag.y, e->drag.n, n_rpm) *
+		    2 * NUM_PI * ENG_REVS(e) / e->vd_m3 * 1e-6;
+	/* Eq. 11 */
+	return e->num[ENG_K_fmep_c0_mpa] + e->num[ENG_K_fmep_c1_mpa_rpm] * n_rpm
+	    + e->num[ENG_K_fmep_c2_mpa_rpm2] * n_rpm * n_rpm;
+}
+
+static inline double
+eng_friction_torque_nm(const struct eng *e, double n_rpm)
+{
+	if (e->friction == ENG_FRICTION_DRAG)
+		return stats_interp(e->drag.x, e->drag.y, e->drag.n, n_rpm);
+	return eng_fmep_mpa(e, n_rpm) * 1e6 * e->vd_m3 /
+	    (2 * NUM_PI * ENG_REVS(e));
+}
 
 /* Friction power [kW], Eq. 13: Pf = pi n Tf / 30. */
 double eng_friction_kw(const struct eng *e, double n_rpm);
