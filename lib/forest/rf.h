@@ -141,6 +141,10 @@ struct rf_memo {
 						   search starts */
 	const struct rf_model *of;
 	double leaf_v[RF_MEMO_TREES];
+	double leaf_mean[RF_MEMO_TREES];	/* the running mean after
+						   each tree: a new cell adds
+						   again from the first tree
+						   whose leaf it changed */
 	double leaf_lo[RF_MEMO_TREES][RF_COMPILE_MAXDIM];
 	double leaf_hi[RF_MEMO_TREES][RF_COMPILE_MAXDIM];
 };

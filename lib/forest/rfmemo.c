@@ -145,24 +145,32 @@ walk_box(const struct rf_model *m, size_t t, const double *x,
  * rf_predict(m, x) for a model without NaN in x, a table or smoothing:
  * a tree whose kept leaf box holds x gives that leaf again (each split
  * on its path decides as before), the others are walked; the mean adds
- * the trees in order, as rf_predict does.
+ * the trees in order, as rf_predict does, and up to the first tree
+ * walked it is the one kept.
  */
 static double
 tracked_predict(const struct rf_model *m, const double *x, struct rf_memo *c)
 {
-	double mean = 0;
-	size_t t, f;
+	double mean;
+	int kept = c->of == m;
+	size_t t, f, first = kept ? m->ntrees : 0;
 
 	for (t = 0; t < m->ntrees; t++) {
-		for (f = 0; c->of == m && f < m->p; f++)
+		for (f = 0; kept && f < m->p; f++)
 			if (!(x[f] > c->leaf_lo[t][f] && x[f] <= c->leaf_hi[t][f]))
 				break;
-		if (c->of != m || f < m->p)
+		if (!kept || f < m->p) {
 			walk_box(m, t, x, c);
+			if (t < first)
+				first = t;
+		}
 	}
 	c->of = m;
-	for (t = 0; t < m->ntrees; t++)
+	mean = first > 0 ? c->leaf_mean[first - 1] : 0;
+	for (t = first; t < m->ntrees; t++) {
 		mean += (c->leaf_v[t] - mean) * m->inv[t];
+		c->leaf_mean[t] = mean;
+	}
 	return mean;
 }
 
