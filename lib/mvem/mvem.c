@@ -518,7 +518,13 @@ fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
 		o->limiter = 0;
 		return in->fuel_cut ? 0 : maxd(in->q_fix_pu, 0);
 	}
-	q = clampd(u, 0, maxd(qlim, 0));
+	/* the same as clampd(u, 0, maxd(qlim, 0)), but the usual case is
+	 * a branch: predicted, it keeps the smoke limit's division off the
+	 * path from the air to the fuel */
+	if (u >= 0 && u <= qlim)
+		q = u;
+	else
+		q = clampd(u, 0, maxd(qlim, 0));
 	o->limiter = 0;
 	if (u > qlim)
 		o->limiter = qmax <= qsmoke ? MVEM_LIM_QMAX : MVEM_LIM_SMOKE;
