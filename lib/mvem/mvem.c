@@ -69,6 +69,7 @@ static const struct {
 static inline double maxd(double a, double b);
 static inline double mind(double a, double b);
 static inline double clampd(double x, double lo, double hi);
+static inline double clamp_in(double x, double lo, double hi);
 
 static inline double
 maxd(double a, double b)
@@ -86,6 +87,20 @@ static inline double
 clampd(double x, double lo, double hi)
 {
 	return x < lo ? lo : x > hi ? hi : x;
+}
+
+/*
+ * clampd for a value nearly always inside its bounds: the same result,
+ * but a branch passes the value on where min and max instructions would
+ * make everything after them wait for the bounds (an evaluation is one
+ * long chain of dependent operations).
+ */
+static inline double
+clamp_in(double x, double lo, double hi)
+{
+	if (x >= lo && x <= hi)
+		return x;
+	return clampd(x, lo, hi);
 }
 
 static char *engine_path(const struct eng *e, const char *v);
@@ -518,13 +533,9 @@ fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
 		o->limiter = 0;
 		return in->fuel_cut ? 0 : maxd(in->q_fix_pu, 0);
 	}
-	/* the same as clampd(u, 0, maxd(qlim, 0)), but the usual case is
-	 * a branch: predicted, it keeps the smoke limit's division off the
-	 * path from the air to the fuel */
-	if (u >= 0 && u <= qlim)
-		q = u;
-	else
-		q = clampd(u, 0, maxd(qlim, 0));
+	/* clamp_in: a predicted branch keeps the smoke limit's division
+	 * off the path from the air to the fuel */
+	q = clamp_in(u, 0, maxd(qlim, 0));
 	o->limiter = 0;
 	if (u > qlim)
 		o->limiter = qmax <= qsmoke ? MVEM_LIM_QMAX : MVEM_LIM_SMOKE;
