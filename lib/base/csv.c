@@ -469,7 +469,7 @@ csv_put_nums(struct csv_writer *w, const double *v, size_t n)
 		for (k = 0; k < NUMS_CHUNK && i + k < n; k++) {
 			if (w->nfield++ > 0)
 				*o++ = w->delim;
-			o += strlen(num_format(o, v[i + k], w->digits));
+			o = num_put(o, v[i + k], w->digits);
 		}
 		fwrite(buf, 1, (size_t)(o - buf), w->fp);
 	}

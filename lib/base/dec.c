@@ -64,6 +64,7 @@ static void scale(struct conv *v);
 static int near_cmp(uint64_t ah, uint64_t al, uint64_t bh, uint64_t bl);
 static inline uint64_t round_at(const struct conv *v, uint64_t d);
 static int reads_back(const struct conv *v, uint64_t c);
+static void put8(char *d, uint32_t v);
 static char *put_g(char *o, uint64_t cq, int x10, int prec);
 static char *format(char *buf, double x, int exact);
 
@@ -344,17 +345,33 @@ reads_back(const struct conv *v, uint64_t c)
 	return k > 0 || (k == 0 && v->even);
 }
 
-/* Write cq 10^x10 (cq > 0) as %.<prec>g does. */
+static const char pairs[] =
+    "0001020304050607080910111213141516171819"
+    "2021222324252627282930313233343536373839"
+    "4041424344454647484950515253545556575859"
+    "6061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+/* The 8 digits of v < 10^8, leading zeros too, into d[0..8): four
+ * pairs from 32-bit halves that do not wait for each other. */
+static void
+put8(char *d, uint32_t v)
+{
+	uint32_t a = v / 10000, b = v % 10000;
+
+	memcpy(d, pairs + 2 * (a / 100), 2);
+	memcpy(d + 2, pairs + 2 * (a % 100), 2);
+	memcpy(d + 4, pairs + 2 * (b / 100), 2);
+	memcpy(d + 6, pairs + 2 * (b % 100), 2);
+}
+
+/* Write cq 10^x10 (cq > 0) as %.<prec>g does; return the end (its
+ * NUL). */
 static char *
 put_g(char *o, uint64_t cq, int x10, int prec)
 {
-	static const char pairs[] =
-	    "0001020304050607080910111213141516171819"
-	    "2021222324252627282930313233343536373839"
-	    "4041424344454647484950515253545556575859"
-	    "6061626364656667686970717273747576777879"
-	    "8081828384858687888990919293949596979899";
 	char dig[24], *d = dig + sizeof(dig);
+	uint32_t c;
 	int n, x, i;
 
 	/* the trailing zeros in steps of 8, 4, 2, 1 */
@@ -372,15 +389,21 @@ put_g(char *o, uint64_t cq, int x10, int prec)
 		cq /= 10;
 		x10++;
 	}
-	for (; cq >= 100; cq /= 100) {
-		d -= 2;
-		memcpy(d, pairs + 2 * (cq % 100), 2);
+	/* cq < 10^17: the last 8 digits apart, the rest in 32 bits */
+	if (cq >= 100000000) {
+		d -= 8;
+		put8(d, (uint32_t)(cq % 100000000));
+		cq /= 100000000;
 	}
-	if (cq >= 10) {
+	for (c = (uint32_t)cq; c >= 100; c /= 100) {
 		d -= 2;
-		memcpy(d, pairs + 2 * cq, 2);
+		memcpy(d, pairs + 2 * (c % 100), 2);
+	}
+	if (c >= 10) {
+		d -= 2;
+		memcpy(d, pairs + 2 * c, 2);
 	} else
-		*--d = (char)('0' + cq);
+		*--d = (char)('0' + c);
 	n = (int)(dig + sizeof(dig) - d);
 	x = n - 1 + x10;
 	if (x < -4 || x >= prec) {
@@ -397,12 +420,16 @@ put_g(char *o, uint64_t cq, int x10, int prec)
 			*o++ = (char)('0' + x / 100);
 		*o++ = (char)('0' + x / 10 % 10);
 		*o++ = (char)('0' + x % 10);
+	} else if (n <= x + 1) {	/* an integer: zeros after the digits */
+		memcpy(o, d, (size_t)n);
+		memset(o + n, '0', (size_t)(x + 1 - n));
+		o += x + 1;
 	} else if (x >= 0) {
-		for (i = 0; i <= x || i < n; i++) {
-			if (i == x + 1)
-				*o++ = '.';
-			*o++ = i < n ? d[i] : '0';
-		}
+		memcpy(o, d, (size_t)x + 1);
+		o += x + 1;
+		*o++ = '.';
+		memcpy(o, d + x + 1, (size_t)(n - x - 1));
+		o += n - x - 1;
 	} else {
 		*o++ = '0';
 		*o++ = '.';
@@ -454,12 +481,18 @@ format(char *buf, double x, int exact)
 		c = round_at(&v, 1);
 		p = 17;
 	}
-	put_g(o, c, v.s + 17 - p, p);
-	return buf;
+	return put_g(o, c, v.s + 17 - p, p);
 }
 
 char *
 dec_format(char *buf, double x)
+{
+	format(buf, x, 0);
+	return buf;
+}
+
+char *
+dec_put(char *buf, double x)
 {
 	return format(buf, x, 0);
 }
@@ -467,5 +500,6 @@ dec_format(char *buf, double x)
 char *
 dec_format_exact(char *buf, double x)
 {
-	return format(buf, x, 1);
+	format(buf, x, 1);
+	return buf;
 }

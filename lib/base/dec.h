@@ -18,6 +18,9 @@
  */
 char *dec_format(char *buf, double x);
 
+/* dec_format, but return the end of the text (its NUL). */
+char *dec_put(char *buf, double x);
+
 /* As dec_format, but every step in exact integer arithmetic (slow; the
  * tests compare the two). */
 char *dec_format_exact(char *buf, double x);

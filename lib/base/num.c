@@ -156,17 +156,27 @@ num_parse_long(const char *s, long min, long max, long *out)
 char *
 num_format(char *buf, double x, int digits)
 {
+	num_put(buf, x, digits);
+	return buf;
+}
+
+char *
+num_put(char *buf, double x, int digits)
+{
+	const char *s;
+
+	if (digits <= 0 && x == x && x != 0 && x - x == 0)	/* finite */
+		return dec_put(buf, x);
 	if (isnan(x))
-		return strcpy(buf, "NaN");
-	if (isinf(x))
-		return strcpy(buf, x > 0 ? "inf" : "-inf");
-	if (x == 0)
-		return strcpy(buf, "0");
-	if (digits > 0) {
-		snprintf(buf, NUM_BUFSZ, "%.*g", digits > 17 ? 17 : digits, x);
-		return buf;
-	}
-	return dec_format(buf, x);
+		s = "NaN";
+	else if (isinf(x))
+		s = x > 0 ? "inf" : "-inf";
+	else if (x == 0)
+		s = "0";
+	else
+		return buf + snprintf(buf, NUM_BUFSZ, "%.*g",
+		    digits > 17 ? 17 : digits, x);
+	return buf + strlen(strcpy(buf, s));
 }
 
 int

@@ -47,6 +47,9 @@ int num_parse_long(const char *s, long min, long max, long *out);
  */
 char *num_format(char *buf, double x, int digits);
 
+/* num_format, but return the end of the text (its NUL). */
+char *num_put(char *buf, double x, int digits);
+
 /* True when x is a missing value (NaN). */
 int num_is_missing(double x);
 
