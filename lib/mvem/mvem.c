@@ -12,7 +12,7 @@
 #include "stats.h"
 #include "table.h"
 
-#define RPM(w)	((w) * 30 / NUM_PI)
+#define RPM(w)	((w) * (30 / NUM_PI))
 #define LAMBDA_CAP 12.0		/* lambda without fuel (E7) */
 #define P_GUARD 0.3e5		/* pressures in formulas [Pa] (spec 3.9) */
 
@@ -112,17 +112,21 @@ static inline double mmax_at(const struct mvem_par *p, double n);
 static inline double turb_flow(const struct mvem_par *p, double pi);
 static inline double pi_line_at(const struct mvem_par *p, double m, double n,
     double pimax, double mmax, double *slope);
-static inline void compressor_out(const struct mvem_par *p, struct mvem_out *o);
-static inline void ellipse_out(const struct mvem_par *p, struct mvem_out *o);
-static void tabulated_compressor(const struct mvem_par *p,
-    double n_corr_rpm, struct mvem_out *o);
-static void load_comp_maps(struct mvem_par *p, const struct eng *e);
-static inline void compressor(const struct mvem_par *p, double p_im, double w_tc,
+static inline void compressor_out(const struct mvem_par *p, double l_pic,
     struct mvem_out *o);
-static inline double compressor_state(const struct mvem_par *p, double p_im,
-    double w_tc, double w_cs, struct mvem_out *o);
+static inline double log_pic(const struct mvem_par *p,
+    const struct mvem_out *o, double l_im);
+static inline void ellipse_out(const struct mvem_par *p, double l_pic,
+    struct mvem_out *o);
+static void tabulated_compressor(const struct mvem_par *p,
+    double n_corr_rpm, double l_pic, struct mvem_out *o);
+static void load_comp_maps(struct mvem_par *p, const struct eng *e);
+static inline void compressor(const struct mvem_par *p, double p_im,
+    double l_im, double w_tc, struct mvem_out *o);
+static inline double compressor_state(const struct mvem_par *p,
+    double p_im, double l_im, double w_tc, double w_cs, struct mvem_out *o);
 static inline void cylinder_air(const struct mvem_par *p, double p_im,
-    double p_em, struct mvem_out *o);
+    double l_back, struct mvem_out *o);
 static inline double fuel(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, struct mvem_out *o, double *dxi);
 static inline void set_fuel(const struct mvem_par *p, const struct mvem_in *in,
@@ -134,7 +138,7 @@ static inline double fuel_actuator(const struct mvem_par *p,
     const struct mvem_in *in, const double *x, struct mvem_out *o, int full);
 static inline double wastegate_fall(const struct mvem_par *p, double n);
 static inline void turbine_state(const struct mvem_par *p, double n_rpm,
-    double p_im, double p_em, struct mvem_out *o);
+    double p_im, double p_em, double l_em, struct mvem_out *o);
 static inline void turbine(const struct mvem_par *p, double w_tc, double t_t,
     struct mvem_out *o);
 static inline double load_torque(const struct mvem_par *p, const struct mvem_in *in,
@@ -280,7 +284,14 @@ mvem_par_derive(struct mvem_par *p)
 	p->hu_cpe = p->hu_j_kg / p->cp_e;
 	p->t_flin = mvem_turb_flow(p, p->t_pilin);
 	p->kp_ti = p->kp / p->ti_s;
-	p->wg_band = p->wg_p_full - p->wg_p_open;
+	p->inv_band = 1 / (p->wg_p_full - p->wg_p_open);
+	p->l_kpic = log(p->k_pic);
+	p->l_pes = log(p->p_es);
+	p->inv_kwc = 1 / p->k_wc;
+	p->inv_vim = 1 / p->v_im;
+	p->inv_vem = 1 / p->v_em;
+	p->inv_je = 1 / p->j_e;
+	p->q_cyc = p->q_r_kg * p->z / 120;
 }
 
 void
@@ -402,11 +413,11 @@ pi_line_at(const struct mvem_par *p, double m, double n, double pimax,
  * flow and the manifold would feed each other); returns dW_c/dt.
  */
 static inline double
-compressor_state(const struct mvem_par *p, double p_im, double w_tc,
-    double w_cs, struct mvem_out *o)
+compressor_state(const struct mvem_par *p, double p_im, double l_im,
+    double w_tc, double w_cs, struct mvem_out *o)
 {
-	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf, m = w_cs / p->k_wc;
-	double mmax, pimax, slope, eps;
+	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf, m = w_cs * p->inv_kwc;
+	double mmax, pimax, slope, eps, inv_mmax;
 
 	o->pi_c = maxd(p_im * p->k_pic, 1);
 	o->n_corr = wc * p->inv_wn;
@@ -414,14 +425,15 @@ compressor_state(const struct mvem_par *p, double p_im, double w_tc,
 	pimax = pimax_at(p, wc);
 	o->pi_gap = pi_line_at(p, m, o->n_corr, pimax, mmax, &slope) -
 	    o->pi_c;
-	o->mu = clampd(m / mmax, 0, 1);
+	inv_mmax = 1 / mmax;
+	o->mu = clampd(m * inv_mmax, 0, 1);
 	o->w_c = w_cs;
-	ellipse_out(p, o);
+	ellipse_out(p, log_pic(p, o, l_im), o);
 	/* a Newton step over tau on either side, continuous at the peak,
 	 * where the slope is held above eps, 5 % of Pi_max over m_max:
 	 * flatter, the manifold's pressure would be pinned too stiffly for
 	 * the explicit integrator */
-	eps = 0.05 * pimax / mmax;
+	eps = 0.05 * pimax * inv_mmax;
 	if (slope <= 0)
 		return o->pi_gap * p->k_wc / (p->c_tau_r * (eps - slope));
 	/* no flow backwards: deep surge is not modelled */
@@ -432,7 +444,7 @@ compressor_state(const struct mvem_par *p, double p_im, double w_tc,
 
 /* (E1)-(E3): filter, compressor (ellipse speed lines), cooler. */
 static inline void
-compressor(const struct mvem_par *p, double p_im, double w_tc,
+compressor(const struct mvem_par *p, double p_im, double l_im, double w_tc,
     struct mvem_out *o)
 {
 	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf;
@@ -441,7 +453,8 @@ compressor(const struct mvem_par *p, double p_im, double w_tc,
 	o->pi_c = maxd(p_im * p->k_pic, 1);
 	o->n_corr = wc * p->inv_wn;
 	if (p->c_flow != NULL) {
-		tabulated_compressor(p, wc * 30 / NUM_PI, o);
+		tabulated_compressor(p, wc * 30 / NUM_PI, log_pic(p, o, l_im),
+		    o);
 		return;
 	}
 	pimax = pimax_at(p, wc);
@@ -450,25 +463,33 @@ compressor(const struct mvem_par *p, double p_im, double w_tc,
 	ms = r < 1 ? mmax * sqrt(1 - r * r) : 0;
 	o->mu = ms / mmax;
 	o->w_c = ms * p->k_wc;
-	ellipse_out(p, o);
+	ellipse_out(p, log_pic(p, o, l_im), o);
+}
+
+/* log Pi_c from log p_im (o->pi_c set): 0 where Pi_c is held at 1. */
+static inline double
+log_pic(const struct mvem_par *p, const struct mvem_out *o, double l_im)
+{
+	return o->pi_c > 1 ? maxd(l_im + p->l_kpic, 0) : 0;
 }
 
 /* The efficiency island (E2) at mu and N, then compressor_out. */
 static inline void
-ellipse_out(const struct mvem_par *p, struct mvem_out *o)
+ellipse_out(const struct mvem_par *p, double l_pic, struct mvem_out *o)
 {
 	double dev = o->n_corr - p->c_nopt;
 
 	o->eta_c = clampd(p->c_etamax - p->c_qmu * (o->mu - p->c_muopt) *
 	    (o->mu - p->c_muopt) - p->c_qn * dev * dev, 0.40, 0.90);
-	compressor_out(p, o);
+	compressor_out(p, l_pic, o);
 }
 
-/* Outlet temperature, power and the cooler (E2, E3) from W_c, eta_c. */
+/* Outlet temperature, power and the cooler (E2, E3) from W_c, eta_c;
+ * l_pic is log Pi_c: Pi_c^ka as exp(ka l_pic). */
 static inline void
-compressor_out(const struct mvem_par *p, struct mvem_out *o)
+compressor_out(const struct mvem_par *p, double l_pic, struct mvem_out *o)
 {
-	double tc = p->t_amb * (1 + (pow(o->pi_c, p->ka) - 1) / o->eta_c);
+	double tc = p->t_amb * (1 + (exp(p->ka * l_pic) - 1) / o->eta_c);
 
 	o->t_c = tc;
 	o->p_c_w = o->w_c * p->cp_a * (tc - p->t_amb);
@@ -482,7 +503,7 @@ compressor_out(const struct mvem_par *p, struct mvem_out *o)
  */
 static void
 tabulated_compressor(const struct mvem_par *p, double n_corr_rpm,
-    struct mvem_out *o)
+    double l_pic, struct mvem_out *o)
 {
 	double ms = table_lookup(p->c_flow, o->pi_c, n_corr_rpm);
 	double mmax = table_lookup(p->c_flow, p->c_flow->x[0], n_corr_rpm);
@@ -491,16 +512,17 @@ tabulated_compressor(const struct mvem_par *p, double n_corr_rpm,
 	o->w_c = ms * p->k_wc;
 	o->eta_c = clampd(table_lookup(p->c_eta, o->pi_c, n_corr_rpm), 0.40,
 	    0.90);
-	compressor_out(p, o);
+	compressor_out(p, l_pic, o);
 }
 
-/* (E4): speed-density cylinder air flow with residual-gas factor. */
+/* (E4): speed-density cylinder air flow with residual-gas factor;
+ * l_back is log(p_em / p_im). */
 static inline void
-cylinder_air(const struct mvem_par *p, double p_im, double p_em,
+cylinder_air(const struct mvem_par *p, double p_im, double l_back,
     struct mvem_out *o)
 {
 	double nu = o->n_rpm * p->inv_nr;
-	double res = (p->rc - pow(p_em / p_im, p->inv_ga)) * p->inv_rc1;
+	double res = (p->rc - exp(p->inv_ga * l_back)) * p->inv_rc1;
 
 	o->eta_v = (p->ve0 + nu * (p->ve1 + nu * p->ve2)) * maxd(res, 0);
 	o->w_e = o->eta_v * p_im * p->k_we * o->n_rpm / o->t_im;
@@ -522,7 +544,7 @@ fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
 	*dxi = 0;
 	if (in->mode == MVEM_FREE) {
 		e = (in->n_set_rpm - p->droop * p->n_r_rpm * x[MVEM_XI] -
-		    o->n_rpm) / p->n_r_rpm;
+		    o->n_rpm) * p->inv_nr;
 		u = p->kp * e + x[MVEM_XI];
 		if (!((u > qlim && e > 0) || (u < 0 && e < 0)))
 			*dxi = p->kp_ti * e;
@@ -556,7 +578,7 @@ set_fuel(const struct mvem_par *p, const struct mvem_in *in, double q,
     struct mvem_out *o, int full)
 {
 	o->q_pu = q;
-	o->mf_kg_s = q * p->q_r_kg * p->z * o->n_rpm / 120;
+	o->mf_kg_s = q * p->q_cyc * o->n_rpm;
 	if (full || in->src->kind == MVEM_SRC_MAP)
 		o->lambda = o->mf_kg_s > 0 ? mind(o->w_e / (p->afs *
 		    o->mf_kg_s), LAMBDA_CAP) : LAMBDA_CAP;
@@ -663,12 +685,14 @@ wastegate_fall(const struct mvem_par *p, double n)
  * wastegate's opening. */
 static inline void
 turbine_state(const struct mvem_par *p, double n_rpm, double p_im,
-    double p_em, struct mvem_out *o)
+    double p_em, double l_em, struct mvem_out *o)
 {
-	double pi = p->p_es / p_em, f, uwg;
+	/* log Pi_t: one log serves both powers of Pi_t */
+	double pi = p->p_es / p_em, l_pi = p->l_pes - l_em, f, uwg;
 
 	if (pi <= p->t_pilin)
-		f = turb_flow(p, pi);
+		f = p->t_kexp == 2 ? sqrt(1 - pi * pi) :
+		    sqrt(1 - exp(p->t_kexp * l_pi));
 	else
 		f = pi < 1 ? p->t_flin * (1 - pi) / (1 - p->t_pilin) : 0;
 	o->pi_t = pi;
@@ -676,10 +700,10 @@ turbine_state(const struct mvem_par *p, double n_rpm, double p_im,
 	/* the wastegate opens smoothly over its band (a cubic, continuous
 	 * in slope at both ends: a kink would cost RK4 its order), and the
 	 * band moves down above wg_n_fall */
-	uwg = clampd((p_im - p->wg_p_open + wastegate_fall(p, n_rpm)) /
-	    p->wg_band, 0, 1);
+	uwg = clampd((p_im - p->wg_p_open + wastegate_fall(p, n_rpm)) *
+	    p->inv_band, 0, 1);
 	o->u_wg = uwg * uwg * (3 - 2 * uwg);
-	o->dh_t = pi < 1 ? 1 - pow(pi, p->ke) : 0;
+	o->dh_t = pi < 1 ? 1 - exp(p->ke * l_pi) : 0;
 }
 
 /* (E11): turbine and wastegate flows, efficiency and power at the inlet
@@ -738,16 +762,20 @@ air_path(const struct mvem_par *p, const struct mvem_in *in,
 {
 	double p_im = maxd(x[MVEM_PIM], P_GUARD);
 	double p_em = maxd(x[MVEM_PEM], P_GUARD), dwcs = 0;
+	/* the powers of the pressure ratios (E2, E4, E11) as exponentials
+	 * of these two logs */
+	double l_im = log(p_im), l_em = log(p_em);
 
 	o->n_rpm = RPM(crank_speed(in, x));
 	o->pi_gap = 0;
 	if (p->c_state)
-		dwcs = compressor_state(p, p_im, x[MVEM_WTC], x[MVEM_WCS], o);
+		dwcs = compressor_state(p, p_im, l_im, x[MVEM_WTC],
+		    x[MVEM_WCS], o);
 	else
-		compressor(p, p_im, x[MVEM_WTC], o);
-	cylinder_air(p, p_im, p_em, o);
-	turbine_state(p, o->n_rpm, p_im, p_em, o);
-	dx[MVEM_PIM] = p->r_a * o->t_im * (o->w_c - o->w_e) / p->v_im; /* E5 */
+		compressor(p, p_im, l_im, x[MVEM_WTC], o);
+	cylinder_air(p, p_im, l_em - l_im, o);
+	turbine_state(p, o->n_rpm, p_im, p_em, l_em, o);
+	dx[MVEM_PIM] = p->r_a * o->t_im * (o->w_c - o->w_e) * p->inv_vim; /* E5 */
 	dx[MVEM_WCS] = dwcs;
 }
 
@@ -781,9 +809,9 @@ fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
 			dxi = 0;
 	}
 	dx[MVEM_WE] = in->mode == MVEM_FREE ?
-	    (o->t_e_nm - o->t_load_nm) / p->j_e : 0;
+	    (o->t_e_nm - o->t_load_nm) * p->inv_je : 0;
 	dx[MVEM_PEM] = p->r_e * o->t_t *
-	    (o->w_e + o->mf_kg_s - o->w_t - o->w_wg) / p->v_em;	/* E12 */
+	    (o->w_e + o->mf_kg_s - o->w_t - o->w_wg) * p->inv_vem; /* E12 */
 	dx[MVEM_WTC] = (o->p_t_w - o->p_c_w) /
 	    (p->j_tc * maxd(x[MVEM_WTC], 10));	/* E13 */
 	dx[MVEM_XI] = dxi;
@@ -852,7 +880,7 @@ mvem_deriv_load(const struct mvem_par *p, const struct mvem_in *in,
 {
 	/* (E14) and the crank's balance, as fuel_to_crank has them */
 	o->t_load_nm = load_torque(p, in, crank_speed(in, x));
-	dx[MVEM_WE] = (o->t_e_nm - o->t_load_nm) / p->j_e;
+	dx[MVEM_WE] = (o->t_e_nm - o->t_load_nm) * p->inv_je;
 }
 
 const char *

@@ -207,7 +207,16 @@ struct mvem_par {
 	double t_flin;		/* [-] the flow function at Pi_lin,
 				   sqrt(1 - Pi_lin^K) (E11) */
 	double kp_ti;		/* [1/s] Kp / Ti: the integrator's rate (E6) */
-	double wg_band;		/* [Pa] p_full - p_open (E11) */
+	double inv_band;	/* [1/Pa] 1 / (p_full - p_open) (E11) */
+	double l_kpic;		/* [-] log k_pic: log Pi_c = log p_im + l_kpic
+				   (E2) */
+	double l_pes;		/* [-] log p_es [Pa]: log Pi_t (E11) */
+	double inv_kwc;		/* [-] 1 / k_wc (E2) */
+	double inv_vim, inv_vem;	/* [1/m^3] 1 / V_im, 1 / V_em (E5,
+					   E12) */
+	double inv_je;		/* [1/(kg m^2)] 1 / J_e (E14) */
+	double q_cyc;		/* [kg min] q_r z / 120: m_f = q q_cyc n
+				   (E6) */
 };
 
 /*
@@ -246,7 +255,7 @@ double mvem_comp_pi_line(const struct mvem_par *p, double m, double wc,
 
 void mvem_par_free(struct mvem_par *p);
 
-/* Recompute the derived constants of p (ka .. wg_band) after a change of
+/* Recompute the derived constants of p (ka .. q_cyc) after a change of
  * its parameters (mvem-fit sets them one by one). */
 void mvem_par_derive(struct mvem_par *p);
 
