@@ -111,7 +111,7 @@ static inline double pimax_at(const struct mvem_par *p, double wc);
 static inline double mmax_at(const struct mvem_par *p, double n);
 static inline double turb_flow(const struct mvem_par *p, double pi);
 static inline double pi_line_at(const struct mvem_par *p, double m, double n,
-    double pimax, double mmax, double *slope);
+    double pimax, double mmax, double *sl_num, double *sl_den);
 static inline void compressor_out(const struct mvem_par *p, double l_pic,
     struct mvem_out *o);
 static inline double log_pic(const struct mvem_par *p,
@@ -369,40 +369,50 @@ double
 mvem_comp_pi_line(const struct mvem_par *p, double m, double wc,
     double *slope)
 {
-	double n = wc * p->inv_wn, pimax = mvem_comp_pimax(p, wc);
+	double n = wc * p->inv_wn, pimax = mvem_comp_pimax(p, wc), sn, sd;
+	double pi = pi_line_at(p, m, n, pimax, mvem_comp_mmax(p, n), &sn, &sd);
 
-	return pi_line_at(p, m, n, pimax, mvem_comp_mmax(p, n), slope);
+	if (slope != NULL)
+		*slope = sn / sd;
+	return pi;
 }
 
 /* mvem_comp_pi_line at corrected speed n with its Pi_max and m_max known
- * (the model needs them again: computed once per evaluation). */
+ * (the model needs them again: computed once per evaluation); the slope
+ * as *sl_num / *sl_den, the denominator positive (1 but on the ellipse),
+ * so that the caller can fold its own division into it. */
 static inline double
 pi_line_at(const struct mvem_par *p, double m, double n, double pimax,
-    double mmax, double *slope)
+    double mmax, double *sl_num, double *sl_den)
 {
-	double mu_s, ms, x, r, d, pi, sl;
+	double mu_s, ms, x, r, d, pi, sl, inv, den = 1;
 
+	/* the reciprocals depend on the speed alone: taken early, they
+	 * keep divisions off the path from the flow to the slope */
 	mu_s = clampd(p->c_peak0 + p->c_peak1 * (n - 1), 0, 0.9);
 	ms = mu_s * mmax;
 	if (m < ms) {	/* ms > 0 */
-		d = 1 - m / ms;
+		inv = 1 / ms;
+		d = 1 - m * inv;
 		pi = 1 + (pimax - 1) * (1 - p->c_left * d * d);
-		sl = (pimax - 1) * 2 * p->c_left * d / ms;
+		sl = (pimax - 1) * 2 * p->c_left * d * inv;
 	} else {
-		x = (m - ms) / (mmax - ms);
+		inv = 1 / (mmax - ms);
+		x = (m - ms) * inv;
 		if (x <= LINE_X_END) {
 			r = sqrt(1 - x * x);
 			pi = pimax * r;
-			sl = -pimax * x / (r * (mmax - ms));
+			sl = -pimax * x * inv;
+			den = r;
 		} else {
 			r = sqrt(1 - LINE_X_END * LINE_X_END);
-			sl = -pimax * LINE_X_END / (r * (mmax - ms));
+			sl = -pimax * LINE_X_END * inv / r;
 			pi = pimax * r + sl * (m - ms - LINE_X_END *
 			    (mmax - ms));
 		}
 	}
-	if (slope != NULL)
-		*slope = sl;
+	*sl_num = sl;
+	*sl_den = den;
 	return pi;
 }
 
@@ -417,13 +427,13 @@ compressor_state(const struct mvem_par *p, double p_im, double l_im,
     double w_tc, double w_cs, struct mvem_out *o)
 {
 	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf, m = w_cs * p->inv_kwc;
-	double mmax, pimax, slope, eps, inv_mmax;
+	double mmax, pimax, sn, sd, eps, inv_mmax;
 
 	o->pi_c = maxd(p_im * p->k_pic, 1);
 	o->n_corr = wc * p->inv_wn;
 	mmax = mmax_at(p, o->n_corr);
 	pimax = pimax_at(p, wc);
-	o->pi_gap = pi_line_at(p, m, o->n_corr, pimax, mmax, &slope) -
+	o->pi_gap = pi_line_at(p, m, o->n_corr, pimax, mmax, &sn, &sd) -
 	    o->pi_c;
 	inv_mmax = 1 / mmax;
 	o->mu = clampd(m * inv_mmax, 0, 1);
@@ -432,14 +442,16 @@ compressor_state(const struct mvem_par *p, double p_im, double l_im,
 	/* a Newton step over tau on either side, continuous at the peak,
 	 * where the slope is held above eps, 5 % of Pi_max over m_max:
 	 * flatter, the manifold's pressure would be pinned too stiffly for
-	 * the explicit integrator */
+	 * the explicit integrator; the slope is sn / sd, sd > 0, its
+	 * division folded into the step's */
 	eps = 0.05 * pimax * inv_mmax;
-	if (slope <= 0)
-		return o->pi_gap * p->k_wc / (p->c_tau_r * (eps - slope));
+	if (sn <= 0)
+		return o->pi_gap * p->k_wc * sd / (p->c_tau_r * (eps * sd - sn));
 	/* no flow backwards: deep surge is not modelled */
 	if (w_cs <= 0 && o->pi_gap < 0)
 		return 0;
-	return o->pi_gap * p->k_wc / (p->c_tau_l * slope + p->c_tau_r * eps);
+	return o->pi_gap * p->k_wc * sd / (p->c_tau_l * sn + p->c_tau_r * eps *
+	    sd);
 }
 
 /* (E1)-(E3): filter, compressor (ellipse speed lines), cooler. */
@@ -786,6 +798,10 @@ fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o, int full)
 {
 	double w = crank_speed(in, x), q, dxi, dqact, pref;
+	/* reciprocals of what the state alone sets, taken early: the
+	 * divisions do not wait at the end of the chain */
+	double inv_w = 1 / maxd(w, 1);
+	double inv_jw = 1 / (p->j_tc * maxd(x[MVEM_WTC], 10));
 
 	q = fuel(p, in, x, o, &dxi);
 	set_fuel(p, in, q, o, full);
@@ -795,7 +811,7 @@ fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
 	turbine(p, x[MVEM_WTC], p->tem_tau_s > 0 ?
 	    maxd(x[MVEM_TEMD], 200) : o->t_em, o);
 	/* (E9), paper Eq. 9 and Eq. 11-13 */
-	o->t_i_nm = o->eta_i * p->hu_j_kg * o->mf_kg_s / maxd(w, 1);
+	o->t_i_nm = o->eta_i * p->hu_j_kg * o->mf_kg_s * inv_w;
 	o->t_f_nm = eng_friction_torque_nm(p->eng, o->n_rpm);
 	o->t_e_nm = o->t_i_nm - o->t_f_nm;
 	o->pe_w = o->t_e_nm * w;
@@ -812,8 +828,7 @@ fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
 	    (o->t_e_nm - o->t_load_nm) * p->inv_je : 0;
 	dx[MVEM_PEM] = p->r_e * o->t_t *
 	    (o->w_e + o->mf_kg_s - o->w_t - o->w_wg) * p->inv_vem; /* E12 */
-	dx[MVEM_WTC] = (o->p_t_w - o->p_c_w) /
-	    (p->j_tc * maxd(x[MVEM_WTC], 10));	/* E13 */
+	dx[MVEM_WTC] = (o->p_t_w - o->p_c_w) * inv_jw;	/* E13 */
 	dx[MVEM_XI] = dxi;
 	dx[MVEM_QACT] = dqact;
 	dx[MVEM_TEMD] = p->tem_tau_s > 0 ? (o->t_em - x[MVEM_TEMD]) /
