@@ -12,7 +12,7 @@
 #include "stats.h"
 #include "table.h"
 
-#define RPM(w)	((w) * 30 / NUM_PI)
+#define RPM(w)	((w) * (30 / NUM_PI))
 #define LAMBDA_CAP 12.0		/* lambda without fuel (E7) */
 #define P_GUARD 0.3e5		/* pressures in formulas [Pa] (spec 3.9) */
 
@@ -69,6 +69,7 @@ static const struct {
 static inline double maxd(double a, double b);
 static inline double mind(double a, double b);
 static inline double clampd(double x, double lo, double hi);
+static inline double clamp_in(double x, double lo, double hi);
 
 static inline double
 maxd(double a, double b)
@@ -88,45 +89,66 @@ clampd(double x, double lo, double hi)
 	return x < lo ? lo : x > hi ? hi : x;
 }
 
+/*
+ * clampd for a value nearly always inside its bounds: the same result,
+ * but a branch passes the value on where min and max instructions would
+ * make everything after them wait for the bounds (an evaluation is one
+ * long chain of dependent operations).
+ */
+static inline double
+clamp_in(double x, double lo, double hi)
+{
+	if (x >= lo && x <= hi)
+		return x;
+	return clampd(x, lo, hi);
+}
+
 static char *engine_path(const struct eng *e, const char *v);
 static struct table *load_comp_table(const struct eng *e, enum eng_key k,
     double zmax);
-static double zero_flow_pr(const struct mvem_par *p, double y);
-static double pi_line_at(const struct mvem_par *p, double m, double n,
-    double pimax, double mmax, double *slope);
-static void compressor_out(const struct mvem_par *p, struct mvem_out *o);
-static void ellipse_out(const struct mvem_par *p, struct mvem_out *o);
+static inline double zero_flow_pr(const struct mvem_par *p, double y);
+static inline double pimax_at(const struct mvem_par *p, double wc);
+static inline double mmax_at(const struct mvem_par *p, double n);
+static inline double turb_flow(const struct mvem_par *p, double pi);
+static inline double pi_line_at(const struct mvem_par *p, double m, double n,
+    double pimax, double mmax, double *sl_num, double *sl_den);
+static inline void compressor_out(const struct mvem_par *p, double l_pic,
+    struct mvem_out *o);
+static inline double log_pic(const struct mvem_par *p,
+    const struct mvem_out *o, double l_im);
+static inline void ellipse_out(const struct mvem_par *p, double l_pic,
+    struct mvem_out *o);
 static void tabulated_compressor(const struct mvem_par *p,
-    double n_corr_rpm, struct mvem_out *o);
+    double n_corr_rpm, double l_pic, struct mvem_out *o);
 static void load_comp_maps(struct mvem_par *p, const struct eng *e);
-static void compressor(const struct mvem_par *p, double p_im, double w_tc,
-    struct mvem_out *o);
-static double compressor_state(const struct mvem_par *p, double p_im,
-    double w_tc, double w_cs, struct mvem_out *o);
-static void cylinder_air(const struct mvem_par *p, double p_im,
-    double p_em, struct mvem_out *o);
-static double fuel(const struct mvem_par *p, const struct mvem_in *in,
+static inline void compressor(const struct mvem_par *p, double p_im,
+    double l_im, double w_tc, struct mvem_out *o);
+static inline double compressor_state(const struct mvem_par *p,
+    double p_im, double l_im, double w_tc, double w_cs, struct mvem_out *o);
+static inline void cylinder_air(const struct mvem_par *p, double p_im,
+    double l_back, struct mvem_out *o);
+static inline double fuel(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, struct mvem_out *o, double *dxi);
-static void set_fuel(const struct mvem_par *p, const struct mvem_in *in,
-    double q, struct mvem_out *o);
-static double t_em_of(const struct mvem_par *p, const struct mvem_out *o);
-static void exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
+static inline void set_fuel(const struct mvem_par *p, const struct mvem_in *in,
+    double q, struct mvem_out *o, int full);
+static inline double t_em_of(const struct mvem_par *p, const struct mvem_out *o);
+static inline void exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
+    struct mvem_out *o, int full);
+static inline double fuel_actuator(const struct mvem_par *p,
+    const struct mvem_in *in, const double *x, struct mvem_out *o, int full);
+static inline double wastegate_fall(const struct mvem_par *p, double n);
+static inline void turbine_state(const struct mvem_par *p, double n_rpm,
+    double p_im, double p_em, double l_em, struct mvem_out *o);
+static inline void turbine(const struct mvem_par *p, double w_tc, double t_t,
     struct mvem_out *o);
-static double fuel_actuator(const struct mvem_par *p,
-    const struct mvem_in *in, const double *x, struct mvem_out *o);
-static double wastegate_fall(const struct mvem_par *p, double n);
-static void turbine_state(const struct mvem_par *p, double n_rpm,
-    double p_im, double p_em, struct mvem_out *o);
-static void turbine(const struct mvem_par *p, double w_tc, double t_t,
-    struct mvem_out *o);
-static double load_torque(const struct mvem_par *p, const struct mvem_in *in,
+static inline double load_torque(const struct mvem_par *p, const struct mvem_in *in,
     double w);
-static double crank_speed(const struct mvem_in *in, const double *x);
-static void air_path(const struct mvem_par *p, const struct mvem_in *in,
+static inline double crank_speed(const struct mvem_in *in, const double *x);
+static inline void air_path(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o);
-static void fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
-    const double *x, double *dx, struct mvem_out *o);
-static void brake_out(struct mvem_out *o);
+static inline void fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
+    const double *x, double *dx, struct mvem_out *o, int full);
+static inline void brake_out(struct mvem_out *o);
 
 /* A path named in the engine file, relative to the file's directory. */
 static char *
@@ -261,6 +283,15 @@ mvem_par_derive(struct mvem_par *p)
 	p->k_smoke = 120 / (p->z * p->lambda_min * p->afs * p->q_r_kg);
 	p->hu_cpe = p->hu_j_kg / p->cp_e;
 	p->t_flin = mvem_turb_flow(p, p->t_pilin);
+	p->kp_ti = p->kp / p->ti_s;
+	p->inv_band = 1 / (p->wg_p_full - p->wg_p_open);
+	p->l_kpic = log(p->k_pic);
+	p->l_pes = log(p->p_es);
+	p->inv_kwc = 1 / p->k_wc;
+	p->inv_vim = 1 / p->v_im;
+	p->inv_vem = 1 / p->v_em;
+	p->inv_je = 1 / p->j_e;
+	p->q_cyc = p->q_r_kg * p->z / 120;
 }
 
 void
@@ -289,7 +320,7 @@ mvem_cold_state(const struct mvem_par *p, double n_rpm, double q0_pu,
 }
 
 /* y^(gamma/(gamma - 1)): y^3 sqrt(y) for air's 1.4, else pow. */
-static double
+static inline double
 zero_flow_pr(const struct mvem_par *p, double y)
 {
 	if (p->pimax_35)
@@ -297,8 +328,10 @@ zero_flow_pr(const struct mvem_par *p, double y)
 	return pow(y, 1 / p->ka);
 }
 
-double
-mvem_comp_pimax(const struct mvem_par *p, double wc)
+/* mvem_comp_pimax, mvem_comp_mmax and mvem_turb_flow for the hot path,
+ * where they are inlined. */
+static inline double
+pimax_at(const struct mvem_par *p, double wc)
 {
 	double u = p->c_r * wc, dn = wc * p->inv_wn - 1;
 	double psi = p->c_psi + dn * (p->c_psi1 + dn * p->c_psi2);
@@ -307,14 +340,26 @@ mvem_comp_pimax(const struct mvem_par *p, double wc)
 	return zero_flow_pr(p, 1 + psi * p->k_head * u * u);
 }
 
-double
-mvem_comp_mmax(const struct mvem_par *p, double n)
+static inline double
+mmax_at(const struct mvem_par *p, double n)
 {
 	/* above the highest speed fitted (N = 1) a falling parabola is
 	 * held: its extrapolation would choke the compressor */
 	if (n > 1 && p->c_a1 + 2 * p->c_a2 < 0)
 		n = 1;
 	return maxd(p->c_a0 + n * (p->c_a1 + n * p->c_a2), 1e-6);
+}
+
+double
+mvem_comp_pimax(const struct mvem_par *p, double wc)
+{
+	return pimax_at(p, wc);
+}
+
+double
+mvem_comp_mmax(const struct mvem_par *p, double n)
+{
+	return mmax_at(p, n);
 }
 
 /* The end of the ellipse: straight on from here to keep the slope finite. */
@@ -324,40 +369,50 @@ double
 mvem_comp_pi_line(const struct mvem_par *p, double m, double wc,
     double *slope)
 {
-	double n = wc * p->inv_wn, pimax = mvem_comp_pimax(p, wc);
+	double n = wc * p->inv_wn, pimax = mvem_comp_pimax(p, wc), sn, sd;
+	double pi = pi_line_at(p, m, n, pimax, mvem_comp_mmax(p, n), &sn, &sd);
 
-	return pi_line_at(p, m, n, pimax, mvem_comp_mmax(p, n), slope);
+	if (slope != NULL)
+		*slope = sn / sd;
+	return pi;
 }
 
 /* mvem_comp_pi_line at corrected speed n with its Pi_max and m_max known
- * (the model needs them again: computed once per evaluation). */
-static double
+ * (the model needs them again: computed once per evaluation); the slope
+ * as *sl_num / *sl_den, the denominator positive (1 but on the ellipse),
+ * so that the caller can fold its own division into it. */
+static inline double
 pi_line_at(const struct mvem_par *p, double m, double n, double pimax,
-    double mmax, double *slope)
+    double mmax, double *sl_num, double *sl_den)
 {
-	double mu_s, ms, x, r, d, pi, sl;
+	double mu_s, ms, x, r, d, pi, sl, inv, den = 1;
 
+	/* the reciprocals depend on the speed alone: taken early, they
+	 * keep divisions off the path from the flow to the slope */
 	mu_s = clampd(p->c_peak0 + p->c_peak1 * (n - 1), 0, 0.9);
 	ms = mu_s * mmax;
 	if (m < ms) {	/* ms > 0 */
-		d = 1 - m / ms;
+		inv = 1 / ms;
+		d = 1 - m * inv;
 		pi = 1 + (pimax - 1) * (1 - p->c_left * d * d);
-		sl = (pimax - 1) * 2 * p->c_left * d / ms;
+		sl = (pimax - 1) * 2 * p->c_left * d * inv;
 	} else {
-		x = (m - ms) / (mmax - ms);
+		inv = 1 / (mmax - ms);
+		x = (m - ms) * inv;
 		if (x <= LINE_X_END) {
 			r = sqrt(1 - x * x);
 			pi = pimax * r;
-			sl = -pimax * x / (r * (mmax - ms));
+			sl = -pimax * x * inv;
+			den = r;
 		} else {
 			r = sqrt(1 - LINE_X_END * LINE_X_END);
-			sl = -pimax * LINE_X_END / (r * (mmax - ms));
+			sl = -pimax * LINE_X_END * inv / r;
 			pi = pimax * r + sl * (m - ms - LINE_X_END *
 			    (mmax - ms));
 		}
 	}
-	if (slope != NULL)
-		*slope = sl;
+	*sl_num = sl;
+	*sl_den = den;
 	return pi;
 }
 
@@ -367,38 +422,41 @@ pi_line_at(const struct mvem_par *p, double m, double n, double pimax,
  * over c_tau_r right of the peak and c_tau_l left of it (where a faster
  * flow and the manifold would feed each other); returns dW_c/dt.
  */
-static double
-compressor_state(const struct mvem_par *p, double p_im, double w_tc,
-    double w_cs, struct mvem_out *o)
+static inline double
+compressor_state(const struct mvem_par *p, double p_im, double l_im,
+    double w_tc, double w_cs, struct mvem_out *o)
 {
-	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf, m = w_cs / p->k_wc;
-	double mmax, pimax, slope, eps;
+	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf, m = w_cs * p->inv_kwc;
+	double mmax, pimax, sn, sd, eps, inv_mmax;
 
 	o->pi_c = maxd(p_im * p->k_pic, 1);
 	o->n_corr = wc * p->inv_wn;
-	mmax = mvem_comp_mmax(p, o->n_corr);
-	pimax = mvem_comp_pimax(p, wc);
-	o->pi_gap = pi_line_at(p, m, o->n_corr, pimax, mmax, &slope) -
+	mmax = mmax_at(p, o->n_corr);
+	pimax = pimax_at(p, wc);
+	o->pi_gap = pi_line_at(p, m, o->n_corr, pimax, mmax, &sn, &sd) -
 	    o->pi_c;
-	o->mu = clampd(m / mmax, 0, 1);
+	inv_mmax = 1 / mmax;
+	o->mu = clampd(m * inv_mmax, 0, 1);
 	o->w_c = w_cs;
-	ellipse_out(p, o);
+	ellipse_out(p, log_pic(p, o, l_im), o);
 	/* a Newton step over tau on either side, continuous at the peak,
 	 * where the slope is held above eps, 5 % of Pi_max over m_max:
 	 * flatter, the manifold's pressure would be pinned too stiffly for
-	 * the explicit integrator */
-	eps = 0.05 * pimax / mmax;
-	if (slope <= 0)
-		return o->pi_gap * p->k_wc / (p->c_tau_r * (eps - slope));
+	 * the explicit integrator; the slope is sn / sd, sd > 0, its
+	 * division folded into the step's */
+	eps = 0.05 * pimax * inv_mmax;
+	if (sn <= 0)
+		return o->pi_gap * p->k_wc * sd / (p->c_tau_r * (eps * sd - sn));
 	/* no flow backwards: deep surge is not modelled */
 	if (w_cs <= 0 && o->pi_gap < 0)
 		return 0;
-	return o->pi_gap * p->k_wc / (p->c_tau_l * slope + p->c_tau_r * eps);
+	return o->pi_gap * p->k_wc * sd / (p->c_tau_l * sn + p->c_tau_r * eps *
+	    sd);
 }
 
 /* (E1)-(E3): filter, compressor (ellipse speed lines), cooler. */
-static void
-compressor(const struct mvem_par *p, double p_im, double w_tc,
+static inline void
+compressor(const struct mvem_par *p, double p_im, double l_im, double w_tc,
     struct mvem_out *o)
 {
 	double wc = maxd(w_tc, 0) * p->sqrt_tref_taf;
@@ -407,34 +465,43 @@ compressor(const struct mvem_par *p, double p_im, double w_tc,
 	o->pi_c = maxd(p_im * p->k_pic, 1);
 	o->n_corr = wc * p->inv_wn;
 	if (p->c_flow != NULL) {
-		tabulated_compressor(p, wc * 30 / NUM_PI, o);
+		tabulated_compressor(p, wc * 30 / NUM_PI, log_pic(p, o, l_im),
+		    o);
 		return;
 	}
-	pimax = mvem_comp_pimax(p, wc);
-	mmax = mvem_comp_mmax(p, o->n_corr);
+	pimax = pimax_at(p, wc);
+	mmax = mmax_at(p, o->n_corr);
 	r = o->pi_c / pimax;
 	ms = r < 1 ? mmax * sqrt(1 - r * r) : 0;
 	o->mu = ms / mmax;
 	o->w_c = ms * p->k_wc;
-	ellipse_out(p, o);
+	ellipse_out(p, log_pic(p, o, l_im), o);
+}
+
+/* log Pi_c from log p_im (o->pi_c set): 0 where Pi_c is held at 1. */
+static inline double
+log_pic(const struct mvem_par *p, const struct mvem_out *o, double l_im)
+{
+	return o->pi_c > 1 ? maxd(l_im + p->l_kpic, 0) : 0;
 }
 
 /* The efficiency island (E2) at mu and N, then compressor_out. */
-static void
-ellipse_out(const struct mvem_par *p, struct mvem_out *o)
+static inline void
+ellipse_out(const struct mvem_par *p, double l_pic, struct mvem_out *o)
 {
 	double dev = o->n_corr - p->c_nopt;
 
 	o->eta_c = clampd(p->c_etamax - p->c_qmu * (o->mu - p->c_muopt) *
 	    (o->mu - p->c_muopt) - p->c_qn * dev * dev, 0.40, 0.90);
-	compressor_out(p, o);
+	compressor_out(p, l_pic, o);
 }
 
-/* Outlet temperature, power and the cooler (E2, E3) from W_c, eta_c. */
-static void
-compressor_out(const struct mvem_par *p, struct mvem_out *o)
+/* Outlet temperature, power and the cooler (E2, E3) from W_c, eta_c;
+ * l_pic is log Pi_c: Pi_c^ka as exp(ka l_pic). */
+static inline void
+compressor_out(const struct mvem_par *p, double l_pic, struct mvem_out *o)
 {
-	double tc = p->t_amb * (1 + (pow(o->pi_c, p->ka) - 1) / o->eta_c);
+	double tc = p->t_amb * (1 + (exp(p->ka * l_pic) - 1) / o->eta_c);
 
 	o->t_c = tc;
 	o->p_c_w = o->w_c * p->cp_a * (tc - p->t_amb);
@@ -448,7 +515,7 @@ compressor_out(const struct mvem_par *p, struct mvem_out *o)
  */
 static void
 tabulated_compressor(const struct mvem_par *p, double n_corr_rpm,
-    struct mvem_out *o)
+    double l_pic, struct mvem_out *o)
 {
 	double ms = table_lookup(p->c_flow, o->pi_c, n_corr_rpm);
 	double mmax = table_lookup(p->c_flow, p->c_flow->x[0], n_corr_rpm);
@@ -457,16 +524,17 @@ tabulated_compressor(const struct mvem_par *p, double n_corr_rpm,
 	o->w_c = ms * p->k_wc;
 	o->eta_c = clampd(table_lookup(p->c_eta, o->pi_c, n_corr_rpm), 0.40,
 	    0.90);
-	compressor_out(p, o);
+	compressor_out(p, l_pic, o);
 }
 
-/* (E4): speed-density cylinder air flow with residual-gas factor. */
-static void
-cylinder_air(const struct mvem_par *p, double p_im, double p_em,
+/* (E4): speed-density cylinder air flow with residual-gas factor;
+ * l_back is log(p_em / p_im). */
+static inline void
+cylinder_air(const struct mvem_par *p, double p_im, double l_back,
     struct mvem_out *o)
 {
 	double nu = o->n_rpm * p->inv_nr;
-	double res = (p->rc - pow(p_em / p_im, p->inv_ga)) * p->inv_rc1;
+	double res = (p->rc - exp(p->inv_ga * l_back)) * p->inv_rc1;
 
 	o->eta_v = (p->ve0 + nu * (p->ve1 + nu * p->ve2)) * maxd(res, 0);
 	o->w_e = o->eta_v * p_im * p->k_we * o->n_rpm / o->t_im;
@@ -476,7 +544,7 @@ cylinder_air(const struct mvem_par *p, double p_im, double p_em,
  * (E6)-(E8): governor or fuel controller, limiters, fuel flow, lambda and
  * eta_i; returns q [p.u.] and sets the integrator derivative.
  */
-static double
+static inline double
 fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
     struct mvem_out *o, double *dxi)
 {
@@ -488,10 +556,10 @@ fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
 	*dxi = 0;
 	if (in->mode == MVEM_FREE) {
 		e = (in->n_set_rpm - p->droop * p->n_r_rpm * x[MVEM_XI] -
-		    o->n_rpm) / p->n_r_rpm;
+		    o->n_rpm) * p->inv_nr;
 		u = p->kp * e + x[MVEM_XI];
 		if (!((u > qlim && e > 0) || (u < 0 && e < 0)))
-			*dxi = p->kp / p->ti_s * e;
+			*dxi = p->kp_ti * e;
 	} else if (in->mode == MVEM_SPEED)
 		u = x[MVEM_XI];
 	else {
@@ -499,7 +567,9 @@ fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
 		o->limiter = 0;
 		return in->fuel_cut ? 0 : maxd(in->q_fix_pu, 0);
 	}
-	q = clampd(u, 0, maxd(qlim, 0));
+	/* clamp_in: a predicted branch keeps the smoke limit's division
+	 * off the path from the air to the fuel */
+	q = clamp_in(u, 0, maxd(qlim, 0));
 	o->limiter = 0;
 	if (u > qlim)
 		o->limiter = qmax <= qsmoke ? MVEM_LIM_QMAX : MVEM_LIM_SMOKE;
@@ -512,29 +582,34 @@ fuel(const struct mvem_par *p, const struct mvem_in *in, const double *x,
 	return q;
 }
 
-/* Fuel flow (E6), excess-air ratio (E7) and indicated efficiency (E8). */
-static void
+/* Fuel flow (E6), excess-air ratio (E7) and indicated efficiency (E8);
+ * lambda only where it is read: when full (o goes to the caller), or
+ * when the source is a map of it. */
+static inline void
 set_fuel(const struct mvem_par *p, const struct mvem_in *in, double q,
-    struct mvem_out *o)
+    struct mvem_out *o, int full)
 {
 	o->q_pu = q;
-	o->mf_kg_s = q * p->q_r_kg * p->z * o->n_rpm / 120;
-	o->lambda = o->mf_kg_s > 0 ?
-	    mind(o->w_e / (p->afs * o->mf_kg_s), LAMBDA_CAP) : LAMBDA_CAP;
+	o->mf_kg_s = q * p->q_cyc * o->n_rpm;
+	if (full || in->src->kind == MVEM_SRC_MAP)
+		o->lambda = o->mf_kg_s > 0 ? mind(o->w_e / (p->afs *
+		    o->mf_kg_s), LAMBDA_CAP) : LAMBDA_CAP;
+	else
+		o->lambda = NUM_NAN;
 	o->eta_i = mvem_src_uses_power(in->src) ? in->eta_hold :
 	    mvem_src_eta(in->src, o->lambda, o->n_rpm, NUM_NAN);
 }
 
 /* The fuel energy fraction that heats the exhaust (E10): 1 - eta_i -
  * xi_w, the wall loss falling (xi_q < 0) or rising with the fuel q. */
-static double
+static inline double
 exhaust_share(const struct mvem_par *p, const struct mvem_out *o)
 {
 	return 1 - o->eta_i - p->xi_w - p->xi_q * (o->q_pu - 1);
 }
 
 /* (E10): exhaust temperature by energy balance at the current fuel. */
-static double
+static inline double
 t_em_of(const struct mvem_par *p, const struct mvem_out *o)
 {
 	double a = exhaust_share(p, o) * p->hu_cpe;
@@ -545,9 +620,9 @@ t_em_of(const struct mvem_par *p, const struct mvem_out *o)
 /* (E10) and the optional exhaust-temperature limiter: the fuel that
  * gives T_em at its limit at this air flow, by bisection (the wall loss
  * depends on the fuel, so T_em is not linear in it). */
-static void
+static inline void
 exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
-    struct mvem_out *o)
+    struct mvem_out *o, int full)
 {
 	double q = o->q_pu, lo = 0, hi = o->q_pu;
 	int it;
@@ -556,13 +631,13 @@ exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
 	if (!(p->t_em_lim > 0 && o->t_em > p->t_em_lim))
 		return;
 	for (it = 0; it < 60; it++) {
-		set_fuel(p, in, (lo + hi) / 2, o);
+		set_fuel(p, in, (lo + hi) / 2, o, 0);
 		if (t_em_of(p, o) > p->t_em_lim)
 			hi = (lo + hi) / 2;
 		else
 			lo = (lo + hi) / 2;
 	}
-	set_fuel(p, in, lo, o);
+	set_fuel(p, in, lo, o, full);
 	o->t_em = t_em_of(p, o);
 	if (lo < q)
 		o->limiter |= MVEM_LIM_TEM;
@@ -573,26 +648,32 @@ exhaust_temp(const struct mvem_par *p, const struct mvem_in *in,
  * limiters set the command, the cylinders burn the actuator's output.
  * Returns the actuator's derivative (0 without the lag).
  */
-static double
+static inline double
 fuel_actuator(const struct mvem_par *p, const struct mvem_in *in,
-    const double *x, struct mvem_out *o)
+    const double *x, struct mvem_out *o, int full)
 {
 	double q_act = maxd(x[MVEM_QACT], 0);
 
 	o->q_cmd_pu = o->q_pu;
 	if (p->act_tau_s <= 0)
 		return 0;
-	set_fuel(p, in, in->fuel_cut ? 0 : q_act, o);
+	set_fuel(p, in, in->fuel_cut ? 0 : q_act, o, full);
 	o->t_em = t_em_of(p, o);
 	return (o->q_cmd_pu - x[MVEM_QACT]) / p->act_tau_s;
+}
+
+static inline double
+turb_flow(const struct mvem_par *p, double pi)
+{
+	if (p->t_kexp == 2)
+		return sqrt(1 - pi * pi);
+	return sqrt(1 - pow(pi, p->t_kexp));
 }
 
 double
 mvem_turb_flow(const struct mvem_par *p, double pi)
 {
-	if (p->t_kexp == 2)
-		return sqrt(1 - pi * pi);
-	return sqrt(1 - pow(pi, p->t_kexp));
+	return turb_flow(p, pi);
 }
 
 /* (E11) How far the wastegate's pressures have moved down at crank
@@ -600,7 +681,7 @@ mvem_turb_flow(const struct mvem_par *p, double pi)
  * WG_FALL_BLEND r/min by a parabola so that the opening stays smooth in
  * the speed. */
 #define WG_FALL_BLEND 100.0
-static double
+static inline double
 wastegate_fall(const struct mvem_par *p, double n)
 {
 	double x = n - p->wg_n_fall;
@@ -614,14 +695,16 @@ wastegate_fall(const struct mvem_par *p, double n)
 /* (E11), what the state alone sets: the turbine's pressure ratio and
  * flow law (ellipse, linear near Pi = 1), its isentropic drop and the
  * wastegate's opening. */
-static void
+static inline void
 turbine_state(const struct mvem_par *p, double n_rpm, double p_im,
-    double p_em, struct mvem_out *o)
+    double p_em, double l_em, struct mvem_out *o)
 {
-	double pi = p->p_es / p_em, f, uwg;
+	/* log Pi_t: one log serves both powers of Pi_t */
+	double pi = p->p_es / p_em, l_pi = p->l_pes - l_em, f, uwg;
 
 	if (pi <= p->t_pilin)
-		f = mvem_turb_flow(p, pi);
+		f = p->t_kexp == 2 ? sqrt(1 - pi * pi) :
+		    sqrt(1 - exp(p->t_kexp * l_pi));
 	else
 		f = pi < 1 ? p->t_flin * (1 - pi) / (1 - p->t_pilin) : 0;
 	o->pi_t = pi;
@@ -629,15 +712,15 @@ turbine_state(const struct mvem_par *p, double n_rpm, double p_im,
 	/* the wastegate opens smoothly over its band (a cubic, continuous
 	 * in slope at both ends: a kink would cost RK4 its order), and the
 	 * band moves down above wg_n_fall */
-	uwg = clampd((p_im - p->wg_p_open + wastegate_fall(p, n_rpm)) /
-	    (p->wg_p_full - p->wg_p_open), 0, 1);
+	uwg = clampd((p_im - p->wg_p_open + wastegate_fall(p, n_rpm)) *
+	    p->inv_band, 0, 1);
 	o->u_wg = uwg * uwg * (3 - 2 * uwg);
-	o->dh_t = pi < 1 ? 1 - pow(pi, p->ke) : 0;
+	o->dh_t = pi < 1 ? 1 - exp(p->ke * l_pi) : 0;
 }
 
 /* (E11): turbine and wastegate flows, efficiency and power at the inlet
  * temperature t_t, after turbine_state. */
-static void
+static inline void
 turbine(const struct mvem_par *p, double w_tc, double t_t,
     struct mvem_out *o)
 {
@@ -655,7 +738,7 @@ turbine(const struct mvem_par *p, double w_tc, double t_t,
 }
 
 /* (E14): load torque on the crank [N m]. */
-static double
+static inline double
 load_torque(const struct mvem_par *p, const struct mvem_in *in, double w)
 {
 	double n = RPM(w);
@@ -674,7 +757,7 @@ load_torque(const struct mvem_par *p, const struct mvem_in *in, double w)
 
 /* The crank speed [rad/s] the inputs give at x: the state with the crank
  * free, else the imposed speed. */
-static double
+static inline double
 crank_speed(const struct mvem_in *in, const double *x)
 {
 	return in->mode == MVEM_FREE ? maxd(x[MVEM_WE], 0) :
@@ -685,42 +768,50 @@ crank_speed(const struct mvem_in *in, const double *x)
  * the crank speed enters: compressor, cooler, cylinder air, the
  * turbine's flow law and the wastegate, and the derivatives of p_im and
  * W_c. */
-static void
+static inline void
 air_path(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o)
 {
 	double p_im = maxd(x[MVEM_PIM], P_GUARD);
 	double p_em = maxd(x[MVEM_PEM], P_GUARD), dwcs = 0;
+	/* the powers of the pressure ratios (E2, E4, E11) as exponentials
+	 * of these two logs */
+	double l_im = log(p_im), l_em = log(p_em);
 
 	o->n_rpm = RPM(crank_speed(in, x));
 	o->pi_gap = 0;
 	if (p->c_state)
-		dwcs = compressor_state(p, p_im, x[MVEM_WTC], x[MVEM_WCS], o);
+		dwcs = compressor_state(p, p_im, l_im, x[MVEM_WTC],
+		    x[MVEM_WCS], o);
 	else
-		compressor(p, p_im, x[MVEM_WTC], o);
-	cylinder_air(p, p_im, p_em, o);
-	turbine_state(p, o->n_rpm, p_im, p_em, o);
-	dx[MVEM_PIM] = p->r_a * o->t_im * (o->w_c - o->w_e) / p->v_im; /* E5 */
+		compressor(p, p_im, l_im, x[MVEM_WTC], o);
+	cylinder_air(p, p_im, l_em - l_im, o);
+	turbine_state(p, o->n_rpm, p_im, p_em, l_em, o);
+	dx[MVEM_PIM] = p->r_a * o->t_im * (o->w_c - o->w_e) * p->inv_vim; /* E5 */
 	dx[MVEM_WCS] = dwcs;
 }
 
 /* (E6)-(E14) after air_path: fuel, exhaust, turbine, torques and the
- * other derivatives. */
-static void
+ * other derivatives; full: every field of o, else those dx needs. */
+static inline void
 fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
-    const double *x, double *dx, struct mvem_out *o)
+    const double *x, double *dx, struct mvem_out *o, int full)
 {
 	double w = crank_speed(in, x), q, dxi, dqact, pref;
+	/* reciprocals of what the state alone sets, taken early: the
+	 * divisions do not wait at the end of the chain */
+	double inv_w = 1 / maxd(w, 1);
+	double inv_jw = 1 / (p->j_tc * maxd(x[MVEM_WTC], 10));
 
 	q = fuel(p, in, x, o, &dxi);
-	set_fuel(p, in, q, o);
-	exhaust_temp(p, in, o);
-	dqact = fuel_actuator(p, in, x, o);
+	set_fuel(p, in, q, o, full);
+	exhaust_temp(p, in, o, full);
+	dqact = fuel_actuator(p, in, x, o, full);
 	/* the optional thermal lag: the turbine sees the manifold's T_emd */
 	turbine(p, x[MVEM_WTC], p->tem_tau_s > 0 ?
 	    maxd(x[MVEM_TEMD], 200) : o->t_em, o);
 	/* (E9), paper Eq. 9 and Eq. 11-13 */
-	o->t_i_nm = o->eta_i * p->hu_j_kg * o->mf_kg_s / maxd(w, 1);
+	o->t_i_nm = o->eta_i * p->hu_j_kg * o->mf_kg_s * inv_w;
 	o->t_f_nm = eng_friction_torque_nm(p->eng, o->n_rpm);
 	o->t_e_nm = o->t_i_nm - o->t_f_nm;
 	o->pe_w = o->t_e_nm * w;
@@ -734,11 +825,10 @@ fuel_to_crank(const struct mvem_par *p, const struct mvem_in *in,
 			dxi = 0;
 	}
 	dx[MVEM_WE] = in->mode == MVEM_FREE ?
-	    (o->t_e_nm - o->t_load_nm) / p->j_e : 0;
+	    (o->t_e_nm - o->t_load_nm) * p->inv_je : 0;
 	dx[MVEM_PEM] = p->r_e * o->t_t *
-	    (o->w_e + o->mf_kg_s - o->w_t - o->w_wg) / p->v_em;	/* E12 */
-	dx[MVEM_WTC] = (o->p_t_w - o->p_c_w) /
-	    (p->j_tc * maxd(x[MVEM_WTC], 10));	/* E13 */
+	    (o->w_e + o->mf_kg_s - o->w_t - o->w_wg) * p->inv_vem; /* E12 */
+	dx[MVEM_WTC] = (o->p_t_w - o->p_c_w) * inv_jw;	/* E13 */
 	dx[MVEM_XI] = dxi;
 	dx[MVEM_QACT] = dqact;
 	dx[MVEM_TEMD] = p->tem_tau_s > 0 ? (o->t_em - x[MVEM_TEMD]) /
@@ -752,13 +842,13 @@ mvem_deriv(const struct mvem_par *p, const struct mvem_in *in,
 	struct mvem_out tmp, *v = o != NULL ? o : &tmp;
 
 	air_path(p, in, x, dx, v);
-	fuel_to_crank(p, in, x, dx, v);
+	fuel_to_crank(p, in, x, dx, v, o != NULL);
 	if (o != NULL)	/* the RK stages read dx alone */
 		brake_out(o);
 }
 
 /* What only the caller reads, no derivative: the BSFC (E9). */
-static void
+static inline void
 brake_out(struct mvem_out *o)
 {
 	o->bsfc_g_kwh = o->pe_w > 0 ? 3.6e9 * o->mf_kg_s / o->pe_w :
@@ -776,7 +866,7 @@ void
 mvem_deriv_inputs(const struct mvem_par *p, const struct mvem_in *in,
     const double *x, double *dx, struct mvem_out *o)
 {
-	fuel_to_crank(p, in, x, dx, o);
+	fuel_to_crank(p, in, x, dx, o, 1);
 	brake_out(o);
 }
 
@@ -805,7 +895,7 @@ mvem_deriv_load(const struct mvem_par *p, const struct mvem_in *in,
 {
 	/* (E14) and the crank's balance, as fuel_to_crank has them */
 	o->t_load_nm = load_torque(p, in, crank_speed(in, x));
-	dx[MVEM_WE] = (o->t_e_nm - o->t_load_nm) / p->j_e;
+	dx[MVEM_WE] = (o->t_e_nm - o->t_load_nm) * p->inv_je;
 }
 
 const char *
