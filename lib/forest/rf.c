@@ -118,6 +118,8 @@ rf_predict(const struct rf_model *m, const double *x)
 
 	if (rf_any_nan(m, x))
 		return NUM_NAN;
+	if (m->table != NULL && m->table->rec > 1)
+		return rf_smooth_sums(m, rf_table_cell(m->table, x), x);
 	if (m->table != NULL)
 		return rf_table_lookup(m->table, x);
 	if (m->prm.smooth != RF_SMOOTH_NONE)
@@ -200,7 +202,13 @@ share_run(void *arg)
 		if (b >= s->n)
 			break;
 		len = b + BLOCK < s->n ? BLOCK : s->n - b;
-		if (s->idx != NULL)
+		if (s->idx != NULL && s->m->prm.smooth != RF_SMOOTH_NONE)
+			/* row by row, neighbours in turn (their walks share
+			 * the cache) */
+			for (i = b; i < b + len; i++)
+				s->out[s->idx[i].row] = rf_predict(s->m,
+				    s->x + s->idx[i].row * p);
+		else if (s->idx != NULL)
 			predict_block(s->m, s->x, s->idx + b, len, xb, s->out);
 		else
 			for (i = b; i < b + len; i++)
@@ -230,8 +238,7 @@ rf_predict_rows_mt(const struct rf_model *m, const double *x, size_t n,
 	 * table goes row by row); threads take the blocks in turn, and
 	 * every row's result is computed alone, so who took which changes
 	 * nothing. */
-	if (m->table == NULL && m->ntrees > 0 &&
-	    m->prm.smooth == RF_SMOOTH_NONE)
+	if (m->table == NULL && m->ntrees > 0)
 		idx = rf_zorder_keys(m, x, n);
 	nt = nthreads < 1 ? 1 : nthreads > RF_MAXTHREADS ? RF_MAXTHREADS :
 	    (size_t)nthreads;
@@ -311,6 +318,7 @@ rf_free(struct rf_model *m)
 		free(m->cut[i]);
 	free(m->cut);
 	free(m->ncut);
+	rf_mom_free(m->mom, m->ntrees);
 	free(m->zs);
 	free(m->file);
 	free(m);

@@ -149,6 +149,7 @@ struct rf_memo {
 						   each tree: a new cell adds
 						   again from the first tree
 						   whose leaf it changed */
+	const void *leaf_n[RF_MEMO_TREES];	/* the leaf nodes */
 	double leaf_lo[RF_MEMO_TREES][RF_COMPILE_MAXDIM];
 	double leaf_hi[RF_MEMO_TREES][RF_COMPILE_MAXDIM];
 };
@@ -170,8 +171,11 @@ double rf_predict_memo(const struct rf_model *m, const double *x,
 /*
  * Replace m's compiled table by one within max_bytes, or drop it when
  * max_bytes is 0 or the table would not fit.  The forest is constant on
- * the cells of the grid of its split thresholds, so the table gives
- * bit-identical predictions with one binary search per input.  Return 1
+ * the cells of the grid of its split thresholds, and so are a local
+ * linear or quadratic forest's sums of its leaves' moments (rfmom.c,
+ * without a kernel), so the table gives bit-identical predictions with
+ * one binary search per input (and for a smooth forest the walk's last
+ * step, the centring and the solve).  Return 1
  * when m now has a table.  The table's size is remembered with m, so a
  * refusal by size or work costs nothing after the first (which sorts
  * every threshold; on a forest of many nodes, first only its largest
@@ -179,6 +183,10 @@ double rf_predict_memo(const struct rf_model *m, const double *x,
  * against concurrent queries.
  */
 int rf_compile(struct rf_model *m, size_t max_bytes);
+
+/* Why m can have no table at all (a static message), or NULL when it
+ * can (within some budget). */
+const char *rf_compile_refusal(const struct rf_model *m);
 
 /* As rf_compile, but only when building the table costs at most
  * max_work cell updates (cells times trees; 2^24 take some 20 ms). */

@@ -23,16 +23,20 @@ struct box {
 
 static void cuts_of(const struct rf_model *m, size_t t0, size_t t1,
     double **t, size_t *n);
-static int table_size(const size_t *nt, size_t p, size_t *stride,
-    size_t *cells, size_t *bytes);
+static int table_size(const size_t *nt, size_t p, size_t rec,
+    size_t *stride, size_t *cells, size_t *bytes);
+static size_t rec_of(const struct rf_model *m);
+static int kernel(const struct rf_model *m);
 static int bound_refuses(struct rf_model *m, size_t max_bytes,
     size_t max_work);
 static int thresholds(struct rf_model *m, struct rf_table *t);
 static void keep_cuts(struct rf_model *m, struct rf_table *tb);
 static void fill_leaf(struct rf_table *tb, const struct box *b, double v,
     double inv);
-static void fill_tree(struct rf_table *tb, const struct rf_tree *tree,
-    double inv, struct box *stack, size_t lo0, size_t hi0);
+static void fill_sums(struct rf_table *tb, const struct box *b,
+    const double *s);
+static void fill_tree(struct rf_table *tb, const struct rf_model *m,
+    size_t t, struct box *stack, size_t lo0, size_t hi0, double *tmp);
 
 /* rf_collect_cuts over the trees [t0, t1) only. */
 static void
@@ -73,11 +77,40 @@ rf_collect_cuts(const struct rf_model *m, double **t, size_t *n)
 	cuts_of(m, 0, m->ntrees, t, n);
 }
 
-/* The cells and bytes of a table of nt[0..p) thresholds per input, and
- * its strides (when not NULL); 0 when they overflow a size_t. */
+/* The doubles per cell of m's table: 1, or the sums of a local linear
+ * or quadratic forest's moments, constant on a cell (every tree's leaf
+ * is); 0: m has no table (the weights of a kernel-smoothed forest and
+ * the leaves' own fits of a leaf-linear one are not constant on a cell). */
+static size_t
+rec_of(const struct rf_model *m)
+{
+	if (m->prm.smooth == RF_SMOOTH_NONE)
+		return 1;
+	if ((m->prm.smooth != RF_SMOOTH_LINEAR &&
+	    m->prm.smooth != RF_SMOOTH_QUADRATIC) || kernel(m) ||
+	    m->mom == NULL)
+		return 0;
+	return m->mom->nrec;
+}
+
+/* Whether m's smoothing has a kernel (as rf_kernel). */
 static int
-table_size(const size_t *nt, size_t p, size_t *stride, size_t *cells,
-    size_t *bytes)
+kernel(const struct rf_model *m)
+{
+	size_t f;
+
+	for (f = 0; f < m->p && f < RF_SMOOTH_MAXP; f++)
+		if (m->prm.bandwidth[f] > 0)
+			return 1;
+	return 0;
+}
+
+/* The cells and bytes of a table of nt[0..p) thresholds per input and rec
+ * doubles per cell, and its strides (when not NULL); 0 when they
+ * overflow a size_t. */
+static int
+table_size(const size_t *nt, size_t p, size_t rec, size_t *stride,
+    size_t *cells, size_t *bytes)
 {
 	size_t f, tbytes = 0;
 
@@ -91,9 +124,10 @@ table_size(const size_t *nt, size_t p, size_t *stride, size_t *cells,
 			return 0;
 		*cells *= nt[f] + 1;
 	}
-	if (*cells * sizeof(double) > SIZE_MAX - tbytes)
+	if (*cells > SIZE_MAX / sizeof(double) / rec ||
+	    *cells * rec * sizeof(double) > SIZE_MAX - tbytes)
 		return 0;
-	*bytes = *cells * sizeof(double) + tbytes;
+	*bytes = *cells * rec * sizeof(double) + tbytes;
 	return 1;
 }
 
@@ -121,9 +155,9 @@ bound_refuses(struct rf_model *m, size_t max_bytes, size_t max_work)
 	cuts_of(m, big, big + 1, t, nt);
 	for (f = 0; f < m->p; f++)
 		free(t[f]);
-	if (!table_size(nt, m->p, NULL, &cells, &bytes))
+	if (!table_size(nt, m->p, rec_of(m), NULL, &cells, &bytes))
 		cells = bytes = SIZE_MAX;
-	fits = bytes <= max_bytes && cells <= max_work / m->ntrees;
+	fits = bytes <= max_bytes && cells <= max_work / m->ntrees / rec_of(m);
 	if (!fits) {
 		m->table_bytes = bytes;
 		m->table_cells = cells;
@@ -139,7 +173,8 @@ thresholds(struct rf_model *m, struct rf_table *tb)
 	m->table_sorts++;
 	m->table_bytes = m->table_cells = SIZE_MAX;
 	rf_collect_cuts(m, tb->t, tb->nt);
-	if (!table_size(tb->nt, m->p, tb->stride, &tb->cells, &tb->bytes))
+	if (!table_size(tb->nt, m->p, tb->rec, tb->stride, &tb->cells,
+	    &tb->bytes))
 		return 0;
 	m->table_cells = tb->cells;
 	m->table_bytes = tb->bytes;
@@ -201,12 +236,35 @@ fill_leaf(struct rf_table *tb, const struct box *b, double v, double inv)
 		}
 }
 
-/* One tree's leaves into the cells whose first index is in [lo0, hi0]:
- * its boxes clipped to that slab. */
+/* Add a leaf's sums s to every cell in its box, as rf_smooth_predict
+ * adds them (in tree order, from 0). */
 static void
-fill_tree(struct rf_table *tb, const struct rf_tree *tree, double inv,
-    struct box *stack, size_t lo0, size_t hi0)
+fill_sums(struct rf_table *tb, const struct box *b, const double *s)
 {
+	size_t i0, i1, i2, d = tb->dim, k, r = tb->rec;
+	size_t lo[RF_COMPILE_MAXDIM] = { 0 }, hi[RF_COMPILE_MAXDIM] = { 0 };
+
+	memcpy(lo, b->lo, d * sizeof(*lo));
+	memcpy(hi, b->hi, d * sizeof(*hi));
+	for (i0 = lo[0]; i0 <= hi[0]; i0++)
+		for (i1 = lo[1]; i1 <= hi[1]; i1++)
+			for (i2 = lo[2]; i2 <= hi[2]; i2++) {
+				double *c = tb->val + r * (i0 * tb->stride[0] +
+				    (d > 1 ? i1 * tb->stride[1] : 0) +
+				    (d > 2 ? i2 * tb->stride[2] : 0));
+
+				for (k = 0; k < r; k++)
+					c[k] += s[k];
+			}
+}
+
+/* Tree t's leaves into the cells whose first index is in [lo0, hi0]:
+ * its boxes clipped to that slab; tmp: a leaf's sums (rec). */
+static void
+fill_tree(struct rf_table *tb, const struct rf_model *m, size_t t,
+    struct box *stack, size_t lo0, size_t hi0, double *tmp)
+{
+	const struct rf_tree *tree = m->tree + t;
 	size_t sp = 0, f;
 
 	stack[0].node = 0;
@@ -222,10 +280,12 @@ fill_tree(struct rf_table *tb, const struct rf_tree *tree, double inv,
 		const struct rf_node *nd = tree->node + b.node;
 		size_t k;
 
-		if (nd->feat < 0) {
-			fill_leaf(tb, &b, nd->v, inv);
+		if (nd->feat < 0 && tb->rec == 1)
+			fill_leaf(tb, &b, nd->v, m->inv[t]);
+		else if (nd->feat < 0)
+			fill_sums(tb, &b, rf_mom_leaf(m, t, nd, tmp));
+		if (nd->feat < 0)
 			continue;
-		}
 		f = (size_t)nd->feat;
 		k = rf_lower_bound(tb->t[f], tb->nt[f], nd->v);
 		if (b.hi[f] > k) {
@@ -256,29 +316,31 @@ rf_compile_work(struct rf_model *m, size_t max_bytes, size_t max_work)
 {
 	struct rf_table *tb;
 	struct box *stack;
-	size_t t, big = 0, slab, i0;
+	size_t t, big = 0, slab, i0, rec = rec_of(m);
+	double *tmp;
 
 	m->table_tries++;
 	rf_table_free(m->table);
 	m->table = NULL;
-	if (max_bytes == 0 || m->p > RF_COMPILE_MAXDIM || m->ntrees == 0 ||
-	    m->prm.smooth != RF_SMOOTH_NONE)	/* not constant on cells */
+	if (max_bytes == 0 || rf_compile_refusal(m) != NULL)
 		return 0;
 	/* Once the size (or a bound of it) is known, a refusal costs no
 	 * sort. */
-	if (m->table_bytes > max_bytes ||
-	    (m->table_bytes != 0 && m->table_cells > max_work / m->ntrees) ||
+	if (m->table_bytes > max_bytes || (m->table_bytes != 0 &&
+	    m->table_cells > max_work / m->ntrees / rec) ||
 	    bound_refuses(m, max_bytes, max_work))
 		return 0;
 	tb = ecalloc(1, sizeof(*tb));
 	tb->dim = m->p;
+	tb->rec = rec;
 	if (!thresholds(m, tb) || tb->bytes > max_bytes ||
-	    tb->cells > max_work / m->ntrees) {
+	    tb->cells > max_work / m->ntrees / rec) {
 		keep_cuts(m, tb);
 		rf_table_free(tb);
 		return 0;
 	}
-	tb->val = ecalloc(tb->cells, sizeof(double));
+	tb->val = ecalloc(tb->cells, rec * sizeof(double));
+	tmp = ereallocarray(NULL, rec, sizeof(*tmp));
 	for (t = 0; t < m->ntrees; t++)
 		if (m->tree[t].nnodes > big)
 			big = m->tree[t].nnodes;
@@ -287,15 +349,16 @@ rf_compile_work(struct rf_model *m, size_t max_bytes, size_t max_work)
 	 * stay in the cache while every tree adds to it (the whole table,
 	 * tree after tree, would come from memory each time); every cell
 	 * still takes the trees in order, so the values do not change. */
-	slab = TILE_BYTES / sizeof(double) / tb->stride[0];
+	slab = TILE_BYTES / sizeof(double) / rec / tb->stride[0];
 	slab = slab > 0 ? slab : 1;
 	for (i0 = 0; i0 <= tb->nt[0]; i0 += slab) {
 		size_t hi0 = tb->nt[0] - i0 < slab ? tb->nt[0] : i0 + slab - 1;
 
 		for (t = 0; t < m->ntrees; t++)
-			fill_tree(tb, m->tree + t, m->inv[t], stack, i0, hi0);
+			fill_tree(tb, m, t, stack, i0, hi0, tmp);
 	}
 	free(stack);
+	free(tmp);
 	m->table = tb;
 	return 1;
 }
@@ -310,13 +373,39 @@ rf_compile_for(struct rf_model *m, size_t max_bytes, size_t rows)
 	/* a table known too large needs no estimate: the size refuses it */
 	if (m->walk_steps == 0 && m->table_bytes <= max_bytes)
 		m->walk_steps = rf_walk_steps(m);
-	walk = (double)rows * m->walk_steps * RF_STEP_CELLS;
+	/* a smooth forest's walk also adds every tree's sums */
+	walk = (double)rows * (m->walk_steps * RF_STEP_CELLS +
+	    (m->prm.smooth != RF_SMOOTH_NONE && rec_of(m) > 0 ?
+	    (double)m->ntrees * (double)rec_of(m) : 0));
 	if (rf_compile_work(m, max_bytes, walk < 0x1p63 ? (size_t)walk :
 	    SIZE_MAX))
 		return 1;
 	return m->table_bytes > max_bytes || max_bytes == 0 ||
-	    m->p > RF_COMPILE_MAXDIM || m->ntrees == 0 ||
-	    m->prm.smooth != RF_SMOOTH_NONE ? -1 : 0;
+	    rf_compile_refusal(m) != NULL ? -1 : 0;
+}
+
+const char *
+rf_compile_refusal(const struct rf_model *m)
+{
+	if (m->p > RF_COMPILE_MAXDIM)
+		return "more inputs than a table takes";
+	if (m->ntrees == 0)
+		return "no trees";
+	if (m->prm.smooth == RF_SMOOTH_LEAF)
+		return "leaf-linear: each leaf's own fit is not constant on a cell";
+	if (m->prm.smooth != RF_SMOOTH_NONE && kernel(m))
+		return "kernel-smoothed: its weights are not constant on a cell";
+	return rec_of(m) == 0 ? "no moments" : NULL;
+}
+
+double *
+rf_table_cell(const struct rf_table *tb, const double *x)
+{
+	size_t f, c = 0;
+
+	for (f = 0; f < tb->dim; f++)
+		c += rf_lower_bound(tb->t[f], tb->nt[f], x[f]) * tb->stride[f];
+	return tb->val + c * tb->rec;
 }
 
 double

@@ -55,14 +55,72 @@ struct rf_hull {
 	double *pt;	/* 2 * n */
 };
 
+/* Monomials of degree <= 4 in RF_SMOOTH_MAXP inputs: C(12, 4). */
+#define RF_MOM_MAXMONO 495
+/* A leaf's sums at most: those and the 45 terms of the quadratic basis. */
+#define RF_MOM_MAXREC (RF_MOM_MAXMONO + 45)
+
+/*
+ * A smooth forest's moments (rfmom.c).  In the fixed coordinates
+ * u = z - 1/2 (z: Eq. 5's units), a leaf's sums are the weights
+ * count / (the leaf's count) times the monomials of u of degree <= deg,
+ * then times y those of degree <= deg / 2 (the basis of the local fit):
+ * nrec doubles.  Degree 2 for a local linear fit, 4 for a quadratic.
+ */
+struct rf_mom {
+	size_t p, deg;
+	size_t nmono, nb, nrec;
+	unsigned char *ex;	/* nmono * p exponents, by degree */
+	unsigned char *deg_of;	/* nmono degrees */
+	uint32_t *par;		/* monomial k = par[k] times u[pvar[k]] */
+	unsigned char *pvar;
+	size_t *pstart;		/* monomial e's binomial terms */
+	uint32_t *pf, *pg;	/*   c * (-u0)^g * u^f, f in index order */
+	double *pc;
+	uint32_t *sum;		/* nb * nb: the product of two basis terms */
+	double **leaf;		/* per tree its leaves' sums (NULL: not
+				   kept, too large) */
+	uint32_t **lid;		/* per tree: node index -> leaf number */
+};
+
+/* Make m->mom the moments of degree deg (2 or 4), and keep every leaf's
+ * sums when they fit in memory; needs zs and the leaves' rows; a no-op
+ * when they are there (rfmom.c, as the next five). */
+void rf_mom_prepare(struct rf_model *m, int deg);
+void rf_mom_free(struct rf_mom *a, size_t ntrees);
+
+/* The sums of the k leaf rows e into s (m->mom->nrec). */
+void rf_mom_sums(const struct rf_model *m, const struct rf_leafrow *e,
+    size_t k, double *s);
+
+/* The sums of tree t's leaf nd: kept, or made in tmp (nrec). */
+const double *rf_mom_leaf(const struct rf_model *m, size_t t,
+    const struct rf_node *nd, double *tmp);
+
+/*
+ * Sums s centred at z0 (Eq. 5's units) for a fit of degree deg / 2
+ * (deg <= a->deg): M's upper triangle (row stride stride) and v of the
+ * basis 1, z - z0, (z - z0)_i (z - z0)_j, the same numbers from the
+ * same s; floor: per basis term the least diagonal or pivot that is not
+ * rounding.
+ */
+void rf_mom_centre(const struct rf_mom *a, const double *s,
+    const double *z0, size_t deg, double *M, size_t stride, double *v,
+    double *floor);
+
+/* Monomials of degree <= deg in p variables. */
+size_t rf_mom_count(size_t p, size_t deg);
+
 /* Compiled lookup table (rfcomp.c). */
 struct rf_table {
 	size_t dim;
+	size_t rec;			/* doubles per cell: 1, or a smooth
+					   forest's sums (nrec) */
 	size_t nt[RF_COMPILE_MAXDIM];	/* thresholds per input */
 	double *t[RF_COMPILE_MAXDIM];	/* sorted distinct thresholds */
 	size_t stride[RF_COMPILE_MAXDIM];
 	size_t cells;			/* prod (nt + 1) */
-	double *val;			/* cells values */
+	double *val;			/* cells * rec values */
 	size_t bytes;
 };
 
@@ -104,6 +162,7 @@ struct rf_model {
 				   point into, or NULL: each owns its own */
 	double *zs;		/* smooth forests: nrows * p training inputs
 				   in Eq. 5's units, else NULL */
+	struct rf_mom *mom;	/* smooth forests: their moments, else NULL */
 	long version;		/* the file's format version, 0 when trained */
 	int rows_pending;	/* loaded from a version 6 file and the
 				   leaves' rows not yet rebuilt (rf_leaf_rows):
@@ -115,8 +174,19 @@ struct rf_model {
 /* Whether any of x's m->p inputs is NaN (rf.c). */
 int rf_any_nan(const struct rf_model *m, const double *x);
 
-/* A smooth forest's prediction at x (rfsmooth.c); needs zs. */
+/* A smooth forest's prediction at x (rfsmooth.c); needs zs and mom. */
 double rf_smooth_predict(const struct rf_model *m, const double *x);
+
+/* A local linear or quadratic forest's prediction at x from the sums s
+ * over the trees of their leaves' (rf_mom_leaf, in tree order): the
+ * walk's and the compiled table's last step (rfsmooth.c). */
+double rf_smooth_sums(const struct rf_model *m, const double *s,
+    const double *x);
+
+/* A local linear or quadratic forest's prediction at x whose leaf in
+ * tree t is leaf[t]: as rf_smooth_predict (rfsmooth.c). */
+double rf_smooth_leaves(const struct rf_model *m,
+    const struct rf_node *const *leaf, const double *x);
 
 /*
  * Whether predictions b beat predictions a of the targets y (n rows; b's
@@ -239,6 +309,8 @@ void rf_env_build(struct rf_model *m, const double *x, size_t n);
 /* Drop m's compiled table (rfcomp.c, as the next three). */
 void rf_table_free(struct rf_table *t);
 double rf_table_lookup(const struct rf_table *t, const double *x);
+/* The cell of x: its rec values. */
+double *rf_table_cell(const struct rf_table *t, const double *x);
 
 /* Each input's sorted distinct split thresholds into the p arrays t
  * (sizes n), allocated here. */

@@ -139,19 +139,14 @@ walk_box(const struct rf_model *m, size_t t, const double *x,
 		}
 	}
 	c->leaf_v[t] = nd->v;
+	c->leaf_n[t] = nd;
 }
 
-/*
- * rf_predict(m, x) for a model without NaN in x, a table or smoothing:
- * a tree whose kept leaf box holds x gives that leaf again (each split
- * on its path decides as before), the others are walked; the mean adds
- * the trees in order, as rf_predict does, and up to the first tree
- * walked it is the one kept.
- */
-static double
-tracked_predict(const struct rf_model *m, const double *x, struct rf_memo *c)
+/* Walk the trees whose kept leaf box does not hold x (all when c keeps
+ * another model's); return the first tree walked (ntrees: none). */
+static size_t
+track(const struct rf_model *m, const double *x, struct rf_memo *c)
 {
-	double mean;
 	int kept = c->of == m;
 	size_t t, f, first = kept ? m->ntrees : 0;
 
@@ -166,6 +161,22 @@ tracked_predict(const struct rf_model *m, const double *x, struct rf_memo *c)
 		}
 	}
 	c->of = m;
+	return first;
+}
+
+/*
+ * rf_predict(m, x) for a model without NaN in x, a table or smoothing:
+ * a tree whose kept leaf box holds x gives that leaf again (each split
+ * on its path decides as before), the others are walked; the mean adds
+ * the trees in order, as rf_predict does, and up to the first tree
+ * walked it is the one kept.
+ */
+static double
+tracked_predict(const struct rf_model *m, const double *x, struct rf_memo *c)
+{
+	double mean;
+	size_t t, first = track(m, x, c);
+
 	mean = first > 0 ? c->leaf_mean[first - 1] : 0;
 	for (t = first; t < m->ntrees; t++) {
 		mean += (c->leaf_v[t] - mean) * m->inv[t];
@@ -182,6 +193,18 @@ rf_predict_memo(const struct rf_model *m, const double *x, double *lo,
 	uint64_t h = 0;
 	size_t f, slot;
 
+	if (memo != NULL && m->table == NULL && m->ntrees <= RF_MEMO_TREES &&
+	    (m->prm.smooth == RF_SMOOTH_LINEAR ||
+	    m->prm.smooth == RF_SMOOTH_QUADRATIC) &&
+	    !rf_kernel(&m->prm, m->p) && !rf_any_nan(m, x)) {
+		/* not constant on a cell: an empty box, and the leaves
+		 * kept (a local fit on the same leaves, rf_smooth_leaves) */
+		for (f = 0; f < m->p; f++)
+			lo[f] = hi[f] = NUM_NAN;
+		track(m, x, memo);
+		return rf_smooth_leaves(m, (const struct rf_node *const *)
+		    memo->leaf_n, x);
+	}
 	if (memo == NULL || m->p > RF_COMPILE_MAXDIM ||
 	    m->prm.smooth != RF_SMOOTH_NONE ||
 	    !cell_box(m, x, lo, hi, k, memo->near))

@@ -38,25 +38,31 @@ static const double bwgrid[] = { 0, 0.01, 0.02, 0.04, 0.08 };
 #define NBW (sizeof(bwgrid) / sizeof(bwgrid[0]))
 /* A kernel-smoothed tree leaves out the leaf boxes of less mass. */
 #define KERNEL_EPS 1e-9
+/* The normal tail beyond this many sds: 5.3e-10, below KERNEL_EPS. */
+#define FAR_SD 6.1
+/* OOB errors this close (relative) are a tie, which the earlier
+ * candidate wins: they differ by rounding (on a step, leaf-linear fits
+ * of pure leaves and the infinite penalties both give the plain forest). */
+#define TIE 1e-12
 /* A kernel wins by this many standard errors (clear_gain).  Measured in
  * 5 x 5-fold CV on the four shipped maps (make bench BENCH=smooth): with
  * one, kernels won on TNO's 82 rows by chance and its held-out p95 rose
  * from 2.85 to 3.19 %; with two no map is worse than without kernels. */
 #define SE_RULE 2.0
 
-/* Weighted moments of the basis around a point x0: the upper triangle of
- * M = sum w phi phi' and v = sum w phi y. */
+/* Weighted moments of the basis around a point z0: the upper triangle of
+ * M = sum w phi phi' and v = sum w phi y, and per term the least
+ * diagonal or pivot that is not rounding (rf_mom_centre). */
 struct mom {
 	size_t nb;
-	double M[MAXB * MAXB], v[MAXB];
+	double M[MAXB * MAXB], v[MAXB], floor[MAXB];
 };
 
 static size_t nbasis(int kind, size_t p);
-static void basis(const struct rf_model *m, int kind, const double *z0,
-    uint32_t row, double *phi);
-static void mom_add_leaf(const struct rf_model *m, int kind,
-    const double *z0, const struct rf_leafrow *e, size_t k,
-    struct mom *a, double scale);
+static void prepare(struct rf_model *m, int deg);
+static void sums_add(double *s, const double *leaf, size_t n, double w);
+static void centre(const struct rf_model *m, const double *s,
+    const double *z0, int deg, struct mom *a);
 static double ridge0(const struct mom *a, size_t nb, size_t p,
     double l1, double l2);
 static void normalise(const struct rf_model *m, const double *x,
@@ -97,12 +103,20 @@ normalise(const struct rf_model *m, const double *x, double *z)
 	}
 }
 
-void
-rf_smooth_prepare(struct rf_model *m)
+/* zs, and the moments of degree deg (rf_mom_prepare); the size of a
+ * table is to be found again (it holds other values). */
+static void
+prepare(struct rf_model *m, int deg)
 {
 	size_t i, f, p = m->p;
-	double *x = ereallocarray(NULL, p + 1, sizeof(*x));
+	double *x;
 
+	if (m->table != NULL)
+		die("a compiled forest cannot be smoothed");
+	m->table_bytes = m->table_cells = 0;
+	x = ereallocarray(NULL, p + 1, sizeof(*x));
+	rf_mom_free(m->mom, m->ntrees);
+	m->mom = NULL;
 	free(m->zs);
 	m->zs = ereallocarray(NULL, m->nrows, p * sizeof(*m->zs));
 	for (i = 0; i < m->nrows; i++) {
@@ -111,54 +125,57 @@ rf_smooth_prepare(struct rf_model *m)
 		normalise(m, x, m->zs + i * p);
 	}
 	free(x);
+	rf_mom_prepare(m, deg);
 }
 
-/* phi(row) around z0: 1, the differences d, then d_i d_j for i <= j. */
-static void
-basis(const struct rf_model *m, int kind, const double *z0, uint32_t row,
-    double *phi)
+/* The degree of the moments kind's fit needs. */
+static int
+kind_deg(int kind)
 {
-	const double *z = m->zs + (size_t)row * m->p;
-	size_t i, j, k = 1 + m->p;
+	return kind == RF_SMOOTH_QUADRATIC ? 4 : 2;
+}
 
-	phi[0] = 1;
-	for (i = 0; i < m->p; i++)
-		phi[1 + i] = z[i] - z0[i];
-	if (kind == RF_SMOOTH_QUADRATIC)
-		for (i = 0; i < m->p; i++)
-			for (j = i; j < m->p; j++)
-				phi[k++] = phi[1 + i] * phi[1 + j];
+void
+rf_smooth_prepare(struct rf_model *m)
+{
+	prepare(m, kind_deg(m->prm.smooth));
 }
 
 /*
- * Add a leaf's rows to the moments, row r weighted by scale times its
- * count over the leaf's total count (scale 1: one tree's share of the
- * forest weights alpha_i(x) of Friedberg et al. 2020; less: the leaf's
- * share of a kernel-smoothed tree) or by its count (scale 0).
+ * Add a leaf's sums (rf_mom_sums: its rows weighted by their count over
+ * the leaf's) times w to s: w 1 adds one tree's share of the forest
+ * weights alpha_i(x) of Friedberg et al. 2020, less the leaf's share of
+ * a kernel-smoothed tree.  A compiled table adds in the same way.
  */
 static void
-mom_add_leaf(const struct rf_model *m, int kind, const double *z0,
-    const struct rf_leafrow *e, size_t k, struct mom *a, double scale)
+sums_add(double *s, const double *leaf, size_t n, double w)
 {
-	double phi[MAXB], c = 0;
-	size_t i, r, s, nb = a->nb;
+	size_t k;
 
-	if (scale > 0)
-		for (i = 0; i < k; i++)
-			c += e[i].count;
-	for (i = 0; i < k; i++) {
-		double w = scale > 0 ? scale * e[i].count / c : e[i].count;
-		double y = m->y[e[i].row];
+	for (k = 0; k < n; k++)
+		s[k] += w * leaf[k];
+}
 
-		basis(m, kind, z0, e[i].row, phi);
-		for (r = 0; r < nb; r++) {
-			double wr = w * phi[r];
+/* The moments a of the sums s centred at z0, for a fit of degree
+ * deg / 2. */
+static void
+centre(const struct rf_model *m, const double *s, const double *z0,
+    int deg, struct mom *a)
+{
+	a->nb = rf_mom_count(m->p, (size_t)deg / 2);
+	rf_mom_centre(m->mom, s, z0, (size_t)deg, a->M, MAXB, a->v,
+	    a->floor);
+}
 
-			a->v[r] += wr * y;
-			for (s = r; s < nb; s++)
-				a->M[r * MAXB + s] += wr * phi[s];
-		}
-	}
+double
+rf_smooth_sums(const struct rf_model *m, const double *s, const double *x)
+{
+	struct mom a;
+	double z0[RF_SMOOTH_MAXP];
+
+	normalise(m, x, z0);
+	centre(m, s, z0, kind_deg(m->prm.smooth), &a);
+	return ridge0(&a, a.nb, m->p, m->prm.penalty, m->prm.penalty2);
 }
 
 /*
@@ -194,7 +211,8 @@ ridge0(const struct mom *a, size_t nb, size_t p, double l1, double l2)
 	}
 	for (k = 0; k < nb; k++) {
 		drop[k] = drop[k] || !(A[k][k] > PIVOT_EPS *
-		    a->M[k * MAXB + k]) || !(a->M[k * MAXB + k] > 0);
+		    a->M[k * MAXB + k]) || !(a->M[k * MAXB + k] > a->floor[k]) ||
+		    !(A[k][k] > a->floor[k]);
 		if (drop[k])
 			continue;
 		for (i = k + 1; i < nb; i++) {
@@ -219,16 +237,28 @@ ridge0(const struct mom *a, size_t nb, size_t p, double l1, double l2)
 	return x[0];
 }
 
-/* The standard normal distribution's mass on (a, b], from the tail
- * either side that keeps the digits. */
+/* erfc(t / sqrt 2) (neg 0) or erfc(-t / sqrt 2) (neg 1) of a box's
+ * bound t in kernel sds, kept in e[neg] (NaN: not yet made): a bound
+ * is shared by the masses either side of its split and by the boxes
+ * below. */
 static double
-gauss_mass(double a, double b)
+erfc_bound(double t, int neg, double *e)
 {
 	const double r = 0.70710678118654752440;	/* 1 / sqrt(2) */
 
+	if (isnan(e[neg]))
+		e[neg] = erfc(neg ? -t * r : t * r);
+	return e[neg];
+}
+
+/* The standard normal distribution's mass on (a, b], from the tail
+ * either side that keeps the digits; ea, eb: their erfc_bound. */
+static double
+gauss_mass(double a, double *ea, double b, double *eb)
+{
 	if (a > 0)
-		return 0.5 * (erfc(a * r) - erfc(b * r));
-	return 0.5 * (erfc(-b * r) - erfc(-a * r));
+		return 0.5 * (erfc_bound(a, 0, ea) - erfc_bound(b, 0, eb));
+	return 0.5 * (erfc_bound(b, 1, eb) - erfc_bound(a, 1, ea));
 }
 
 /* One tree convolved with a Gaussian kernel (Liu et al., arXiv
@@ -239,17 +269,20 @@ struct kwalk {
 	const struct rf_model *m;
 	const struct rf_node *nd;
 	const struct rf_leafrow *leaf;
-	const double *x, *h, *z0;	/* h: sd per input, input units */
-	int kind;
-	struct mom *a;
+	const double *x, *h;		/* h: sd per input, input units */
+	size_t t;
+	double *s, *tmp;		/* the sums, nrec scratch */
 	double lo[RF_SMOOTH_MAXP], hi[RF_SMOOTH_MAXP], q[RF_SMOOTH_MAXP];
+	double *elo[RF_SMOOTH_MAXP], *ehi[RF_SMOOTH_MAXP];	/* their
+							   erfc_bound */
 };
 
 static void
 kwalk(struct kwalk *k, size_t i)
 {
 	const struct rf_node *n = k->nd + i;
-	double lo, hi, q, x, h, mass[2];
+	double lo, hi, q, x, h, mass[2], ev[2] = { NUM_NAN, NUM_NAN };
+	double *elo, *ehi;
 	size_t f, g, s;
 
 	while (n->feat >= 0 && !(k->h[n->feat] > 0)) {
@@ -259,8 +292,8 @@ kwalk(struct kwalk *k, size_t i)
 	if (n->feat < 0) {
 		for (g = 0, mass[0] = 1; g < k->m->p; g++)
 			mass[0] *= k->q[g];
-		mom_add_leaf(k->m, k->kind, k->z0, k->leaf + n->right,
-		    (size_t)-n->feat, k->a, mass[0]);
+		sums_add(k->s, rf_mom_leaf(k->m, k->t, n, k->tmp),
+		    k->m->mom->nrec, mass[0]);
 		return;
 	}
 	f = (size_t)n->feat;
@@ -269,37 +302,47 @@ kwalk(struct kwalk *k, size_t i)
 	q = k->q[f];
 	x = k->x[f];
 	h = k->h[f];
+	elo = k->elo[f];
+	ehi = k->ehi[f];
 	for (s = 0; s < 2; s++) {
-		k->q[f] = s == 0 ? gauss_mass((lo - x) / h, (n->v - x) / h) :
-		    gauss_mass((n->v - x) / h, (hi - x) / h);
+		/* a side beyond FAR_SD sds has less mass than KERNEL_EPS:
+		 * skipped, as its mass would skip it */
+		if (s == 0 ? (n->v - x) / h <= -FAR_SD : (n->v - x) / h >= FAR_SD)
+			continue;
+		k->q[f] = s == 0 ? gauss_mass((lo - x) / h, elo,
+		    (n->v - x) / h, ev) : gauss_mass((n->v - x) / h, ev,
+		    (hi - x) / h, ehi);
 		for (g = 0, mass[s] = 1; g < k->m->p; g++)
 			mass[s] *= k->q[g];
 		if (!(mass[s] > KERNEL_EPS))
 			continue;
 		k->lo[f] = s == 0 ? lo : n->v;
 		k->hi[f] = s == 0 ? n->v : hi;
+		k->elo[f] = s == 0 ? elo : ev;
+		k->ehi[f] = s == 0 ? ev : ehi;
 		kwalk(k, s == 0 ? i + 1 : (size_t)n->right);
 	}
 	k->lo[f] = lo;
 	k->hi[f] = hi;
+	k->elo[f] = elo;
+	k->ehi[f] = ehi;
 	k->q[f] = q;
 }
 
-/* Add tree t's weights at x (z0 in Eq. 5's units) to a: its leaf's, or,
- * with a kernel (h not NULL, sd per input in input units), every leaf's
- * by its mass. */
+/* Add tree t's weights at x to the sums s: its leaf's, or, with a
+ * kernel (h not NULL, sd per input in input units), every leaf's by its
+ * mass; tmp: nrec scratch. */
 static void
 tree_add(const struct rf_model *m, size_t t, const double *x,
-    const double *h, int kind, const double *z0, struct mom *a)
+    const double *h, double *s, double *tmp)
 {
 	struct kwalk k;
+	double e[RF_SMOOTH_MAXP][4];
 	size_t f;
 
 	if (h == NULL) {
-		const struct rf_node *nd = rf_walk(m->tree[t].node, x);
-
-		mom_add_leaf(m, kind, z0, m->tree[t].leaf + nd->right,
-		    (size_t)-nd->feat, a, 1);
+		sums_add(s, rf_mom_leaf(m, t, rf_walk(m->tree[t].node, x),
+		    tmp), m->mom->nrec, 1);
 		return;
 	}
 	k.m = m;
@@ -307,13 +350,16 @@ tree_add(const struct rf_model *m, size_t t, const double *x,
 	k.leaf = m->tree[t].leaf;
 	k.x = x;
 	k.h = h;
-	k.z0 = z0;
-	k.kind = kind;
-	k.a = a;
+	k.t = t;
+	k.s = s;
+	k.tmp = tmp;
 	for (f = 0; f < m->p; f++) {
 		k.lo[f] = -HUGE_VAL;
 		k.hi[f] = HUGE_VAL;
 		k.q[f] = 1;
+		e[f][0] = e[f][1] = e[f][2] = e[f][3] = NUM_NAN;
+		k.elo[f] = e[f];
+		k.ehi[f] = e[f] + 2;
 	}
 	kwalk(&k, 0);
 }
@@ -363,52 +409,53 @@ clamp_leaf(const struct rf_model *m, double v, const struct rf_leafrow *e,
 	return v < lo ? lo : v > hi ? hi : v;
 }
 
-/* The smooth prediction at x (z0 in Eq. 5's units), for kind and
- * penalties l1 (slopes) and l2 (quadratic terms). */
+/* The mean over the trees of each leaf's own clamped ridge fit at z0
+ * (leaf-linear), penalties l1 and l2; tmp: nrec scratch. */
 static double
-smooth_at(const struct rf_model *m, const double *x, const double *z0,
-    int kind, double l1, double l2)
+leaf_fit(const struct rf_model *m, size_t t, const double *x,
+    const double *z0, double l1, double l2, double *tmp)
 {
+	const struct rf_node *nd = rf_walk(m->tree[t].node, x);
 	struct mom a;
-	double mean = 0, hbuf[RF_SMOOTH_MAXP];
-	const double *h = kernel_sd(m, m->prm.bandwidth, hbuf);
-	size_t t, nt = 0;
 
-	a.nb = nbasis(kind, m->p);
-	memset(a.M, 0, sizeof(a.M));
-	memset(a.v, 0, sizeof(a.v));
-	for (t = 0; t < m->ntrees; t++) {
-		const struct rf_node *nd;
-		const struct rf_leafrow *e;
-		size_t k;
+	centre(m, rf_mom_leaf(m, t, nd, tmp), z0, 2, &a);
+	return clamp_leaf(m, ridge0(&a, a.nb, m->p, l1, l2), m->tree[t].leaf +
+	    nd->right, (size_t)-nd->feat);
+}
 
-		if (kind != RF_SMOOTH_LEAF) {
-			tree_add(m, t, x, h, kind, z0, &a);
-			continue;
-		}
-		/* one ridge fit per leaf, the trees' mean */
-		nd = rf_walk(m->tree[t].node, x);
-		e = m->tree[t].leaf + nd->right;
-		k = (size_t)-nd->feat;
-		memset(a.M, 0, sizeof(a.M));
-		memset(a.v, 0, sizeof(a.v));
-		mom_add_leaf(m, kind, z0, e, k, &a, 0);
-		mean += (clamp_leaf(m, ridge0(&a, a.nb, m->p, l1, l2), e, k) -
-		    mean) / (double)++nt;
-	}
-	if (kind == RF_SMOOTH_LEAF)
-		return nt > 0 ? mean : (double)NUM_NAN;
-	return ridge0(&a, a.nb, m->p, l1, l2);
+double
+rf_smooth_leaves(const struct rf_model *m, const struct rf_node *const *leaf,
+    const double *x)
+{
+	double s[RF_MOM_MAXREC], tmp[RF_MOM_MAXREC];
+	size_t t;
+
+	memset(s, 0, m->mom->nrec * sizeof(*s));
+	for (t = 0; t < m->ntrees; t++)
+		sums_add(s, rf_mom_leaf(m, t, leaf[t], tmp), m->mom->nrec, 1);
+	return rf_smooth_sums(m, s, x);
 }
 
 double
 rf_smooth_predict(const struct rf_model *m, const double *x)
 {
-	double z0[RF_SMOOTH_MAXP];
+	double z0[RF_SMOOTH_MAXP], hbuf[RF_SMOOTH_MAXP], mean = 0;
+	double s[RF_MOM_MAXREC], tmp[RF_MOM_MAXREC];
+	const double *h = kernel_sd(m, m->prm.bandwidth, hbuf);
+	size_t t;
 
 	normalise(m, x, z0);
-	return smooth_at(m, x, z0, m->prm.smooth, m->prm.penalty,
-	    m->prm.penalty2);
+	if (m->prm.smooth == RF_SMOOTH_LEAF) {
+		/* one ridge fit per leaf, the trees' mean */
+		for (t = 0; t < m->ntrees; t++)
+			mean += (leaf_fit(m, t, x, z0, m->prm.penalty,
+			    m->prm.penalty2, tmp) - mean) / (double)(t + 1);
+		return m->ntrees > 0 ? mean : (double)NUM_NAN;
+	}
+	memset(s, 0, m->mom->nrec * sizeof(*s));
+	for (t = 0; t < m->ntrees; t++)
+		tree_add(m, t, x, h, s, tmp);
+	return rf_smooth_sums(m, s, x);
 }
 
 /* The OOB choice's shared state; threads take CHUNK rows in turn. */
@@ -420,58 +467,46 @@ struct choice {
 	const uint32_t *order;		/* the rows in Z-order */
 	const double *h;		/* kernel sd per input (NULL: none) */
 	int leaf;			/* a leaf-linear candidate is among them */
+	int deg;			/* the moments' degree the others need */
 	size_t ncand, next;
 	double *pred;			/* n * ncand */
 	mtx_t mu;
 };
 
-/* Row i's OOB predictions for every candidate: the moments of the local
- * fits are accumulated once, then solved for each penalty. */
+/* Row i's OOB predictions for every candidate: the sums of the local
+ * fits are accumulated once, centred once, then solved for each
+ * penalty. */
 static void
-oob_row(struct choice *c, size_t i, unsigned char *skip, double *x,
-    double *lmean, size_t *nt)
+oob_row(struct choice *c, size_t i, double *x, double *lmean, size_t *nt)
 {
 	const struct rf_model *m = c->m;
-	struct mom a, l;
-	double z0[RF_SMOOTH_MAXP];
+	struct mom a;
+	double z0[RF_SMOOTH_MAXP], s[RF_MOM_MAXREC], tmp[RF_MOM_MAXREC];
 	size_t t, k, f, p = m->p, n = m->nrows;
 	int any = 0;
 
+	a.nb = 0;
 	for (f = 0; f < p; f++)
 		x[f] = m->vals[f][m->rank[i * p + f]];
 	normalise(m, x, z0);
-	a.nb = nbasis(RF_SMOOTH_QUADRATIC, p);
-	l.nb = nbasis(RF_SMOOTH_LEAF, p);
-	memset(a.M, 0, sizeof(a.M));
-	memset(a.v, 0, sizeof(a.v));
+	memset(s, 0, m->mom->nrec * sizeof(*s));
 	for (k = 0; k < c->ncand; k++) {
 		lmean[k] = 0;
 		nt[k] = 0;
 	}
 	for (t = 0; t < m->ntrees; t++) {
-		const struct rf_node *nd;
-		const struct rf_leafrow *e;
-
-		skip[t] = c->inbag[t * n + i];
-		if (skip[t])
+		if (c->inbag[t * n + i])
 			continue;
 		any = 1;
-		tree_add(m, t, x, c->h, RF_SMOOTH_QUADRATIC, z0, &a);
-		if (!c->leaf)
-			continue;
-		nd = rf_walk(m->tree[t].node, x);
-		e = m->tree[t].leaf + nd->right;
-		memset(l.M, 0, sizeof(l.M));
-		memset(l.v, 0, sizeof(l.v));
-		mom_add_leaf(m, RF_SMOOTH_LEAF, z0, e, (size_t)-nd->feat, &l,
-		    0);
-		for (k = 0; k < c->ncand; k++)
+		tree_add(m, t, x, c->h, s, tmp);
+		for (k = 0; c->leaf && k < c->ncand; k++)
 			if (c->ckind[k] == RF_SMOOTH_LEAF)
-				lmean[k] += (clamp_leaf(m, ridge0(&l, l.nb,
-				    p, c->clam[2 * k], c->clam[2 * k + 1]), e,
-				    (size_t)-nd->feat) - lmean[k]) /
-				    (double)++nt[k];
+				lmean[k] += (leaf_fit(m, t, x, z0,
+				    c->clam[2 * k], c->clam[2 * k + 1], tmp) -
+				    lmean[k]) / (double)++nt[k];
 	}
+	if (any && c->deg > 0)
+		centre(m, s, z0, c->deg, &a);
 	for (k = 0; k < c->ncand; k++) {
 		double *o = c->pred + i * c->ncand + k;
 
@@ -490,7 +525,6 @@ choice_run(void *arg)
 {
 	struct choice *c = *(struct choice **)arg;
 	const struct rf_model *m = c->m;
-	unsigned char *skip = emalloc(m->ntrees + 1);
 	double *x = ereallocarray(NULL, m->p + 1, sizeof(*x));
 	double *lmean = ereallocarray(NULL, c->ncand, sizeof(*lmean));
 	size_t *nt = ereallocarray(NULL, c->ncand, sizeof(*nt));
@@ -506,9 +540,8 @@ choice_run(void *arg)
 			break;
 		/* neighbours in turn: their walks share the cache */
 		for (i = b; i < b + CHUNK && i < m->nrows; i++)
-			oob_row(c, c->order[i], skip, x, lmean, nt);
+			oob_row(c, c->order[i], x, lmean, nt);
 	}
-	free(skip);
 	free(x);
 	free(lmean);
 	free(nt);
@@ -661,7 +694,7 @@ choice_pass(struct choice *c, const double *bw, size_t nt, struct best *b)
 			}
 		}
 		s = cnt > 0 ? s / (double)cnt : (double)NUM_NAN;
-		if (s < best) {
+		if (s < best * (1 - TIE)) {
 			best = s;
 			bestk = k;
 		}
@@ -715,7 +748,7 @@ rf_smooth_set(struct rf_model *m, int kind, double l1, double l2,
 	if (m->p > RF_SMOOTH_MAXP)
 		die("a smooth forest takes at most %d inputs, not %zu",
 		    RF_SMOOTH_MAXP, m->p);
-	rf_smooth_prepare(m);
+	prepare(m, kind_deg(kind));
 	m->prm.smooth = kind;
 	m->prm.penalty = l1;
 	m->prm.penalty2 = l2;
@@ -741,11 +774,13 @@ rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
 	if (m->p > RF_SMOOTH_MAXP)
 		die("a smooth forest takes at most %d inputs, not %zu",
 		    RF_SMOOTH_MAXP, m->p);
-	rf_smooth_prepare(m);
+	prepare(m, 4);
 	c.ncand = candidates(kinds, penalty, penalty2, ckind, clam);
 	if (c.ncand == 0)
 		die("no smooth forest to choose from");
 	c.m = m;
+	c.deg = kinds & 1u << RF_SMOOTH_QUADRATIC ? 4 :
+	    kinds & 1u << RF_SMOOTH_LINEAR ? 2 : 0;
 	c.leaf = (kinds & 1u << RF_SMOOTH_LEAF) != 0;
 	c.inbag = inbag = inbag_of(m);
 	c.order = order = train_zorder(m);
@@ -783,9 +818,13 @@ rf_smooth_choose(struct rf_model *m, unsigned kinds, double penalty,
 		m->oob_mse = b.mse < HUGE_VAL ? b.mse : (double)NUM_NAN;
 		for (i = 0; oob != NULL && i < n; i++)
 			oob[i] = b.pred[i];
+		/* the moments the winner needs, no more */
+		rf_mom_prepare(m, kind_deg(b.kind));
 	} else {
 		free(m->zs);
 		m->zs = NULL;
+		rf_mom_free(m->mom, m->ntrees);
+		m->mom = NULL;
 	}
 	free(c.pred);
 	free(b.pred);

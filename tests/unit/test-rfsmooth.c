@@ -201,9 +201,9 @@ test_choice_threads(void)
 	free_map(&s);
 }
 
-/* A smooth forest survives its file (version 3), is never compiled,
- * reports an empty cell box, and predicts rows as it predicts one; a
- * plain forest is still written as version 2. */
+/* A smooth forest survives its file (version 3), reports an empty cell
+ * box, and predicts rows as it predicts one; a plain forest is still
+ * written as version 2. */
 static void
 test_file(void)
 {
@@ -233,8 +233,7 @@ test_file(void)
 	    RF_SMOOTH_QUADRATIC && rf_model_params(l)->penalty ==
 	    rf_model_params(m)->penalty && rf_oob_mse(l) == rf_oob_mse(m),
 	    "a smooth forest survives its file");
-	CHECK(rf_compiled_bytes(l) == 0 && rf_compile(l, (size_t)1 << 30)
-	    == 0, "a smooth forest is not compiled");
+	rf_compile(l, 0);
 	rf_build_cuts(l);
 	CHECK(rf_predict_box(l, s.x, lo, hi) == rf_predict(l, s.x) &&
 	    isnan(lo[0]) && isnan(hi[1]), "a smooth forest's box is empty");
@@ -252,6 +251,160 @@ test_file(void)
 
 /* On a step the leaves' means are right and every slope is wrong: the
  * choice keeps the plain forest, untouched. */
+/* Bit for bit equal predictions of m at points on and around its
+ * thresholds and past its ranges, a grid of g x g: 0 when all are. */
+static size_t
+mismatch(const struct rf_model *m, const double *want, size_t g)
+{
+	size_t i, j, bad = 0;
+
+	for (i = 0; i < g; i++)
+		for (j = 0; j < g; j++) {
+			double x[2] = { 500 + 1600.0 * (double)i / (double)(g - 1),
+			    0 + 330.0 * (double)j / (double)(g - 1) };
+			double v = rf_predict(m, x);
+
+			if (want != NULL)
+				bad += memcmp(&v, want + i * g + j, sizeof(v)) != 0;
+		}
+	return bad;
+}
+
+/* The walk's predictions on mismatch's grid into v. */
+static void
+walk_grid(struct rf_model *m, double *v, size_t g)
+{
+	size_t i, j;
+
+	rf_compile(m, 0);
+	for (i = 0; i < g; i++)
+		for (j = 0; j < g; j++) {
+			double x[2] = { 500 + 1600.0 * (double)i / (double)(g - 1),
+			    0 + 330.0 * (double)j / (double)(g - 1) };
+
+			v[i * g + j] = rf_predict(m, x);
+		}
+}
+
+/* A local linear or quadratic forest compiles (its leaves' moment sums
+ * are constant on a cell), and its table equals the walk bit for bit,
+ * also at the thresholds themselves and on 1 and 2 threads; the table
+ * survives its file; kernel-smoothed and leaf-linear forests are
+ * refused with their reason; the mixed split's random thresholds make
+ * a table too large for a small budget. */
+static void
+test_table(void)
+{
+	static const int kind[2] = { RF_SMOOTH_LINEAR, RF_SMOOTH_QUADRATIC };
+	struct map s;
+	struct rf_params prm;
+	struct rf_model *m;
+	double bw[2] = { 0, 0.02 }, *w = malloc(41 * 41 * sizeof(double));
+	double *r1 = malloc(100 * sizeof(double)), *r2 = malloc(100 *
+	    sizeof(double));
+	size_t k, i, bad = 0, thr = 0, rows = 0;
+	int ok = 1;
+
+	make_map(&s, 120, 2, 9);
+	rf_params_default(&prm);
+	prm.importance = 0;
+	prm.ntrees = 30;
+	for (k = 0; k < 2; k++) {
+		m = rf_train(&s.d, &prm, NULL);
+		rf_smooth_set(m, kind[k], 0.01, 1, NULL);
+		walk_grid(m, w, 41);
+		ok = ok && rf_compile(m, RF_COMPILE_BYTES) == 1 &&
+		    rf_compiled_bytes(m) > 0 && m->table->rec ==
+		    m->mom->nrec;
+		bad += mismatch(m, w, 41);
+		/* every threshold of the first tree, and next to it */
+		for (i = 0; i < m->tree[0].nnodes; i++) {
+			const struct rf_node *nd = m->tree[0].node + i;
+			double x[2] = { 1200, 150 }, a, b;
+
+			if (nd->feat < 0)
+				continue;
+			x[nd->feat] = nd->v;
+			a = rf_predict(m, x);
+			x[nd->feat] = nextafter(nd->v, HUGE_VAL);
+			b = rf_predict(m, x);
+			rf_compile(m, 0);
+			x[nd->feat] = nd->v;
+			thr += memcmp(&a, &(double){ rf_predict(m, x) },
+			    sizeof(a)) != 0;
+			x[nd->feat] = nextafter(nd->v, HUGE_VAL);
+			thr += memcmp(&b, &(double){ rf_predict(m, x) },
+			    sizeof(b)) != 0;
+			rf_compile(m, RF_COMPILE_BYTES);
+		}
+		rf_predict_rows_mt(m, s.x, 100, r1, 1);
+		rf_predict_rows_mt(m, s.x, 100, r2, 2);
+		rows += memcmp(r1, r2, 100 * sizeof(*r1)) != 0;
+		rf_compile(m, 0);
+		rf_predict_rows_mt(m, s.x, 100, r2, 2);
+		rows += memcmp(r1, r2, 100 * sizeof(*r1)) != 0;
+		rf_free(m);
+	}
+	CHECK(ok && bad == 0 && thr == 0 && rows == 0, "a local linear and a "
+	    "local quadratic forest's table = the walk, bit for bit");
+	m = rf_train(&s.d, &prm, NULL);
+	rf_smooth_set(m, RF_SMOOTH_LINEAR, 0, 0, bw);
+	ok = rf_compile(m, RF_COMPILE_BYTES) == 0 &&
+	    rf_compile_for(m, RF_COMPILE_BYTES, 1000000) == -1 &&
+	    strstr(rf_compile_refusal(m), "kernel") != NULL;
+	rf_free(m);
+	m = rf_train(&s.d, &prm, NULL);
+	rf_smooth_set(m, RF_SMOOTH_LEAF, 0, 0, NULL);
+	ok = ok && rf_compile(m, RF_COMPILE_BYTES) == 0 &&
+	    strstr(rf_compile_refusal(m), "leaf-linear") != NULL;
+	rf_free(m);
+	prm.split_rule = RF_SPLIT_MIXED;
+	m = rf_train(&s.d, &prm, NULL);
+	rf_smooth_set(m, RF_SMOOTH_LINEAR, 0, 0, NULL);
+	ok = ok && rf_compile_refusal(m) == NULL &&
+	    rf_compile(m, (size_t)1 << 16) == 0 && m->table_bytes >
+	    (size_t)1 << 16 && rf_compile_for(m, (size_t)1 << 16, 1) == -1;
+	rf_free(m);
+	CHECK(ok, "kernel and leaf-linear forests are refused with their "
+	    "reason, a table too large by its size");
+	free(w);
+	free(r1);
+	free(r2);
+	free_map(&s);
+}
+
+/* rf_predict_memo on a smooth forest keeps the leaves of the trees the
+ * next point stays in, and gives rf_predict's value bit for bit. */
+static void
+test_smooth_memo(void)
+{
+	struct map s;
+	struct rf_params prm;
+	struct rf_model *m;
+	struct rf_memo *memo = malloc(sizeof(*memo));
+	double lo[2], hi[2];
+	size_t i, bad = 0;
+
+	make_map(&s, 120, 2, 10);
+	rf_params_default(&prm);
+	prm.importance = 0;
+	prm.ntrees = 40;
+	m = rf_train(&s.d, &prm, NULL);
+	rf_smooth_set(m, RF_SMOOTH_QUADRATIC, 0.01, 1, NULL);
+	rf_memo_clear(memo);
+	for (i = 0; i < 2000; i++) {
+		double x[2] = { 900 + 400 * sin(i * 0.01), 150 + 100 *
+		    cos(i * 0.013) }, v = rf_predict_memo(m, x, lo, hi, memo);
+
+		bad += memcmp(&v, &(double){ rf_predict(m, x) }, sizeof(v)) !=
+		    0 || !isnan(lo[0]) || !isnan(hi[1]);
+	}
+	CHECK(bad == 0, "a smooth forest's memo = rf_predict, bit for bit");
+	rf_free(m);
+	free(memo);
+	free_map(&s);
+}
+
 static void
 test_step(void)
 {
@@ -517,6 +670,8 @@ main(void)
 	test_choice_threads();
 	test_file();
 	test_step();
+	test_table();
+	test_smooth_memo();
 	test_kernel_stump();
 	test_kernel_file();
 	test_kernel_limit();
