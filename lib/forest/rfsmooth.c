@@ -40,6 +40,16 @@ static const double bwgrid[] = { 0, 0.01, 0.02, 0.04, 0.08 };
 #define KERNEL_EPS 1e-9
 /* The normal tail beyond this many sds: 5.3e-10, below KERNEL_EPS. */
 #define FAR_SD 6.1
+/* Outside the data a local fit may run away (a quadratic one at
+ * penalty 0 below a map's lowest load): a prediction past the training
+ * targets' range widened by BAND of it either side falls back to the
+ * local linear fit on the same moments, and that to the band's edge
+ * (local_fit).  The OOB choice sees the fits as they are: measured in
+ * make bench BENCH=smooth, with the band in the choice too (or 0.5) the
+ * held-out error on the generic 12 t map rose (0.674 to 0.677 %, and
+ * --split best's 0.693 to 0.702 %); as it is, no held-out number of the
+ * four maps moves. */
+#define BAND 0.25
 /* OOB errors this close (relative) are a tie, which the earlier
  * candidate wins: they differ by rounding (on a step, leaf-linear fits
  * of pure leaves and the infinite penalties both give the plain forest). */
@@ -65,6 +75,8 @@ static void centre(const struct rf_model *m, const double *s,
     const double *z0, int deg, struct mom *a);
 static double ridge0(const struct mom *a, size_t nb, size_t p,
     double l1, double l2);
+static double local_fit(const struct rf_model *m, const struct mom *a,
+    size_t nb, double l1, double l2);
 static void normalise(const struct rf_model *m, const double *x,
     double *z);
 static double clamp_leaf(const struct rf_model *m, double v,
@@ -175,7 +187,7 @@ rf_smooth_sums(const struct rf_model *m, const double *s, const double *x)
 
 	normalise(m, x, z0);
 	centre(m, s, z0, kind_deg(m->prm.smooth), &a);
-	return ridge0(&a, a.nb, m->p, m->prm.penalty, m->prm.penalty2);
+	return local_fit(m, &a, a.nb, m->prm.penalty, m->prm.penalty2);
 }
 
 /*
@@ -249,6 +261,26 @@ erfc_bound(double t, int neg, double *e)
 	if (isnan(e[neg]))
 		e[neg] = erfc(neg ? -t * r : t * r);
 	return e[neg];
+}
+
+/* The local fit's intercept (ridge0) on the first nb terms of a, kept
+ * within BAND of the targets' range: else the linear fit's on the same
+ * moments (with the slopes' penalty), else the band's nearer edge.  NaN
+ * stays NaN. */
+static double
+local_fit(const struct rf_model *m, const struct mom *a, size_t nb,
+    double l1, double l2)
+{
+	double w = BAND * (m->ymax - m->ymin), lo = m->ymin - w;
+	double hi = m->ymax + w, v = ridge0(a, nb, m->p, l1, l2);
+
+	if (!(v < lo || v > hi))
+		return v;
+	if (nb > 1 + m->p)
+		v = ridge0(a, 1 + m->p, m->p, l1, l1);
+	if (!(v < lo || v > hi))
+		return v;
+	return v < lo ? lo : hi;
 }
 
 /* The standard normal distribution's mass on (a, b], from the tail
@@ -475,7 +507,7 @@ struct choice {
 
 /* Row i's OOB predictions for every candidate: the sums of the local
  * fits are accumulated once, centred once, then solved for each
- * penalty. */
+ * penalty (without local_fit's band: see BAND). */
 static void
 oob_row(struct choice *c, size_t i, double *x, double *lmean, size_t *nt)
 {
