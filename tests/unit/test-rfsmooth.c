@@ -251,6 +251,46 @@ test_file(void)
 
 /* On a step the leaves' means are right and every slope is wrong: the
  * choice keeps the plain forest, untouched. */
+/* A compiled forest on three inputs (the table's third loop): 40 rows, 5 trees
+ * of leaves of 3, a local quadratic forest; 0 when every prediction of
+ * the table is the walk's. */
+static size_t
+table3(void)
+{
+	static char na[] = "a", nb[] = "b", nc[] = "c";
+	char *names[3] = { na, nb, nc };
+	double x[3 * 40], y[40], q[3 * 500], w[500];
+	struct rf_data d = { 40, 3, x, y, names, "y" };
+	struct rf_params prm;
+	struct rf_model *m;
+	struct rng r;
+	size_t i, f, bad = 0;
+
+	rng_seed(&r, 11, 1);
+	for (i = 0; i < 40; i++) {
+		for (f = 0; f < 3; f++)
+			x[3 * i + f] = rng_uniform(&r);
+		y[i] = sin(3 * x[3 * i]) + x[3 * i + 1] * x[3 * i + 1] -
+		    x[3 * i + 2] * x[3 * i];
+	}
+	for (i = 0; i < 3 * 500; i++)
+		q[i] = -0.1 + 1.2 * rng_uniform(&r);
+	rf_params_default(&prm);
+	prm.importance = 0;
+	prm.ntrees = 5;
+	prm.minleaf = 3;
+	m = rf_train(&d, &prm, NULL);
+	rf_smooth_set(m, RF_SMOOTH_QUADRATIC, 0.01, 1, NULL);
+	for (i = 0; i < 500; i++)
+		w[i] = rf_predict(m, q + 3 * i);
+	bad += rf_compile(m, RF_COMPILE_BYTES) != 1;
+	for (i = 0; i < 500; i++)
+		bad += memcmp(w + i, &(double){ rf_predict(m, q + 3 * i) },
+		    sizeof(*w)) != 0;
+	rf_free(m);
+	return bad;
+}
+
 /* Bit for bit equal predictions of m at points on and around its
  * thresholds and past its ranges, a grid of g x g: 0 when all are. */
 static size_t
@@ -264,8 +304,7 @@ mismatch(const struct rf_model *m, const double *want, size_t g)
 			    0 + 330.0 * (double)j / (double)(g - 1) };
 			double v = rf_predict(m, x);
 
-			if (want != NULL)
-				bad += memcmp(&v, want + i * g + j, sizeof(v)) != 0;
+			bad += memcmp(&v, want + i * g + j, sizeof(v)) != 0;
 		}
 	return bad;
 }
@@ -345,8 +384,9 @@ test_table(void)
 		rows += memcmp(r1, r2, 100 * sizeof(*r1)) != 0;
 		rf_free(m);
 	}
-	CHECK(ok && bad == 0 && thr == 0 && rows == 0, "a local linear and a "
-	    "local quadratic forest's table = the walk, bit for bit");
+	CHECK(ok && bad == 0 && thr == 0 && rows == 0 && table3() == 0,
+	    "a local linear and a local quadratic forest's table = the walk, "
+	    "bit for bit (two and three inputs)");
 	m = rf_train(&s.d, &prm, NULL);
 	rf_smooth_set(m, RF_SMOOTH_LINEAR, 0, 0, bw);
 	ok = rf_compile(m, RF_COMPILE_BYTES) == 0 &&
