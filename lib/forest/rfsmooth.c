@@ -297,7 +297,35 @@ gauss_mass(double a, double *ea, double b, double *eb)
  * 2505.06852): the walk goes down both sides of a split on an input the
  * kernel smooths, each leaf box weighted by the kernel's mass on it (a
  * product of differences of normal CDFs). */
+/* One query's erfc_bound pairs of the kernel splits met so far, by input
+ * and threshold: the trees share thresholds (a best split's midpoints;
+ * a third of --split mixed's), so each is made once.  Direct-mapped, a
+ * collision overwrites. */
+#define ECACHE 1024
+struct ecache {
+	int32_t f[ECACHE];		/* -1: empty */
+	double v[ECACHE], e[ECACHE][2];
+};
+
+static void
+ecache_clear(struct ecache *c)
+{
+	memset(c->f, 0xff, sizeof(c->f));
+}
+
+/* The slot of threshold v on input f. */
+static size_t
+ecache_slot(double v, int32_t f)
+{
+	uint64_t b;
+
+	memcpy(&b, &v, sizeof(b));
+	b = (b ^ (uint64_t)f) * 0x9e3779b97f4a7c15u;
+	return (size_t)(b >> 54) & (ECACHE - 1);
+}
+
 struct kwalk {
+	struct ecache *ec;
 	const struct rf_model *m;
 	const struct rf_node *nd;
 	const struct rf_leafrow *leaf;
@@ -315,7 +343,7 @@ kwalk(struct kwalk *k, size_t i)
 	const struct rf_node *n = k->nd + i;
 	double lo, hi, q, x, h, mass[2], ev[2] = { NUM_NAN, NUM_NAN };
 	double *elo, *ehi;
-	size_t f, g, s;
+	size_t f, g, s, slot;
 
 	while (n->feat >= 0 && !(k->h[n->feat] > 0)) {
 		i = k->x[n->feat] <= n->v ? i + 1 : (size_t)n->right;
@@ -329,6 +357,11 @@ kwalk(struct kwalk *k, size_t i)
 		return;
 	}
 	f = (size_t)n->feat;
+	slot = ecache_slot(n->v, n->feat);
+	if (k->ec->f[slot] == n->feat && k->ec->v[slot] == n->v) {
+		ev[0] = k->ec->e[slot][0];
+		ev[1] = k->ec->e[slot][1];
+	}
 	lo = k->lo[f];
 	hi = k->hi[f];
 	q = k->q[f];
@@ -354,6 +387,10 @@ kwalk(struct kwalk *k, size_t i)
 		k->ehi[f] = s == 0 ? ev : ehi;
 		kwalk(k, s == 0 ? i + 1 : (size_t)n->right);
 	}
+	k->ec->f[slot] = n->feat;
+	k->ec->v[slot] = n->v;
+	k->ec->e[slot][0] = ev[0];
+	k->ec->e[slot][1] = ev[1];
 	k->lo[f] = lo;
 	k->hi[f] = hi;
 	k->elo[f] = elo;
@@ -366,7 +403,7 @@ kwalk(struct kwalk *k, size_t i)
  * mass; tmp: nrec scratch. */
 static void
 tree_add(const struct rf_model *m, size_t t, const double *x,
-    const double *h, double *s, double *tmp)
+    const double *h, struct ecache *ec, double *s, double *tmp)
 {
 	struct kwalk k;
 	double e[RF_SMOOTH_MAXP][4];
@@ -377,6 +414,7 @@ tree_add(const struct rf_model *m, size_t t, const double *x,
 		    tmp), m->mom->nrec, 1);
 		return;
 	}
+	k.ec = ec;
 	k.m = m;
 	k.nd = m->tree[t].node;
 	k.leaf = m->tree[t].leaf;
@@ -474,8 +512,11 @@ rf_smooth_predict(const struct rf_model *m, const double *x)
 	double z0[RF_SMOOTH_MAXP], hbuf[RF_SMOOTH_MAXP], mean = 0;
 	double s[RF_MOM_MAXREC], tmp[RF_MOM_MAXREC];
 	const double *h = kernel_sd(m, m->prm.bandwidth, hbuf);
+	struct ecache ec;
 	size_t t;
 
+	if (h != NULL)
+		ecache_clear(&ec);
 	normalise(m, x, z0);
 	if (m->prm.smooth == RF_SMOOTH_LEAF) {
 		/* one ridge fit per leaf, the trees' mean */
@@ -486,7 +527,7 @@ rf_smooth_predict(const struct rf_model *m, const double *x)
 	}
 	memset(s, 0, m->mom->nrec * sizeof(*s));
 	for (t = 0; t < m->ntrees; t++)
-		tree_add(m, t, x, h, s, tmp);
+		tree_add(m, t, x, h, &ec, s, tmp);
 	return rf_smooth_sums(m, s, x);
 }
 
@@ -514,10 +555,13 @@ oob_row(struct choice *c, size_t i, double *x, double *lmean, size_t *nt)
 	const struct rf_model *m = c->m;
 	struct mom a;
 	double z0[RF_SMOOTH_MAXP], s[RF_MOM_MAXREC], tmp[RF_MOM_MAXREC];
+	struct ecache ec;
 	size_t t, k, f, p = m->p, n = m->nrows;
 	int any = 0;
 
 	a.nb = 0;
+	if (c->h != NULL)
+		ecache_clear(&ec);
 	for (f = 0; f < p; f++)
 		x[f] = m->vals[f][m->rank[i * p + f]];
 	normalise(m, x, z0);
@@ -530,7 +574,7 @@ oob_row(struct choice *c, size_t i, double *x, double *lmean, size_t *nt)
 		if (c->inbag[t * n + i])
 			continue;
 		any = 1;
-		tree_add(m, t, x, c->h, s, tmp);
+		tree_add(m, t, x, c->h, &ec, s, tmp);
 		for (k = 0; c->leaf && k < c->ncand; k++)
 			if (c->ckind[k] == RF_SMOOTH_LEAF)
 				lmean[k] += (leaf_fit(m, t, x, z0,
