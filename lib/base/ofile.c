@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>	/* POSIX stat: is the path a device or a FIFO? */
 
 #include "err.h"
 #include "ofile.h"
@@ -13,6 +14,7 @@ static struct ofile *open_files[MAXOPEN];
 
 static void remove_all(void);
 static void forget(struct ofile *f);
+static int special(const char *path);
 
 /* Cleanup run by die(): remove every temporary file still open. */
 static void
@@ -24,7 +26,8 @@ remove_all(void)
 		if (open_files[i] != NULL) {
 			if (open_files[i]->fp != NULL)
 				fclose(open_files[i]->fp);
-			remove(open_files[i]->tmp);
+			if (open_files[i]->tmp != NULL)
+				remove(open_files[i]->tmp);
 			open_files[i] = NULL;
 		}
 }
@@ -47,6 +50,17 @@ forget(struct ofile *f)
 	f->fp = NULL;
 }
 
+/* Whether path exists and is not a regular file (a device such as
+ * /dev/null, a FIFO): renaming over it would replace it. */
+static int
+special(const char *path)
+{
+	struct stat st;
+
+	return stat(path, &st) == 0 && !S_ISREG(st.st_mode) &&
+	    !S_ISDIR(st.st_mode);
+}
+
 FILE *
 ofile_open(struct ofile *f, const char *path)
 {
@@ -60,11 +74,17 @@ ofile_open(struct ofile *f, const char *path)
 	if (i == MAXOPEN)
 		die("internal error: too many output files");
 	f->path = estrdup(path);
-	f->tmp = emalloc(n + 5);
-	memcpy(f->tmp, path, n);
-	memcpy(f->tmp + n, ".tmp", 5);
-	if ((f->fp = fopen(f->tmp, "wb")) == NULL)
-		die("cannot create '%s':", f->tmp);
+	f->tmp = NULL;
+	if (special(path)) {
+		if ((f->fp = fopen(path, "wb")) == NULL)
+			die("cannot open '%s':", path);
+	} else {
+		f->tmp = emalloc(n + 5);
+		memcpy(f->tmp, path, n);
+		memcpy(f->tmp + n, ".tmp", 5);
+		if ((f->fp = fopen(f->tmp, "wb")) == NULL)
+			die("cannot create '%s':", f->tmp);
+	}
 	open_files[i] = f;
 	if (!any)
 		err_atexit(remove_all);
@@ -82,12 +102,13 @@ ofile_commit(struct ofile *f)
 	if (bad) {
 		int saved = errno ? errno : EIO;
 
-		remove(f->tmp);
+		if (f->tmp != NULL)
+			remove(f->tmp);
 		forget(f);
 		errno = saved;
 		die("write error:");
 	}
-	if (rename(f->tmp, f->path) != 0) {
+	if (f->tmp != NULL && rename(f->tmp, f->path) != 0) {
 		int saved = errno;
 
 		remove(f->tmp);
@@ -104,6 +125,7 @@ ofile_abort(struct ofile *f)
 	if (f->fp != NULL)
 		fclose(f->fp);
 	f->fp = NULL;
-	remove(f->tmp);
+	if (f->tmp != NULL)
+		remove(f->tmp);
 	forget(f);
 }

@@ -6,15 +6,18 @@
 
 struct ofile {
 	char *path;	/* final name */
-	char *tmp;	/* path + ".tmp" while being written */
+	char *tmp;	/* path + ".tmp" while being written, or NULL:
+			   written directly (a device or a FIFO) */
 	FILE *fp;
 };
 
 /*
  * Open path for writing under the temporary name path.tmp; if the
  * program dies before ofile_commit, the temporary file is removed, so no
- * half-written file is ever left under either name.  At most 4 files at
- * once.  Dies when the file cannot be created.
+ * half-written file is ever left under either name.  A path that exists
+ * and is neither a regular file nor a directory (/dev/null, a FIFO) is
+ * written directly: renaming over it would replace the device.  At most
+ * 4 files at once.  Dies when the file cannot be created.
  */
 FILE *ofile_open(struct ofile *f, const char *path);
 
