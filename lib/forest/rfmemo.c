@@ -193,7 +193,9 @@ rf_predict_memo(const struct rf_model *m, const double *x, double *lo,
 	uint64_t h = 0;
 	size_t f, slot;
 
+	/* the memo's leaf boxes hold RF_COMPILE_MAXDIM inputs */
 	if (memo != NULL && m->table == NULL && m->ntrees <= RF_MEMO_TREES &&
+	    m->p <= RF_COMPILE_MAXDIM &&
 	    (m->prm.smooth == RF_SMOOTH_LINEAR ||
 	    m->prm.smooth == RF_SMOOTH_QUADRATIC) &&
 	    !rf_kernel(&m->prm, m->p) && !rf_any_nan(m, x)) {

@@ -19,11 +19,23 @@
  * pivot below it is rounding, not data (rf_mom_centre's floor). */
 #define FLOOR_TOL 1e-11
 
+static double power(double x, unsigned k);
 static size_t count_mono(size_t p, size_t deg);
 static size_t find_mono(const struct rf_mom *a, const unsigned char *e);
 static void enum_mono(struct rf_mom *a);
 static void pairs(struct rf_mom *a);
 static void cache(struct rf_mom *a, const struct rf_model *m);
+
+/* x to the k, by products (the same on every libm, unlike pow). */
+static double
+power(double x, unsigned k)
+{
+	double r = 1;
+
+	while (k-- > 0)
+		r *= x;
+	return r;
+}
 
 /* Monomials of degree <= deg in p variables: C(p + deg, deg). */
 static size_t
@@ -283,8 +295,8 @@ rf_mom_centre(const struct rf_mom *a, const double *s, const double *z0,
 		v[r] = t;
 		for (q = r; q < nb; q++)
 			M[r * stride + q] = c[a->sum[r * a->nb + q]];
-		floor[r] = FLOOR_TOL * s[0] * pow(0.5 + big,
-		    2.0 * a->deg_of[r]);
+		floor[r] = FLOOR_TOL * s[0] * power(0.5 + big,
+		    2 * a->deg_of[r]);
 	}
 }
 

@@ -965,6 +965,9 @@ rf_model_targets(struct rf_model *m, const double *y)
 	if (m->y == NULL)
 		m->y = ereallocarray(NULL, m->nrows, sizeof(*m->y));
 	memcpy(m->y, y, m->nrows * sizeof(*m->y));
+	/* the moments hold the old targets' sums: made again when needed */
+	rf_mom_free(m->mom, m->ntrees);
+	m->mom = NULL;
 	m->ymin = m->ymax = y[0];
 	for (i = 1; i < m->nrows; i++) {
 		if (y[i] < m->ymin)

@@ -445,6 +445,54 @@ test_smooth_memo(void)
 	free_map(&s);
 }
 
+/* Past RF_COMPILE_MAXDIM inputs the memo's leaf boxes do not fit: the
+ * memo must answer as rf_predict (it wrote past its rows before). */
+static void
+test_smooth_memo_wide(void)
+{
+	static char a[] = "a", b[] = "b", c[] = "c", e[] = "d";
+	char *names[] = { a, b, c, e };
+	struct rf_memo *memo = malloc(sizeof(*memo));
+	struct rf_params prm;
+	struct rf_data d;
+	struct rf_model *m;
+	struct rng r;
+	double *x = malloc(4 * 300 * sizeof(double)), y[300], lo[4], hi[4];
+	size_t i, f, bad = 0;
+
+	rng_seed(&r, 12, 7);
+	for (i = 0; i < 300; i++) {
+		for (f = 0, y[i] = 0; f < 4; f++) {
+			x[4 * i + f] = rng_uniform(&r);
+			y[i] += (double)(f + 1) * x[4 * i + f] * x[4 * i + f];
+		}
+	}
+	d.n = 300;
+	d.p = 4;
+	d.x = x;
+	d.y = y;
+	d.names = names;
+	d.target = "y";
+	rf_params_default(&prm);
+	prm.importance = 0;
+	prm.ntrees = 60;
+	m = rf_train(&d, &prm, NULL);
+	rf_smooth_set(m, RF_SMOOTH_LINEAR, 0.01, 0.01, NULL);
+	rf_memo_clear(memo);
+	for (i = 0; i < 500; i++) {
+		double q[4], v;
+
+		for (f = 0; f < 4; f++)
+			q[f] = 0.5 + 0.4 * sin(0.01 * (double)(i * (f + 1)));
+		v = rf_predict_memo(m, q, lo, hi, memo);
+		bad += memcmp(&v, &(double){ rf_predict(m, q) }, sizeof(v)) != 0;
+	}
+	CHECK(bad == 0, "a smooth forest of 4 inputs: the memo = rf_predict");
+	rf_free(m);
+	free(memo);
+	free(x);
+}
+
 static void
 test_step(void)
 {
@@ -712,6 +760,7 @@ main(void)
 	test_step();
 	test_table();
 	test_smooth_memo();
+	test_smooth_memo_wide();
 	test_kernel_stump();
 	test_kernel_file();
 	test_kernel_limit();
