@@ -15,6 +15,7 @@ static struct ofile *open_files[MAXOPEN];
 static void remove_all(void);
 static void forget(struct ofile *f);
 static int special(const char *path);
+static void remove_tmp(const char *tmp);
 
 /* Cleanup run by die(): remove every temporary file still open. */
 static void
@@ -26,8 +27,7 @@ remove_all(void)
 		if (open_files[i] != NULL) {
 			if (open_files[i]->fp != NULL)
 				fclose(open_files[i]->fp);
-			if (open_files[i]->tmp != NULL)
-				remove(open_files[i]->tmp);
+			remove_tmp(open_files[i]->tmp);
 			open_files[i] = NULL;
 		}
 }
@@ -48,6 +48,14 @@ forget(struct ofile *f)
 	free(f->path);
 	f->tmp = f->path = NULL;
 	f->fp = NULL;
+}
+
+/* Remove the temporary file, if the output has one (not a device). */
+static void
+remove_tmp(const char *tmp)
+{
+	if (tmp != NULL)
+		remove(tmp);
 }
 
 /* Whether path exists and is not a regular file (a device such as
@@ -102,8 +110,7 @@ ofile_commit(struct ofile *f)
 	if (bad) {
 		int saved = errno ? errno : EIO;
 
-		if (f->tmp != NULL)
-			remove(f->tmp);
+		remove_tmp(f->tmp);
 		forget(f);
 		errno = saved;
 		die("write error:");
@@ -125,7 +132,6 @@ ofile_abort(struct ofile *f)
 	if (f->fp != NULL)
 		fclose(f->fp);
 	f->fp = NULL;
-	if (f->tmp != NULL)
-		remove(f->tmp);
+	remove_tmp(f->tmp);
 	forget(f);
 }
